@@ -1,0 +1,183 @@
+//! A built environment: parry2d geometry for ray casting and collision, and named places.
+
+use crate::error::SimError;
+use crate::polygon::Polygon;
+use parry2d::math::{Pose as ParryPose, Vector};
+use parry2d::query::{PointQuery, Ray, RayCast};
+use parry2d::shape::{Compound, ConvexPolygon, Segment, SharedShape};
+use placelearn_grid::Point2;
+
+/// A solid convex obstacle (furniture, a table).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Obstacle {
+    /// Label from the environment file.
+    pub name: String,
+    /// Its outline.
+    pub polygon: Polygon,
+}
+
+/// A named place: a region of positions the robot may stand in.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Place {
+    /// Unique name, e.g. `lower-left-room`.
+    pub name: String,
+    /// The region.
+    pub region: Polygon,
+}
+
+/// Where a ray first meets a surface.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RayHit {
+    /// Distance from the ray's origin, metres.
+    pub distance_m: f64,
+    /// Grazing angle between the ray and the surface, radians: 90° is a head-on hit, 0° a ray
+    /// sliding along the surface.
+    pub grazing_rad: f64,
+}
+
+/// Walls, obstacles and places, with the geometry in one parry2d `Compound` of segments and
+/// convex polygons.
+pub struct Environment {
+    name: String,
+    walls: Vec<(Point2, Point2)>,
+    obstacles: Vec<Obstacle>,
+    places: Vec<Place>,
+    compound: Compound,
+}
+
+impl std::fmt::Debug for Environment {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Environment")
+            .field("name", &self.name)
+            .field("walls", &self.walls.len())
+            .field("obstacles", &self.obstacles.len())
+            .field("places", &self.places)
+            .finish()
+    }
+}
+
+fn v(p: Point2) -> Vector {
+    Vector::new(p.x as f32, p.y as f32)
+}
+
+impl Environment {
+    /// Builds the parry2d geometry; inputs are assumed validated (see `EnvironmentSpec::build`).
+    pub(crate) fn new(
+        name: String,
+        walls: Vec<(Point2, Point2)>,
+        obstacles: Vec<Obstacle>,
+        places: Vec<Place>,
+    ) -> Self {
+        let mut shapes: Vec<(ParryPose, SharedShape)> = Vec::new();
+        for (a, b) in &walls {
+            shapes.push((
+                ParryPose::IDENTITY,
+                SharedShape::new(Segment::new(v(*a), v(*b))),
+            ));
+        }
+        for o in &obstacles {
+            let pts: Vec<Vector> = o.polygon.counter_clockwise().into_iter().map(v).collect();
+            let poly = ConvexPolygon::from_convex_polyline(pts)
+                .expect("validated convex polygon with non-zero area");
+            shapes.push((ParryPose::IDENTITY, SharedShape::new(poly)));
+        }
+        Self {
+            name,
+            walls,
+            obstacles,
+            places,
+            compound: Compound::new(shapes),
+        }
+    }
+
+    /// The environment's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Wall segments.
+    pub fn walls(&self) -> &[(Point2, Point2)] {
+        &self.walls
+    }
+
+    /// Obstacles.
+    pub fn obstacles(&self) -> &[Obstacle] {
+        &self.obstacles
+    }
+
+    /// Places, in file order.
+    pub fn places(&self) -> &[Place] {
+        &self.places
+    }
+
+    /// The place called `name`, or an error listing the known names.
+    pub fn place(&self, name: &str) -> Result<&Place, SimError> {
+        self.places
+            .iter()
+            .find(|p| p.name == name)
+            .ok_or_else(|| SimError::UnknownPlace {
+                name: name.to_string(),
+                known: self
+                    .places
+                    .iter()
+                    .map(|p| p.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            })
+    }
+
+    /// Axis-aligned bounds of all geometry: (min, max).
+    pub fn bounds(&self) -> (Point2, Point2) {
+        let mut lo = Point2::new(f64::INFINITY, f64::INFINITY);
+        let mut hi = Point2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
+        let pts = self.walls.iter().flat_map(|(a, b)| [*a, *b]).chain(
+            self.obstacles
+                .iter()
+                .flat_map(|o| o.polygon.vertices().to_vec()),
+        );
+        for p in pts {
+            lo = Point2::new(lo.x.min(p.x), lo.y.min(p.y));
+            hi = Point2::new(hi.x.max(p.x), hi.y.max(p.y));
+        }
+        (lo, hi)
+    }
+
+    /// First surface hit by a ray from `origin` along `bearing_rad`, within `max_distance_m`.
+    pub fn cast_ray(
+        &self,
+        origin: Point2,
+        bearing_rad: f64,
+        max_distance_m: f64,
+    ) -> Option<RayHit> {
+        let dir = Vector::new(bearing_rad.cos() as f32, bearing_rad.sin() as f32);
+        let ray = Ray::new(v(origin), dir);
+        let hit = self.compound.cast_ray_and_get_normal(
+            &ParryPose::IDENTITY,
+            &ray,
+            max_distance_m as f32,
+            true,
+        )?;
+        let n = hit.normal;
+        let norm = n.length();
+        let cos_to_normal = if norm > 0.0 {
+            (dir.dot(n) / norm).abs().min(1.0)
+        } else {
+            1.0
+        };
+        Some(RayHit {
+            distance_m: hit.time_of_impact as f64,
+            grazing_rad: (cos_to_normal as f64).asin(),
+        })
+    }
+
+    /// Distance from `p` to the nearest surface (0 inside an obstacle), metres.
+    pub fn clearance(&self, p: Point2) -> f64 {
+        self.compound
+            .distance_to_point(&ParryPose::IDENTITY, v(p), true) as f64
+    }
+
+    /// True when a disc of `radius_m` centred at `p` touches no wall or obstacle.
+    pub fn disc_is_free(&self, p: Point2, radius_m: f64) -> bool {
+        self.clearance(p) > radius_m
+    }
+}

@@ -1,0 +1,42 @@
+//! The simulated world of the paper (SPEC §3): an office of walls, doors, furniture and an
+//! octagonal table in parry2d geometry, named place regions, and a Nomad 200 with a ring of 16
+//! sonars whose physics follow the paper's `halfcone`, `critical` and `error` parameters.
+//!
+//! ```
+//! use placelearn_sim::{EnvironmentSpec, RobotSpec, SonarParams, WallSpec};
+//! use placelearn_grid::Pose;
+//! use rand::SeedableRng;
+//! // A 4 m square room, no noise: the sensor facing east reads the wall 2 m away.
+//! let spec = EnvironmentSpec {
+//!     name: "square".into(),
+//!     description: String::new(),
+//!     walls: vec![WallSpec { points: vec![[-2.0, -2.0], [2.0, -2.0], [2.0, 2.0], [-2.0, 2.0]], closed: true }],
+//!     obstacles: vec![],
+//!     places: vec![],
+//! };
+//! let env = spec.build().unwrap();
+//! let sonar = SonarParams { error: 0.0, ..SonarParams::default() };
+//! let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+//! let scan = sonar.scan_ring(&env, &RobotSpec::nomad_200(), Pose::new(0.0, 0.0, 0.0), &mut rng);
+//! assert_eq!(scan.len(), 16);
+//! assert!((scan[0].range_m - (2.0 - 0.225)).abs() < 0.02);
+//! ```
+#![warn(missing_docs)]
+
+mod environment;
+mod environment_spec;
+mod error;
+mod polygon;
+mod robot;
+mod sampling;
+mod sonar;
+
+pub use environment::{Environment, Obstacle, Place, RayHit};
+pub use environment_spec::{
+    EnvironmentSpec, PlaceSpec, PointSpec, RectSpec, RegularSpec, ShapeSpec, WallSpec,
+};
+pub use error::SimError;
+pub use polygon::Polygon;
+pub use robot::RobotSpec;
+pub use sampling::{MAX_SAMPLING_ATTEMPTS, sample_nearby_position, sample_position};
+pub use sonar::{ErrorModel, INCH_M, SonarParams};

@@ -1,0 +1,182 @@
+//! Simple planar polygons: containment, area, convexity, bounds, uniform sampling support.
+
+use placelearn_grid::Point2;
+
+/// A simple polygon given by its vertices in order (either orientation).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Polygon {
+    vertices: Vec<Point2>,
+}
+
+impl Polygon {
+    /// A polygon from its vertices; callers validate with [`Polygon::problem`].
+    pub fn new(vertices: Vec<Point2>) -> Self {
+        Self { vertices }
+    }
+
+    /// An axis-aligned rectangle from two opposite corners.
+    pub fn rectangle(min: Point2, max: Point2) -> Self {
+        Self::new(vec![
+            Point2::new(min.x, min.y),
+            Point2::new(max.x, min.y),
+            Point2::new(max.x, max.y),
+            Point2::new(min.x, max.y),
+        ])
+    }
+
+    /// A regular polygon with `sides` vertices on a circle of `radius` around `centre`, the
+    /// first vertex at angle `rotation_rad`.
+    pub fn regular(centre: Point2, radius: f64, sides: usize, rotation_rad: f64) -> Self {
+        let step = std::f64::consts::TAU / sides as f64;
+        Self::new(
+            (0..sides)
+                .map(|i| {
+                    let a = rotation_rad + i as f64 * step;
+                    Point2::new(centre.x + radius * a.cos(), centre.y + radius * a.sin())
+                })
+                .collect(),
+        )
+    }
+
+    /// The vertices in order.
+    pub fn vertices(&self) -> &[Point2] {
+        &self.vertices
+    }
+
+    /// Signed area (positive when counter-clockwise), square metres.
+    pub fn signed_area(&self) -> f64 {
+        let n = self.vertices.len();
+        (0..n)
+            .map(|i| {
+                let (a, b) = (self.vertices[i], self.vertices[(i + 1) % n]);
+                a.x * b.y - b.x * a.y
+            })
+            .sum::<f64>()
+            / 2.0
+    }
+
+    /// Why the polygon cannot be used (fewer than 3 vertices, non-finite, zero area), if so.
+    pub fn problem(&self) -> Option<String> {
+        if self.vertices.len() < 3 {
+            return Some(format!(
+                "a polygon needs at least 3 points, got {}",
+                self.vertices.len()
+            ));
+        }
+        if self
+            .vertices
+            .iter()
+            .any(|p| !(p.x.is_finite() && p.y.is_finite()))
+        {
+            return Some("a polygon point is not a finite number".into());
+        }
+        if self.signed_area().abs() < 1e-9 {
+            return Some("the polygon has zero area".into());
+        }
+        None
+    }
+
+    /// True when the polygon is convex (no reflex vertex).
+    pub fn is_convex(&self) -> bool {
+        let n = self.vertices.len();
+        let mut sign = 0.0f64;
+        for i in 0..n {
+            let (a, b, c) = (
+                self.vertices[i],
+                self.vertices[(i + 1) % n],
+                self.vertices[(i + 2) % n],
+            );
+            let cross = (b.x - a.x) * (c.y - b.y) - (b.y - a.y) * (c.x - b.x);
+            if cross.abs() < 1e-12 {
+                continue;
+            }
+            if sign == 0.0 {
+                sign = cross.signum();
+            } else if cross.signum() != sign {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// Even–odd containment test.
+    pub fn contains(&self, p: Point2) -> bool {
+        let n = self.vertices.len();
+        let mut inside = false;
+        let mut j = n - 1;
+        for i in 0..n {
+            let (a, b) = (self.vertices[i], self.vertices[j]);
+            if (a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x {
+                inside = !inside;
+            }
+            j = i;
+        }
+        inside
+    }
+
+    /// Axis-aligned bounds: (min, max).
+    pub fn bounds(&self) -> (Point2, Point2) {
+        let mut lo = Point2::new(f64::INFINITY, f64::INFINITY);
+        let mut hi = Point2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
+        for p in &self.vertices {
+            lo = Point2::new(lo.x.min(p.x), lo.y.min(p.y));
+            hi = Point2::new(hi.x.max(p.x), hi.y.max(p.y));
+        }
+        (lo, hi)
+    }
+
+    /// Vertices in counter-clockwise order.
+    pub fn counter_clockwise(&self) -> Vec<Point2> {
+        let mut v = self.vertices.clone();
+        if self.signed_area() < 0.0 {
+            v.reverse();
+        }
+        v
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn square_contains_centre_not_outside() {
+        let sq = Polygon::rectangle(Point2::new(0.0, 0.0), Point2::new(2.0, 2.0));
+        assert!(sq.contains(Point2::new(1.0, 1.0)));
+        assert!(!sq.contains(Point2::new(3.0, 1.0)));
+        assert!((sq.signed_area() - 4.0).abs() < 1e-12);
+        assert!(sq.is_convex());
+    }
+
+    #[test]
+    fn octagon_is_convex_and_l_shape_is_not() {
+        assert!(Polygon::regular(Point2::new(0.0, 0.0), 1.0, 8, 0.3).is_convex());
+        let l = Polygon::new(
+            [
+                (0.0, 0.0),
+                (2.0, 0.0),
+                (2.0, 1.0),
+                (1.0, 1.0),
+                (1.0, 2.0),
+                (0.0, 2.0),
+            ]
+            .map(|(x, y)| Point2::new(x, y))
+            .to_vec(),
+        );
+        assert!(!l.is_convex());
+        assert!(l.contains(Point2::new(0.5, 1.5)));
+        assert!(!l.contains(Point2::new(1.5, 1.5)));
+    }
+
+    #[test]
+    fn degenerate_polygons_have_problems() {
+        let two = Polygon::new(vec![Point2::new(0.0, 0.0), Point2::new(1.0, 0.0)]);
+        assert!(two.problem().unwrap().contains("at least 3"));
+        let flat = Polygon::new(vec![
+            Point2::new(0.0, 0.0),
+            Point2::new(1.0, 0.0),
+            Point2::new(2.0, 0.0),
+        ]);
+        assert!(flat.problem().unwrap().contains("zero area"));
+    }
+}

@@ -1,0 +1,193 @@
+//! Sonar physics: a cone of rays, specular reflection at grazing angles, range noise,
+//! range limits and inch quantisation.
+
+use crate::environment::Environment;
+use crate::error::{SimError, invalid};
+use crate::robot::RobotSpec;
+use placelearn_grid::{Pose, SonarReading};
+use rand::{Rng, RngExt};
+use serde::{Deserialize, Serialize};
+
+/// One inch in metres: the Nomad reported ranges in whole inches.
+pub const INCH_M: f64 = 0.0254;
+
+/// The distribution of the multiplicative range error.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum ErrorModel {
+    /// `r · (1 + U(−error, +error))`: the default, bounded by ±error.
+    #[default]
+    Uniform,
+    /// `r · (1 + N(0, error²))`: standard deviation `error`, unbounded.
+    Gaussian,
+}
+
+/// The simulator's sonar parameters, named as in the paper (`halfcone`, `critical`, `error`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SonarParams {
+    /// Half of each transducer's opening angle, degrees (paper default 12.5: a 25° field).
+    pub halfcone_deg: f64,
+    /// Specular reflection threshold, degrees, measured **from the surface** (grazing angle):
+    /// a ray meeting a surface at a grazing angle ≤ this returns no echo (paper default 30).
+    pub critical_grazing_deg: f64,
+    /// Relative range error (paper sweeps 0, 0.15, 0.30, 0.45; 0.15 is its real-robot estimate).
+    pub error: f64,
+    /// Distribution of the range error.
+    pub error_model: ErrorModel,
+    /// Rays cast evenly over `[−halfcone, +halfcone]` per reading (odd keeps one on the axis).
+    pub rays_per_cone: usize,
+    /// Shortest reportable range, metres.
+    pub min_range_m: f64,
+    /// Longest range, metres (255 inches); a reading with no echo reports this.
+    pub max_range_m: f64,
+    /// Round ranges to whole inches, as the Nomad reported them.
+    pub quantise_inches: bool,
+}
+
+impl Default for SonarParams {
+    fn default() -> Self {
+        Self {
+            halfcone_deg: 12.5,
+            critical_grazing_deg: 30.0,
+            error: 0.15,
+            error_model: ErrorModel::Uniform,
+            rays_per_cone: 11,
+            min_range_m: 0.15,
+            max_range_m: 255.0 * INCH_M,
+            quantise_inches: true,
+        }
+    }
+}
+
+impl SonarParams {
+    /// Checks every parameter against its allowed range.
+    pub fn validate(&self) -> Result<(), SimError> {
+        if !(self.halfcone_deg.is_finite() && self.halfcone_deg > 0.0 && self.halfcone_deg < 90.0) {
+            return Err(invalid(
+                "sonar.halfcone_deg",
+                self.halfcone_deg,
+                "0 < halfcone_deg < 90",
+            ));
+        }
+        if !(self.critical_grazing_deg.is_finite()
+            && (0.0..90.0).contains(&self.critical_grazing_deg))
+        {
+            return Err(invalid(
+                "sonar.critical_grazing_deg",
+                self.critical_grazing_deg,
+                "0 ≤ critical_grazing_deg < 90",
+            ));
+        }
+        if !(self.error.is_finite() && (0.0..1.0).contains(&self.error)) {
+            return Err(invalid("sonar.error", self.error, "0 ≤ error < 1"));
+        }
+        if !(1..=1001).contains(&self.rays_per_cone) {
+            return Err(invalid(
+                "sonar.rays_per_cone",
+                self.rays_per_cone,
+                "1 to 1001",
+            ));
+        }
+        if !(self.max_range_m.is_finite() && self.max_range_m > 0.0 && self.max_range_m <= 100.0) {
+            return Err(invalid(
+                "sonar.max_range_m",
+                self.max_range_m,
+                "0 < max_range_m ≤ 100 (metres)",
+            ));
+        }
+        if !(self.min_range_m.is_finite()
+            && self.min_range_m >= 0.0
+            && self.min_range_m < self.max_range_m)
+        {
+            return Err(invalid(
+                "sonar.min_range_m",
+                self.min_range_m,
+                "0 ≤ min_range_m < max_range_m (metres)",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The noise-free range one transducer would report: the nearest echo among the cone's rays,
+    /// `None` when every ray is reflected away or meets nothing within range.
+    pub fn true_range(
+        &self,
+        env: &Environment,
+        origin: placelearn_grid::Point2,
+        bearing: f64,
+    ) -> Option<f64> {
+        let half = self.halfcone_deg.to_radians();
+        let critical = self.critical_grazing_deg.to_radians();
+        let k = self.rays_per_cone;
+        let mut nearest: Option<f64> = None;
+        for i in 0..k {
+            let offset = if k == 1 {
+                0.0
+            } else {
+                -half + 2.0 * half * i as f64 / (k - 1) as f64
+            };
+            if let Some(hit) = env.cast_ray(origin, bearing + offset, self.max_range_m)
+                && hit.grazing_rad > critical
+                && nearest.is_none_or(|d| hit.distance_m < d)
+            {
+                nearest = Some(hit.distance_m);
+            }
+        }
+        nearest
+    }
+
+    /// Applies noise, range limits and quantisation to a true range; `None` (no echo) gives the
+    /// maximum range.
+    pub fn measured_range<R: Rng + ?Sized>(&self, true_range: Option<f64>, rng: &mut R) -> f64 {
+        let Some(r) = true_range else {
+            return self.max_range_m;
+        };
+        let factor = match self.error_model {
+            ErrorModel::Uniform if self.error > 0.0 => {
+                1.0 + rng.random_range(-self.error..=self.error)
+            }
+            ErrorModel::Gaussian if self.error > 0.0 => 1.0 + self.error * standard_normal(rng),
+            _ => 1.0,
+        };
+        let mut range = (r * factor).max(self.min_range_m);
+        if self.quantise_inches {
+            range = (range / INCH_M).round() * INCH_M;
+        }
+        if range >= self.max_range_m {
+            self.max_range_m
+        } else {
+            range.max(self.min_range_m)
+        }
+    }
+
+    /// One scan of the whole ring at `pose`: one reading per sonar, in sensor order.
+    pub fn scan_ring<R: Rng + ?Sized>(
+        &self,
+        env: &Environment,
+        robot: &RobotSpec,
+        pose: Pose,
+        rng: &mut R,
+    ) -> Vec<SonarReading> {
+        (0..robot.sonar_count)
+            .map(|i| {
+                let (origin, bearing) = robot.sonar_mount(pose, i);
+                let range = self.measured_range(self.true_range(env, origin, bearing), rng);
+                SonarReading {
+                    origin,
+                    bearing_rad: bearing,
+                    range_m: range,
+                    halfcone_rad: self.halfcone_deg.to_radians(),
+                    max_range_m: self.max_range_m,
+                }
+            })
+            .collect()
+    }
+}
+
+/// A standard normal deviate by the Box–Muller transform.
+fn standard_normal<R: Rng + ?Sized>(rng: &mut R) -> f64 {
+    let u1: f64 = rng.random_range(f64::EPSILON..1.0);
+    let u2: f64 = rng.random_range(0.0..1.0);
+    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+}
