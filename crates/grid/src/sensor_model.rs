@@ -2,6 +2,8 @@
 
 use crate::error::{GridError, invalid};
 use crate::evidence_grid::EvidenceGrid;
+use crate::geometry::Point2;
+use crate::grid_geometry::GridGeometry;
 use crate::reading::SonarReading;
 use serde::{Deserialize, Serialize};
 
@@ -100,29 +102,57 @@ impl SensorModel {
         Ok(())
     }
 
-    /// Folds one reading into the grid with the Bayesian log-odds update.
+    /// Folds one reading into the grid with the Bayesian log-odds update, clamping after it.
     ///
     /// Errors on a reading with a NaN or negative range, a non-finite origin or bearing, or a
     /// half-cone outside (0, 90°).
     pub fn update(&self, grid: &mut EvidenceGrid, reading: &SonarReading) -> Result<(), GridError> {
-        check_reading(reading)?;
+        self.fuse(grid, std::slice::from_ref(reading))
+    }
+
+    /// Folds a batch of readings into the grid: their evidence is summed, then added to the
+    /// grid and clamped once, so the result does not depend on the order of the batch (up to
+    /// float rounding). Every reading is checked before the grid changes.
+    pub fn fuse(&self, grid: &mut EvidenceGrid, readings: &[SonarReading]) -> Result<(), GridError> {
+        for r in readings {
+            check_reading(r)?;
+        }
+        let geometry = *grid.geometry();
+        let centre = grid.centre();
+        let mut evidence = vec![0.0f32; geometry.cells()];
+        for r in readings {
+            self.accumulate(&mut evidence, &geometry, centre, r);
+        }
+        grid.add_evidence(&evidence);
+        Ok(())
+    }
+
+    /// Adds the log-odds evidence of one (checked) reading to `evidence`.
+    fn accumulate(&self, evidence: &mut [f32], geometry: &GridGeometry, centre: Point2, reading: &SonarReading) {
         let (range, occupied_arc) = if reading.is_echo() {
             (reading.range_m, true)
         } else {
             match self.no_echo {
-                NoEchoPolicy::Ignore => return Ok(()),
+                NoEchoPolicy::Ignore => return,
                 NoEchoPolicy::ClearTo { range_m } => (
                     range_m.min(reading.max_range_m) + self.range_uncertainty_m,
                     false,
                 ),
             }
         };
-        self.apply_beam(grid, reading, range, occupied_arc);
-        Ok(())
+        self.apply_beam(evidence, geometry, centre, reading, range, occupied_arc);
     }
 
-    /// Cell-by-cell update of one beam of range `range` (with or without its occupied arc).
-    fn apply_beam(&self, grid: &mut EvidenceGrid, reading: &SonarReading, range: f64, arc: bool) {
+    /// Cell-by-cell evidence of one beam of range `range` (with or without its occupied arc).
+    fn apply_beam(
+        &self,
+        evidence: &mut [f32],
+        geometry: &GridGeometry,
+        centre: Point2,
+        reading: &SonarReading,
+        range: f64,
+        arc: bool,
+    ) {
         let eps = self.range_uncertainty_m;
         let r_min = self.min_range_m;
         let half = reading.halfcone_rad;
@@ -130,8 +160,6 @@ impl SensorModel {
         if reach <= 0.0 {
             return;
         }
-        let geometry = *grid.geometry();
-        let centre = grid.centre();
         let cell = geometry.cell_m;
         let (ox, oy) = (reading.origin.x, reading.origin.y);
         let (dir_x, dir_y) = (reading.bearing_rad.cos(), reading.bearing_rad.sin());
@@ -178,7 +206,7 @@ impl SensorModel {
                     continue;
                 }
                 let delta_l = (prob / (1.0 - prob)).ln() as f32;
-                grid.add_log_odds(row * geometry.cols + col, delta_l);
+                evidence[row * geometry.cols + col] += delta_l;
             }
         }
     }

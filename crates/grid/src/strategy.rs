@@ -100,7 +100,8 @@ impl SensingStrategy {
     }
 }
 
-/// Builds one evidence grid centred on `first_position` from readings, in the order given.
+/// Builds one evidence grid centred on `first_position` from a batch of readings (see
+/// [`SensorModel::fuse`]: the order of the readings does not matter).
 pub fn build_grid(
     geometry: GridGeometry,
     clamp_log_odds: f32,
@@ -110,8 +111,6 @@ pub fn build_grid(
 ) -> Result<EvidenceGrid, GridError> {
     model.validate()?;
     let mut grid = EvidenceGrid::with_clamp(geometry, first_position, clamp_log_odds)?;
-    for reading in readings {
-        model.update(&mut grid, reading)?;
-    }
+    model.fuse(&mut grid, readings)?;
     Ok(grid)
 }
