@@ -1,1 +1,24 @@
-fn main() {}
+//! Project chores, run as `cargo xtask <command>`. `main` only dispatches; one module per command.
+
+mod reproduce_figures;
+
+use clap::{Parser, Subcommand};
+
+#[derive(Parser)]
+#[command(name = "cargo xtask", about = "placelearn project chores")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run every study in experiments/ and write results/ (CSV, PNG+SVG figures, REPORT.md).
+    ReproduceFigures(reproduce_figures::Args),
+}
+
+fn main() -> anyhow::Result<()> {
+    match Cli::parse().command {
+        Command::ReproduceFigures(args) => reproduce_figures::run(args),
+    }
+}

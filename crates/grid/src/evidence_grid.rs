@@ -145,7 +145,11 @@ impl EvidenceGrid {
 
     /// Adds a whole grid's worth of log-odds evidence (row-major, same geometry), then clamps.
     pub fn add_evidence(&mut self, evidence: &[f32]) {
-        assert_eq!(evidence.len(), self.log_odds.len(), "evidence of another geometry");
+        assert_eq!(
+            evidence.len(),
+            self.log_odds.len(),
+            "evidence of another geometry"
+        );
         let c = self.clamp_log_odds;
         for (cell, e) in self.log_odds.iter_mut().zip(evidence) {
             *cell = (*cell + e).clamp(-c, c);

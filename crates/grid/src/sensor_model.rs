@@ -113,7 +113,11 @@ impl SensorModel {
     /// Folds a batch of readings into the grid: their evidence is summed, then added to the
     /// grid and clamped once, so the result does not depend on the order of the batch (up to
     /// float rounding). Every reading is checked before the grid changes.
-    pub fn fuse(&self, grid: &mut EvidenceGrid, readings: &[SonarReading]) -> Result<(), GridError> {
+    pub fn fuse(
+        &self,
+        grid: &mut EvidenceGrid,
+        readings: &[SonarReading],
+    ) -> Result<(), GridError> {
         for r in readings {
             check_reading(r)?;
         }
@@ -128,7 +132,13 @@ impl SensorModel {
     }
 
     /// Adds the log-odds evidence of one (checked) reading to `evidence`.
-    fn accumulate(&self, evidence: &mut [f32], geometry: &GridGeometry, centre: Point2, reading: &SonarReading) {
+    fn accumulate(
+        &self,
+        evidence: &mut [f32],
+        geometry: &GridGeometry,
+        centre: Point2,
+        reading: &SonarReading,
+    ) {
         let (range, occupied_arc) = if reading.is_echo() {
             (reading.range_m, true)
         } else {

@@ -9,8 +9,20 @@ const HALF: f64 = 2.0; // the room spans [-2, 2] × [-2, 2]
 /// Distance from `o` along `bearing` to the walls of the square room.
 fn wall_distance(o: Point2, bearing: f64) -> f64 {
     let (dx, dy) = (bearing.cos(), bearing.sin());
-    let tx = if dx > 1e-12 { (HALF - o.x) / dx } else if dx < -1e-12 { (-HALF - o.x) / dx } else { f64::INFINITY };
-    let ty = if dy > 1e-12 { (HALF - o.y) / dy } else if dy < -1e-12 { (-HALF - o.y) / dy } else { f64::INFINITY };
+    let tx = if dx > 1e-12 {
+        (HALF - o.x) / dx
+    } else if dx < -1e-12 {
+        (-HALF - o.x) / dx
+    } else {
+        f64::INFINITY
+    };
+    let ty = if dy > 1e-12 {
+        (HALF - o.y) / dy
+    } else if dy < -1e-12 {
+        (-HALF - o.y) / dy
+    } else {
+        f64::INFINITY
+    };
     tx.min(ty)
 }
 
@@ -21,7 +33,10 @@ fn readings(centre: Point2) -> Vec<SonarReading> {
     for heading in strategy.turret_headings(0.0) {
         for i in 0..16 {
             let bearing = heading + i as f64 * std::f64::consts::TAU / 16.0;
-            let origin = Point2::new(centre.x + 0.225 * bearing.cos(), centre.y + 0.225 * bearing.sin());
+            let origin = Point2::new(
+                centre.x + 0.225 * bearing.cos(),
+                centre.y + 0.225 * bearing.sin(),
+            );
             out.push(SonarReading {
                 origin,
                 bearing_rad: bearing,
@@ -35,11 +50,20 @@ fn readings(centre: Point2) -> Vec<SonarReading> {
 }
 
 fn grid_at(centre: Point2, readings: &[SonarReading]) -> EvidenceGrid {
-    build_grid(GridGeometry::default(), 4.0, &SensorModel::default(), centre, readings).unwrap()
+    build_grid(
+        GridGeometry::default(),
+        4.0,
+        &SensorModel::default(),
+        centre,
+        readings,
+    )
+    .unwrap()
 }
 
 fn cell(grid: &EvidenceGrid, x: f64, y: f64) -> (usize, usize) {
-    grid.geometry().cell_of(grid.centre(), Point2::new(x, y)).unwrap()
+    grid.geometry()
+        .cell_of(grid.centre(), Point2::new(x, y))
+        .unwrap()
 }
 
 const TAU_LOG_ODDS: f32 = 1.609_438; // ln 5: certainty 2/3
@@ -51,12 +75,20 @@ fn walls_occupied_interior_empty_outside_unknown() {
     // Midpoints of the four walls, seen head-on.
     for (x, y) in [(HALF, 0.0), (-HALF, 0.0), (0.0, HALF), (0.0, -HALF)] {
         let (r, c) = cell(&grid, x - 0.01 * x.signum(), y - 0.01 * y.signum());
-        assert!(grid.log_odds_at(r, c) > TAU_LOG_ODDS, "wall at ({x},{y}): {}", grid.log_odds_at(r, c));
+        assert!(
+            grid.log_odds_at(r, c) > TAU_LOG_ODDS,
+            "wall at ({x},{y}): {}",
+            grid.log_odds_at(r, c)
+        );
     }
     // Free space between robot and walls.
     for (x, y) in [(1.0, 0.0), (-1.0, 0.3), (0.2, 1.2), (0.7, -1.0), (1.0, 1.0)] {
         let (r, c) = cell(&grid, x, y);
-        assert!(grid.log_odds_at(r, c) < -TAU_LOG_ODDS, "free at ({x},{y}): {}", grid.log_odds_at(r, c));
+        assert!(
+            grid.log_odds_at(r, c) < -TAU_LOG_ODDS,
+            "free at ({x},{y}): {}",
+            grid.log_odds_at(r, c)
+        );
     }
     // Beyond the walls nothing is known.
     for (x, y) in [(3.5, 0.0), (0.0, -3.5), (4.0, 4.0)] {
@@ -89,8 +121,16 @@ fn more_readings_make_cells_more_certain_and_clamp_holds() {
         assert!(b.abs() >= a.abs() - 1e-6, "{a} -> {b}");
         assert!(b.abs() <= 4.0);
     }
-    let strictly_more = few.log_odds().iter().zip(more.log_odds()).filter(|(a, b)| b.abs() > a.abs() + 0.1).count();
-    assert!(strictly_more > 100, "only {strictly_more} cells gained certainty");
+    let strictly_more = few
+        .log_odds()
+        .iter()
+        .zip(more.log_odds())
+        .filter(|(a, b)| b.abs() > a.abs() + 0.1)
+        .count();
+    assert!(
+        strictly_more > 100,
+        "only {strictly_more} cells gained certainty"
+    );
     let many: Vec<_> = all.iter().cycle().take(all.len() * 5).copied().collect();
     let saturated = grid_at(centre, &many);
     assert!(saturated.log_odds().iter().all(|l| l.abs() <= 4.0));
@@ -103,19 +143,35 @@ fn bad_readings_are_errors() {
     let mut r = readings(centre)[0];
     for bad in [f64::NAN, -1.0, f64::INFINITY] {
         r.range_m = bad;
-        let e = build_grid(GridGeometry::default(), 4.0, &SensorModel::default(), centre, &[r]).unwrap_err();
+        let e = build_grid(
+            GridGeometry::default(),
+            4.0,
+            &SensorModel::default(),
+            centre,
+            &[r],
+        )
+        .unwrap_err();
         assert!(e.to_string().contains("range"), "{e}");
     }
 }
 
 #[test]
 fn bad_parameters_are_errors() {
-    let zero = GridGeometry { rows: 0, ..GridGeometry::default() };
+    let zero = GridGeometry {
+        rows: 0,
+        ..GridGeometry::default()
+    };
     assert!(build_grid(zero, 4.0, &SensorModel::default(), Point2::default(), &[]).is_err());
-    let neg = GridGeometry { cell_m: -0.1, ..GridGeometry::default() };
+    let neg = GridGeometry {
+        cell_m: -0.1,
+        ..GridGeometry::default()
+    };
     let e = build_grid(neg, 4.0, &SensorModel::default(), Point2::default(), &[]).unwrap_err();
     assert!(e.to_string().contains("grid.cell_m"), "{e}");
-    let model = SensorModel { k_empty: 0.7, ..SensorModel::default() };
+    let model = SensorModel {
+        k_empty: 0.7,
+        ..SensorModel::default()
+    };
     let e = build_grid(GridGeometry::default(), 4.0, &model, Point2::default(), &[]).unwrap_err();
     assert!(e.to_string().contains("0 < k_empty < 0.5"), "{e}");
 }

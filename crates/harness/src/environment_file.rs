@@ -1,0 +1,22 @@
+//! Loading environment files (`configs/*.toml`) with errors that name the file.
+
+use crate::error::{HarnessError, Result};
+use crate::toml_file::load_toml;
+use placelearn_sim::{Environment, EnvironmentSpec};
+use std::path::Path;
+
+/// Reads, parses and validates an environment file.
+pub fn load_environment(path: &Path) -> Result<Environment> {
+    let spec: EnvironmentSpec = load_toml(path)?;
+    spec.build()
+        .map_err(|e| HarnessError::config(path, e.to_string()))
+}
+
+/// The place names of an environment file.
+pub fn place_names(path: &Path) -> Result<Vec<String>> {
+    Ok(load_environment(path)?
+        .places()
+        .iter()
+        .map(|p| p.name.clone())
+        .collect())
+}

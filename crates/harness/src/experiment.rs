@@ -1,0 +1,324 @@
+//! Experiment files (`experiments/*.toml`): base settings, sweeps over any setting, figures, and
+//! the overrides of the quick version; expanded into checked conditions before any work.
+
+use crate::error::{HarnessError, Result};
+use crate::settings::Settings;
+use crate::toml_file::{parse_toml, read_text};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// One axis of a sweep: a settings key (e.g. `sonar.error`) and the values it takes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepAxis {
+    /// Dotted key under `[settings]`, e.g. `strategy.positions`.
+    pub key: String,
+    /// Values, each of the type the key expects.
+    pub values: Vec<toml::Value>,
+}
+
+/// What a figure plots.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FigureKind {
+    /// Mean with 95% CI against the number of training cases, one line per series.
+    LearningCurve,
+    /// Training cases needed to reach `threshold` accuracy against a sweep key (Figure 5b).
+    Crossover,
+}
+
+/// The measure on a learning curve's y axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Hash, PartialOrd, Ord)]
+#[serde(rename_all = "snake_case")]
+pub enum Measure {
+    /// Fraction of test grids recognised as their true place.
+    Accuracy,
+    /// Distance between the true and the estimated position, metres.
+    PositionErrorM,
+}
+
+impl Measure {
+    /// The name used in CSV files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Measure::Accuracy => "accuracy",
+            Measure::PositionErrorM => "position_error_m",
+        }
+    }
+}
+
+/// A figure to draw from the study's results.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FigureSpec {
+    /// Output file stem under the results folder (`fig3a` → `fig3a.png`, `fig3a.svg`).
+    pub file: String,
+    /// Title above the plot.
+    pub title: String,
+    /// Kind of figure.
+    #[serde(default = "default_kind")]
+    pub kind: FigureKind,
+    /// Measure on the y axis (learning curves).
+    #[serde(default = "default_measure")]
+    pub measure: Measure,
+    /// Sweep key whose values make the lines; none = one line.
+    #[serde(default)]
+    pub series: Option<String>,
+    /// Sweep key on the x axis (crossover figures).
+    #[serde(default)]
+    pub x: Option<String>,
+    /// Accuracy level of a crossover figure.
+    #[serde(default = "default_threshold")]
+    pub threshold: f64,
+    /// Only conditions whose sweep values equal these (`{ "strategy.positions" = 1 }`).
+    #[serde(default)]
+    pub filter: toml::Table,
+    /// Draw 95% confidence intervals as error bars.
+    #[serde(default = "default_true")]
+    pub error_bars: bool,
+}
+
+fn default_kind() -> FigureKind {
+    FigureKind::LearningCurve
+}
+fn default_measure() -> Measure {
+    Measure::Accuracy
+}
+fn default_threshold() -> f64 {
+    0.9
+}
+fn default_true() -> bool {
+    true
+}
+
+/// An experiment file as written.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExperimentFile {
+    /// Short name; the CSV is `<name>.csv`.
+    pub name: String,
+    /// One-line title.
+    pub title: String,
+    /// What the study does and which claim of the paper it checks.
+    #[serde(default)]
+    pub description: String,
+    /// Environment file, relative to the experiment file.
+    pub environment: PathBuf,
+    /// Base seed of every random stream of the study.
+    pub seed: u64,
+    /// Base settings of every condition.
+    #[serde(default)]
+    pub settings: Settings,
+    /// Sweep axes; the conditions are their cartesian product (first axis slowest).
+    #[serde(default)]
+    pub sweep: Vec<SweepAxis>,
+    /// Figures to draw.
+    #[serde(default)]
+    pub figures: Vec<FigureSpec>,
+    /// Settings overrides (`"protocol.runs" = 40`) for the quick version.
+    #[serde(default)]
+    pub quick: toml::Table,
+}
+
+/// Full scale or the quick version.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scale {
+    /// As the file says.
+    Full,
+    /// With the file's `[quick]` overrides.
+    Quick,
+}
+
+/// One condition of a study: its sweep values and its checked settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Condition {
+    /// `(key, value)` of each sweep axis, in axis order.
+    pub values: Vec<(String, String)>,
+    /// The settings of this condition, validated.
+    pub settings: Settings,
+}
+
+impl Condition {
+    /// A label such as `sonar.error=0.15, strategy.positions=2` (`base` when there is no sweep).
+    pub fn label(&self) -> String {
+        if self.values.is_empty() {
+            return "base".into();
+        }
+        self.values
+            .iter()
+            .map(|(k, v)| format!("{k}={v}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
+    /// The value of sweep key `key` in this condition.
+    pub fn value(&self, key: &str) -> Option<&str> {
+        self.values
+            .iter()
+            .find(|(k, _)| k == key)
+            .map(|(_, v)| v.as_str())
+    }
+}
+
+/// A loaded, checked experiment.
+#[derive(Debug, Clone)]
+pub struct Experiment {
+    /// Where it was read from.
+    pub path: PathBuf,
+    /// The file's content.
+    pub file: ExperimentFile,
+    /// The environment file, resolved against the experiment file's folder.
+    pub environment_path: PathBuf,
+    /// Conditions in sweep order.
+    pub conditions: Vec<Condition>,
+}
+
+/// A TOML value as a plain label: strings without quotes.
+pub fn value_label(v: &toml::Value) -> String {
+    match v {
+        toml::Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+/// Sets dotted `key` in `table` to `value`, creating tables on the way.
+fn set_key(
+    table: &mut toml::Table,
+    key: &str,
+    value: toml::Value,
+) -> std::result::Result<(), String> {
+    let mut parts = key.split('.').peekable();
+    let mut t = table;
+    while let Some(part) = parts.next() {
+        if part.is_empty() {
+            return Err(format!("malformed key {key:?}"));
+        }
+        if parts.peek().is_none() {
+            t.insert(part.to_string(), value);
+            return Ok(());
+        }
+        let entry = t
+            .entry(part.to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        t = entry
+            .as_table_mut()
+            .ok_or_else(|| format!("key {key:?}: {part:?} is not a table"))?;
+    }
+    Err(format!("malformed key {key:?}"))
+}
+
+impl Experiment {
+    /// Reads, parses and checks an experiment file and its environment's place names.
+    pub fn load(
+        path: &Path,
+        scale: Scale,
+        known_places: impl Fn(&Path) -> Result<Vec<String>>,
+    ) -> Result<Self> {
+        let text = read_text(path)?;
+        let file: ExperimentFile = parse_toml(path, &text)?;
+        let base_dir = path.parent().unwrap_or(Path::new("."));
+        let environment_path = base_dir.join(&file.environment);
+        let places = known_places(&environment_path)?;
+        let places: Vec<&str> = places.iter().map(String::as_str).collect();
+        let conditions = expand(&file, scale).map_err(|m| HarnessError::config(path, m))?;
+        for c in &conditions {
+            c.settings.validate(&places).map_err(|m| {
+                HarnessError::config(path, format!("condition [{}]: {m}", c.label()))
+            })?;
+        }
+        for (i, f) in file.figures.iter().enumerate() {
+            for key in f.series.iter().chain(f.x.iter()).chain(f.filter.keys()) {
+                if !file.sweep.iter().any(|a| &a.key == key) {
+                    return Err(HarnessError::config(
+                        path,
+                        format!(
+                            "figures[{i}] ({}) names {key:?}, which is not a sweep key",
+                            f.file
+                        ),
+                    ));
+                }
+            }
+            if f.kind == FigureKind::Crossover && f.x.is_none() {
+                return Err(HarnessError::config(
+                    path,
+                    format!("figures[{i}] ({}): a crossover figure needs `x`", f.file),
+                ));
+            }
+        }
+        Ok(Self {
+            path: path.to_path_buf(),
+            file,
+            environment_path,
+            conditions,
+        })
+    }
+
+    /// The study's name.
+    pub fn name(&self) -> &str {
+        &self.file.name
+    }
+
+    /// The sweep keys, in axis order.
+    pub fn sweep_keys(&self) -> Vec<String> {
+        self.file.sweep.iter().map(|a| a.key.clone()).collect()
+    }
+}
+
+/// The conditions of a file: base settings, then quick overrides, then each sweep combination.
+pub fn expand(file: &ExperimentFile, scale: Scale) -> std::result::Result<Vec<Condition>, String> {
+    let base = toml::Table::try_from(&file.settings).map_err(|e| format!("settings: {e}"))?;
+    let mut base = base;
+    if scale == Scale::Quick {
+        for (k, v) in &file.quick {
+            set_key(&mut base, k, v.clone()).map_err(|e| format!("quick: {e}"))?;
+        }
+    }
+    for (i, axis) in file.sweep.iter().enumerate() {
+        if axis.values.is_empty() {
+            return Err(format!("sweep[{i}] ({}) has no values", axis.key));
+        }
+        if file.sweep[..i].iter().any(|a| a.key == axis.key) {
+            return Err(format!("sweep[{i}]: key {:?} is swept twice", axis.key));
+        }
+    }
+    let mut combos: Vec<Vec<(String, toml::Value)>> = vec![vec![]];
+    for axis in &file.sweep {
+        combos = combos
+            .into_iter()
+            .flat_map(|prefix| {
+                axis.values.iter().map(move |v| {
+                    let mut c = prefix.clone();
+                    c.push((axis.key.clone(), v.clone()));
+                    c
+                })
+            })
+            .collect();
+    }
+    combos
+        .into_iter()
+        .map(|combo| {
+            let mut t = base.clone();
+            for (k, v) in &combo {
+                set_key(&mut t, k, v.clone())?;
+            }
+            let settings: Settings =
+                toml::Value::Table(t)
+                    .try_into()
+                    .map_err(|e: toml::de::Error| {
+                        let at = combo
+                            .iter()
+                            .map(|(k, v)| format!("{k} = {v}"))
+                            .collect::<Vec<_>>()
+                            .join(", ");
+                        format!("condition [{at}]: {}", e.message().trim())
+                    })?;
+            Ok(Condition {
+                values: combo
+                    .iter()
+                    .map(|(k, v)| (k.clone(), value_label(v)))
+                    .collect(),
+                settings,
+            })
+        })
+        .collect()
+}

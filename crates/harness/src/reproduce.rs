@@ -1,0 +1,72 @@
+//! Reproducing every study of a folder of experiment files: run, then draw figures and write
+//! the report. Shared by `cargo xtask reproduce-figures` and `placelearn run`.
+
+use crate::environment_file::place_names;
+use crate::error::{HarnessError, Result};
+use crate::experiment::{Experiment, Scale};
+use crate::progress::Progress;
+use crate::study::{RunOptions, StudyOutcome, Workbench};
+use std::path::{Path, PathBuf};
+
+/// The experiment files of a folder, sorted by name.
+pub fn experiment_files(dir: &Path) -> Result<Vec<PathBuf>> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|e| HarnessError::io(dir, e))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    Ok(files)
+}
+
+/// Loads and checks every experiment of `dir` before any work starts.
+pub fn load_all(dir: &Path, scale: Scale) -> Result<Vec<Experiment>> {
+    experiment_files(dir)?
+        .iter()
+        .map(|f| Experiment::load(f, scale, place_names))
+        .collect()
+}
+
+/// Runs one experiment into `out_dir`: CSV, then its figures.
+pub fn run_experiment(
+    wb: &mut Workbench,
+    exp: &Experiment,
+    out_dir: &Path,
+    options: RunOptions,
+    progress: &dyn Progress,
+) -> Result<Option<StudyOutcome>> {
+    let outcome = wb.run_study(exp, out_dir, options, progress)?;
+    if let Some(o) = &outcome {
+        crate::figures::draw_study_figures(exp, &o.results, out_dir)?;
+    }
+    Ok(outcome)
+}
+
+/// Runs every experiment of `dir` into `out_dir`, then draws the office and example grids and
+/// writes `REPORT.md`. Returns the outcomes in file order.
+pub fn reproduce(
+    dir: &Path,
+    out_dir: &Path,
+    scale: Scale,
+    options: RunOptions,
+    progress: &dyn Progress,
+) -> Result<Vec<(Experiment, StudyOutcome)>> {
+    let experiments = load_all(dir, scale)?;
+    let mut wb = Workbench::new();
+    let mut outcomes = Vec::new();
+    for exp in experiments {
+        if let Some(o) = run_experiment(&mut wb, &exp, out_dir, options, progress)? {
+            progress.note(&format!(
+                "{}: done in {:.1} s",
+                exp.name(),
+                o.elapsed.as_secs_f64()
+            ));
+            outcomes.push((exp, o));
+        } else {
+            return Ok(outcomes);
+        }
+    }
+    crate::figures::draw_office_and_grids(&mut wb, &outcomes, out_dir)?;
+    crate::report::write_report(&outcomes, scale, out_dir)?;
+    Ok(outcomes)
+}

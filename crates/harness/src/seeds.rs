@@ -1,0 +1,42 @@
+//! Seed derivation: every random stream is a pure function of the study seed and the stream's
+//! coordinates, so results do not depend on thread count or run order.
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+/// Stream tag: robot positions and headings of a dataset's grids.
+pub const STREAM_POSITIONS: u64 = 1;
+/// Stream tag: sonar noise of a dataset's grids.
+pub const STREAM_NOISE: u64 = 2;
+/// Stream tag: partitions and storage orders of the runs.
+pub const STREAM_RUNS: u64 = 3;
+
+/// SplitMix64 finaliser: a bijective mixing of 64 bits.
+fn mix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// A seed derived from `base` and a path of coordinates (stream tag, indices, ...).
+pub fn derive_seed(base: u64, path: &[u64]) -> u64 {
+    path.iter().fold(mix(base), |acc, &p| mix(acc ^ mix(p)))
+}
+
+/// A ChaCha8 generator for the stream at `path` under `base`.
+pub fn rng_for(base: u64, path: &[u64]) -> ChaCha8Rng {
+    ChaCha8Rng::seed_from_u64(derive_seed(base, path))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn seeds_differ_by_path_and_are_stable() {
+        assert_ne!(derive_seed(1, &[1, 2]), derive_seed(1, &[2, 1]));
+        assert_ne!(derive_seed(1, &[1]), derive_seed(2, &[1]));
+        assert_eq!(derive_seed(1995, &[3, 7]), derive_seed(1995, &[3, 7]));
+    }
+}

@@ -1,0 +1,247 @@
+//! Running a study: for each condition, the dataset and its score matrix (cached and shared
+//! between conditions and studies), the protocol, and the condition's rows, saved atomically as
+//! soon as it is finished so that an interrupted sweep resumes where it stopped.
+
+use crate::atomic_file::write_atomic;
+use crate::dataset::{Dataset, build_dataset, dataset_key};
+use crate::environment_file::load_environment;
+use crate::error::{HarnessError, Result};
+use crate::experiment::{Condition, Experiment};
+use crate::progress::Progress;
+use crate::protocol::run_protocol;
+use crate::results_table::{CurveRow, condition_lines, curve_rows, header, parse_rows};
+use crate::score_matrix::ScoreMatrix;
+use placelearn_sim::Environment;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// The results of one study, in condition order.
+#[derive(Debug, Clone)]
+pub struct StudyResults {
+    /// The study's name.
+    pub name: String,
+    /// Sweep keys (CSV condition columns).
+    pub keys: Vec<String>,
+    /// The base seed.
+    pub seed: u64,
+    /// Each condition with its rows.
+    pub conditions: Vec<(Condition, Vec<CurveRow>)>,
+}
+
+impl StudyResults {
+    /// The whole CSV text.
+    pub fn to_csv(&self) -> String {
+        let mut out = header(&self.keys);
+        out.push('\n');
+        for (c, rows) in &self.conditions {
+            out.push_str(&condition_lines(&self.name, &c.values, self.seed, rows));
+        }
+        out
+    }
+}
+
+/// How a study went.
+#[derive(Debug, Clone)]
+pub struct StudyOutcome {
+    /// Its results.
+    pub results: StudyResults,
+    /// Wall time.
+    pub elapsed: Duration,
+    /// Conditions taken from an interrupted earlier run instead of recomputed.
+    pub resumed: usize,
+}
+
+/// Options of a study run.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RunOptions {
+    /// Recompute every condition even if an interrupted run left it finished.
+    pub force: bool,
+    /// Stop after this many freshly computed conditions (to test interruption); `None` = all.
+    pub stop_after: Option<usize>,
+}
+
+/// Caches environments, datasets and score matrices across conditions and studies.
+#[derive(Default)]
+pub struct Workbench {
+    environments: HashMap<PathBuf, Arc<Environment>>,
+    datasets: HashMap<String, Arc<Dataset>>,
+    matrices: HashMap<String, Arc<ScoreMatrix>>,
+}
+
+impl std::fmt::Debug for Workbench {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Workbench")
+            .field("environments", &self.environments.len())
+            .field("datasets", &self.datasets.len())
+            .field("matrices", &self.matrices.len())
+            .finish()
+    }
+}
+
+/// FNV-1a hash of a string, for file names of partial results.
+fn fnv(s: &str) -> u64 {
+    s.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ b as u64).wrapping_mul(0x100_0000_01b3)
+    })
+}
+
+/// Folder of the finished conditions of an unfinished study.
+pub fn partial_dir(out_dir: &Path, study: &str) -> PathBuf {
+    out_dir.join(".partial").join(study)
+}
+
+impl Workbench {
+    /// A new, empty workbench.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The environment of `path`, loaded once.
+    pub fn environment(&mut self, path: &Path) -> Result<Arc<Environment>> {
+        if let Some(e) = self.environments.get(path) {
+            return Ok(e.clone());
+        }
+        let env = Arc::new(load_environment(path)?);
+        self.environments.insert(path.to_path_buf(), env.clone());
+        Ok(env)
+    }
+
+    /// The dataset of a condition, simulated once.
+    pub fn dataset(
+        &mut self,
+        exp: &Experiment,
+        c: &Condition,
+        progress: &dyn Progress,
+    ) -> Result<(String, Arc<Dataset>)> {
+        let key = dataset_key(&exp.environment_path, &c.settings, exp.file.seed);
+        if let Some(d) = self.datasets.get(&key) {
+            return Ok((key, d.clone()));
+        }
+        let env = self.environment(&exp.environment_path)?;
+        let d = Arc::new(build_dataset(&env, &c.settings, exp.file.seed, progress)?);
+        self.datasets.insert(key.clone(), d.clone());
+        Ok((key, d))
+    }
+
+    /// The score matrix of a condition's dataset under its metric and window, computed once.
+    pub fn matrix(
+        &mut self,
+        exp: &Experiment,
+        c: &Condition,
+        progress: &dyn Progress,
+    ) -> Result<(Arc<Dataset>, Arc<ScoreMatrix>)> {
+        let (dkey, dataset) = self.dataset(exp, c, progress)?;
+        let geometry = c.settings.grid.geometry();
+        let metric = c.settings.learner.metric();
+        let window = c.settings.learner.window(&geometry);
+        let key = format!("{dkey}|{metric:?}|{window:?}");
+        if let Some(m) = self.matrices.get(&key) {
+            return Ok((dataset, m.clone()));
+        }
+        let m = Arc::new(ScoreMatrix::compute(&dataset, metric, window, progress)?);
+        self.matrices.insert(key, m.clone());
+        Ok((dataset, m))
+    }
+
+    /// Computes one condition's rows.
+    pub fn run_condition(
+        &mut self,
+        exp: &Experiment,
+        c: &Condition,
+        progress: &dyn Progress,
+    ) -> Result<Vec<CurveRow>> {
+        let (dataset, matrix) = self.matrix(exp, c, progress)?;
+        let curve = run_protocol(
+            &dataset,
+            &c.settings.grid.geometry(),
+            &c.settings.protocol,
+            exp.file.seed,
+            &|t, s| *matrix.get(t, s),
+        );
+        Ok(curve_rows(&curve))
+    }
+
+    /// Runs every condition of a study. Finished conditions are written to
+    /// `<out_dir>/.partial/<study>/` as they finish; a rerun reuses them (unless `force`), and
+    /// the folder is removed when the study completes. Returns `Ok(None)` when stopped early by
+    /// `options.stop_after`.
+    pub fn run_study(
+        &mut self,
+        exp: &Experiment,
+        out_dir: &Path,
+        options: RunOptions,
+        progress: &dyn Progress,
+    ) -> Result<Option<StudyOutcome>> {
+        let start = Instant::now();
+        let keys = exp.sweep_keys();
+        let partial = partial_dir(out_dir, exp.name());
+        if options.force && partial.exists() {
+            std::fs::remove_dir_all(&partial).map_err(|e| HarnessError::io(&partial, e))?;
+        }
+        let mut conditions = Vec::with_capacity(exp.conditions.len());
+        let (mut resumed, mut computed) = (0, 0);
+        for (i, c) in exp.conditions.iter().enumerate() {
+            let fingerprint = format!(
+                "{}|{:?}|{}",
+                exp.environment_path.display(),
+                c.settings,
+                exp.file.seed
+            );
+            let file = partial.join(format!("{i:03}-{:016x}.csv", fnv(&fingerprint)));
+            let rows = if file.exists() {
+                let text =
+                    std::fs::read_to_string(&file).map_err(|e| HarnessError::io(&file, e))?;
+                resumed += 1;
+                parse_rows(&file, &text, keys.len())?
+            } else {
+                if options.stop_after == Some(computed) {
+                    return Ok(None);
+                }
+                progress.note(&format!(
+                    "{}: condition {}/{} [{}]",
+                    exp.name(),
+                    i + 1,
+                    exp.conditions.len(),
+                    c.label()
+                ));
+                let rows = self.run_condition(exp, c, progress)?;
+                let text = format!(
+                    "{}\n{}",
+                    header(&keys),
+                    condition_lines(exp.name(), &c.values, exp.file.seed, &rows)
+                );
+                write_atomic(&file, text.as_bytes())?;
+                computed += 1;
+                rows
+            };
+            conditions.push((c.clone(), rows));
+        }
+        if resumed > 0 {
+            progress.note(&format!(
+                "{}: resumed {resumed} finished condition(s) of an interrupted run",
+                exp.name()
+            ));
+        }
+        let results = StudyResults {
+            name: exp.name().to_string(),
+            keys,
+            seed: exp.file.seed,
+            conditions,
+        };
+        write_atomic(
+            &out_dir.join(format!("{}.csv", exp.name())),
+            results.to_csv().as_bytes(),
+        )?;
+        std::fs::remove_dir_all(&partial).map_err(|e| HarnessError::io(&partial, e))?;
+        if let Some(parent) = partial.parent() {
+            let _ = std::fs::remove_dir(parent); // only succeeds when empty
+        }
+        Ok(Some(StudyOutcome {
+            results,
+            elapsed: start.elapsed(),
+            resumed,
+        }))
+    }
+}
