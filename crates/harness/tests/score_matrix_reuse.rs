@@ -1,0 +1,39 @@
+//! The score matrix computed once equals registering afresh inside every run.
+
+mod common;
+
+use placelearn_harness::dataset::build_dataset;
+use placelearn_harness::environment_file::{load_environment, place_names};
+use placelearn_harness::progress::Silent;
+use placelearn_harness::protocol::run_protocol;
+use placelearn_harness::{Experiment, Scale, ScoreMatrix};
+use std::cell::Cell;
+
+#[test]
+fn matrix_lookup_equals_recomputing_in_each_run() {
+    let dir = common::scratch("matrix-reuse");
+    let path = common::write_experiment(&dir, "tiny", common::TINY_STUDY);
+    let exp = Experiment::load(&path, Scale::Full, place_names).unwrap();
+    let c = &exp.conditions[1];
+    let env = load_environment(&exp.environment_path).unwrap();
+    let dataset = build_dataset(&env, &c.settings, exp.file.seed, &Silent).unwrap();
+    let geometry = c.settings.grid.geometry();
+    let metric = c.settings.learner.metric();
+    let window = c.settings.learner.window(&geometry);
+    let matrix = ScoreMatrix::compute(&dataset, metric, window, &Silent).unwrap();
+    let from_matrix = run_protocol(&dataset, &geometry, &c.settings.protocol, 7, &|t, s| {
+        *matrix.get(t, s)
+    });
+    let calls = Cell::new(0usize);
+    let fresh = run_protocol(&dataset, &geometry, &c.settings.protocol, 7, &|t, s| {
+        calls.set(calls.get() + 1);
+        metric
+            .register_grids(&dataset.grids[t].grid, &dataset.grids[s].grid, window)
+            .unwrap()
+    });
+    assert_eq!(from_matrix, fresh);
+    // Each run registers every test grid against every stored case.
+    let p = &c.settings.protocol;
+    assert_eq!(calls.get(), p.runs * p.n_test * p.n_train);
+    let _ = std::fs::remove_dir_all(dir);
+}
