@@ -1,0 +1,217 @@
+//! Every validation rule of experiment and environment files, with the message it gives: the
+//! file, the line or key, and the allowed range. Random bytes never panic a loader.
+
+mod common;
+
+use placelearn_harness::environment_file::{load_environment, place_names};
+use placelearn_harness::{Experiment, Scale};
+use proptest::prelude::*;
+
+fn load_err(body: &str) -> String {
+    let dir = common::scratch("config-validation");
+    let path = common::write_experiment(&dir, "bad", body);
+    let e = Experiment::load(&path, Scale::Full, place_names)
+        .unwrap_err()
+        .to_string();
+    let _ = std::fs::remove_dir_all(dir);
+    assert!(e.contains("bad.toml"), "error does not name the file: {e}");
+    e
+}
+
+fn expect(body: &str, needles: &[&str]) {
+    let e = load_err(body);
+    for n in needles {
+        assert!(e.contains(n), "{n:?} not in {e:?}");
+    }
+}
+
+#[test]
+fn unknown_key_names_line_and_key() {
+    // Line 5: the header takes 4 lines.
+    expect("[settings.sonar]\nerorr = 0.1\n", &["bad.toml:6:", "erorr"]);
+}
+
+#[test]
+fn wrong_type_names_line() {
+    expect("[settings.protocol]\nruns = \"many\"\n", &["bad.toml:6:"]);
+}
+
+#[test]
+fn negative_error_gives_allowed_range() {
+    expect(
+        "[settings.sonar]\nerror = -0.1\n",
+        &["sonar.error", "0 ≤ error < 1"],
+    );
+}
+
+#[test]
+fn halfcone_of_90_degrees_is_rejected() {
+    expect(
+        "[settings.sonar]\nhalfcone_deg = 90.0\n",
+        &["sonar.halfcone_deg", "0 < halfcone_deg < 90"],
+    );
+}
+
+#[test]
+fn critical_angle_out_of_range_is_rejected() {
+    expect(
+        "[settings.sonar]\ncritical_grazing_deg = 95.0\n",
+        &["critical_grazing_deg", "0 ≤ critical_grazing_deg < 90"],
+    );
+}
+
+#[test]
+fn zero_sized_grid_is_rejected() {
+    expect("[settings.grid]\nrows = 0\n", &["grid.rows", "1 or more"]);
+}
+
+#[test]
+fn absurd_grid_is_refused_with_the_memory_estimate() {
+    expect(
+        "[settings.grid]\nrows = 1000000\ncols = 1000000\n",
+        &["MiB", "at most"],
+    );
+}
+
+#[test]
+fn non_positive_cell_size_is_rejected() {
+    expect("[settings.grid]\ncell_m = 0.0\n", &["grid.cell_m"]);
+}
+
+#[test]
+fn empty_place_list_is_rejected() {
+    expect(
+        "[settings.protocol]\nplaces = []\n",
+        &["protocol.places is empty"],
+    );
+}
+
+#[test]
+fn unknown_place_lists_known_ones() {
+    expect(
+        "[settings.protocol]\nplaces = [\"kitchen\"]\n",
+        &["kitchen", "lower-left-room"],
+    );
+}
+
+#[test]
+fn too_few_grids_for_the_protocol() {
+    expect(
+        "[settings.protocol]\ngrids_per_place = 2\nn_train = 20\nn_test = 3\n",
+        &["exceeds the pool"],
+    );
+}
+
+#[test]
+fn tau_out_of_range() {
+    expect("[settings.learner]\ntau = 1.5\n", &["tau"]);
+}
+
+#[test]
+fn sweep_over_an_unknown_key() {
+    expect(
+        "[[sweep]]\nkey = \"sonar.erorr\"\nvalues = [0.1]\n",
+        &["sonar.erorr = 0.1", "erorr"],
+    );
+}
+
+#[test]
+fn sweep_value_out_of_range_names_the_condition() {
+    expect(
+        "[[sweep]]\nkey = \"sonar.error\"\nvalues = [0.1, 2.0]\n",
+        &["sonar.error=2", "0 ≤ error < 1"],
+    );
+}
+
+#[test]
+fn sweep_without_values() {
+    expect(
+        "[[sweep]]\nkey = \"sonar.error\"\nvalues = []\n",
+        &["no values"],
+    );
+}
+
+#[test]
+fn figure_naming_a_key_that_is_not_swept() {
+    expect(
+        "[[sweep]]\nkey = \"sonar.error\"\nvalues = [0.1]\n[[figures]]\nfile = \"f\"\ntitle = \"t\"\nseries = \"strategy.positions\"\n",
+        &["figures[0]", "not a sweep key"],
+    );
+}
+
+#[test]
+fn subset_size_larger_than_places() {
+    expect(
+        "[settings.protocol]\nsubset_size = 9\n",
+        &["protocol.subset_size", "1 to 6"],
+    );
+}
+
+#[test]
+fn missing_environment_file_is_named() {
+    let dir = common::scratch("missing-env");
+    let path = dir.join("e.toml");
+    std::fs::write(
+        &path,
+        "name = \"e\"\ntitle = \"t\"\nenvironment = \"nowhere.toml\"\nseed = 1\n",
+    )
+    .unwrap();
+    let e = Experiment::load(&path, Scale::Full, place_names)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("nowhere.toml"), "{e}");
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn malformed_environment_names_file_and_entry() {
+    let dir = common::scratch("bad-env");
+    let path = dir.join("env.toml");
+    std::fs::write(&path, "name = \"x\"\n[[walls]]\npoints = [[0.0, 0.0], [4.0, 0.0]]\n[[obstacles]]\npolygon = [[1.0, 1.0], [2.0, 2.0]]\n").unwrap();
+    let e = load_environment(&path).unwrap_err().to_string();
+    assert!(
+        e.contains("env.toml") && e.contains("obstacles[0]") && e.contains("at least 3 points"),
+        "{e}"
+    );
+    std::fs::write(&path, "name = \"x\"\ncolour = \"red\"\n").unwrap();
+    let e = load_environment(&path).unwrap_err().to_string();
+    assert!(e.contains("env.toml:2:") && e.contains("colour"), "{e}");
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    #[test]
+    fn random_bytes_never_panic_the_loaders(bytes in proptest::collection::vec(any::<u8>(), 0..400)) {
+        let dir = std::env::temp_dir().join(format!("placelearn-fuzz-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("fuzz.toml");
+        std::fs::write(&path, &bytes).unwrap();
+        let _ = load_environment(&path);
+        let _ = Experiment::load(&path, Scale::Full, place_names);
+    }
+
+    #[test]
+    fn truncated_experiment_files_never_panic(cut in 0usize..2000) {
+        let text = std::fs::read_to_string(common::root().join("experiments/fig4.toml")).unwrap();
+        let cut = cut.min(text.len());
+        let cut = (0..=cut).rev().find(|&i| text.is_char_boundary(i)).unwrap();
+        let dir = common::scratch(&format!("trunc-{cut}"));
+        let path = dir.join("fig4.toml");
+        std::fs::write(&path, &text[..cut]).unwrap();
+        let _ = Experiment::load(&path, Scale::Full, |_p| place_names(&common::office()));
+        let _ = std::fs::remove_dir_all(dir);
+    }
+
+    #[test]
+    fn huge_and_odd_numbers_in_settings_never_panic(v in prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(-1e300), Just(1e300), any::<f64>()], key in 0usize..6) {
+        let keys = ["sonar.error", "sonar.halfcone_deg", "grid.cell_m", "strategy.nearby_radius_m", "sensor_model.k_empty", "robot.radius_m"];
+        let (table, field) = keys[key].split_once('.').unwrap();
+        let value = if v.is_nan() { "nan".to_string() } else if v.is_infinite() { if v > 0.0 { "inf".into() } else { "-inf".into() } } else { format!("{v:e}") };
+        let dir = common::scratch(&format!("odd-{key}"));
+        let path = common::write_experiment(&dir, "odd", &format!("[settings.{table}]\n{field} = {value}\n"));
+        let _ = Experiment::load(&path, Scale::Full, place_names);
+        let _ = std::fs::remove_dir_all(dir);
+    }
+}
