@@ -1,5 +1,6 @@
 //! Project chores, run as `cargo xtask <command>`. `main` only dispatches; one module per command.
 
+mod bench;
 mod reproduce_figures;
 
 use clap::{Parser, Subcommand};
@@ -15,10 +16,13 @@ struct Cli {
 enum Command {
     /// Run every study in experiments/ and write results/ (CSV, PNG+SVG figures, REPORT.md).
     ReproduceFigures(reproduce_figures::Args),
+    /// Print speed figures: ring scans, grid fusion, registration (naive vs fast), score matrix.
+    Bench(bench::Args),
 }
 
 fn main() -> anyhow::Result<()> {
     match Cli::parse().command {
         Command::ReproduceFigures(args) => reproduce_figures::run(args),
+        Command::Bench(args) => bench::run(args, &reproduce_figures::project_root()),
     }
 }

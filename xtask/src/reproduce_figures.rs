@@ -23,7 +23,8 @@ pub struct Args {
     force: bool,
 }
 
-fn project_root() -> PathBuf {
+/// The workspace root (the parent of the xtask crate).
+pub fn project_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .parent()
         .expect("xtask lives in the workspace")

@@ -164,26 +164,59 @@ impl SensorModel {
         arc: bool,
     ) {
         let eps = self.range_uncertainty_m;
+        let half = reading.halfcone_rad;
+        let reach = if arc { range + eps } else { range - eps };
+        if reach <= 0.0 {
+            return;
+        }
+        // Bounding box of the sector (origin, both edge rays, and the arc's extreme points
+        // where an axis direction lies inside the cone), one cell of margin, clipped.
+        let (lo, hi) = sector_bounds(reading.origin, reading.bearing_rad, half, reach);
+        let (r_top, c_left) = geometry.fractional_index(centre, Point2::new(lo.x, hi.y));
+        let (r_bottom, c_right) = geometry.fractional_index(centre, Point2::new(hi.x, lo.y));
+        let clip = |v: f64, n: usize| (v.max(0.0) as usize).min(n);
+        let row_lo = clip((r_top - 1.0).floor(), geometry.rows);
+        let row_hi = clip((r_bottom + 1.0).ceil(), geometry.rows);
+        let col_lo = clip((c_left - 1.0).floor(), geometry.cols);
+        let col_hi = clip((c_right + 1.0).ceil(), geometry.cols);
+        self.beam_cells(
+            evidence,
+            geometry,
+            centre,
+            reading,
+            range,
+            arc,
+            (row_lo..row_hi, col_lo..col_hi),
+        );
+    }
+
+    /// The evidence of one beam over the cells of `rows × cols` (cells outside the beam get
+    /// none). [`SensorModel::apply_beam`] passes the sector's bounding box; the reference in the
+    /// tests passes the whole grid and must get the same result.
+    #[allow(clippy::too_many_arguments)]
+    fn beam_cells(
+        &self,
+        evidence: &mut [f32],
+        geometry: &GridGeometry,
+        centre: Point2,
+        reading: &SonarReading,
+        range: f64,
+        arc: bool,
+        (rows, cols): (std::ops::Range<usize>, std::ops::Range<usize>),
+    ) {
+        let eps = self.range_uncertainty_m;
         let r_min = self.min_range_m;
         let half = reading.halfcone_rad;
         let reach = if arc { range + eps } else { range - eps };
         if reach <= 0.0 {
             return;
         }
-        let cell = geometry.cell_m;
         let (ox, oy) = (reading.origin.x, reading.origin.y);
         let (dir_x, dir_y) = (reading.bearing_rad.cos(), reading.bearing_rad.sin());
-        // Bounding box of the sector, in fractional cell indices.
-        let (r0, c0) = geometry.fractional_index(centre, reading.origin);
-        let span = reach / cell + 1.0;
-        let row_lo = (r0 - span).floor().max(0.0) as usize;
-        let col_lo = (c0 - span).floor().max(0.0) as usize;
-        let row_hi = ((r0 + span).ceil().max(0.0) as usize).min(geometry.rows);
-        let col_hi = ((c0 + span).ceil().max(0.0) as usize).min(geometry.cols);
         let cos_half = half.cos();
         let empty_end = range - eps;
-        for row in row_lo..row_hi {
-            for col in col_lo..col_hi {
+        for row in rows {
+            for col in cols.clone() {
                 let p = geometry.cell_centre(centre, row, col);
                 let (dx, dy) = (p.x - ox, p.y - oy);
                 let delta = dx.hypot(dy);
@@ -220,6 +253,112 @@ impl SensorModel {
             }
         }
     }
+}
+
+#[cfg(test)]
+impl SensorModel {
+    /// The obviously-right slow path: one beam evaluated over every cell of the grid.
+    pub(crate) fn reference_evidence(
+        &self,
+        geometry: &GridGeometry,
+        centre: Point2,
+        reading: &SonarReading,
+    ) -> Vec<f32> {
+        let mut evidence = vec![0.0; geometry.cells()];
+        let (range, arc) = match (reading.is_echo(), self.no_echo) {
+            (true, _) => (reading.range_m, true),
+            (false, NoEchoPolicy::Ignore) => return evidence,
+            (false, NoEchoPolicy::ClearTo { range_m }) => (
+                range_m.min(reading.max_range_m) + self.range_uncertainty_m,
+                false,
+            ),
+        };
+        self.beam_cells(
+            &mut evidence,
+            geometry,
+            centre,
+            reading,
+            range,
+            arc,
+            (0..geometry.rows, 0..geometry.cols),
+        );
+        evidence
+    }
+
+    /// The fast path of [`SensorModel::fuse`] for one reading.
+    pub(crate) fn bounded_evidence(
+        &self,
+        geometry: &GridGeometry,
+        centre: Point2,
+        reading: &SonarReading,
+    ) -> Vec<f32> {
+        let mut evidence = vec![0.0; geometry.cells()];
+        self.accumulate(&mut evidence, geometry, centre, reading);
+        evidence
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(300))]
+
+        /// The sector bounding box never cuts off a cell that the beam touches.
+        #[test]
+        fn bounded_beam_equals_whole_grid_reference(
+            ox in -6.0f64..6.0, oy in -6.0f64..6.0,
+            bearing in -7.0f64..7.0,
+            halfcone_deg in 1.0f64..60.0,
+            range in 0.0f64..8.0,
+            cell_m in 0.05f64..0.4,
+            rows in 1usize..80, cols in 1usize..80,
+            clear in proptest::option::of(0.5f64..5.0),
+        ) {
+            let geometry = GridGeometry { rows, cols, cell_m };
+            let model = SensorModel {
+                no_echo: clear.map_or(NoEchoPolicy::Ignore, |range_m| NoEchoPolicy::ClearTo { range_m }),
+                ..SensorModel::default()
+            };
+            let reading = SonarReading {
+                origin: Point2::new(ox, oy),
+                bearing_rad: bearing,
+                range_m: range.min(6.477),
+                halfcone_rad: halfcone_deg.to_radians(),
+                max_range_m: 6.477,
+            };
+            let centre = Point2::new(0.3, -0.2);
+            prop_assert_eq!(
+                model.bounded_evidence(&geometry, centre, &reading),
+                model.reference_evidence(&geometry, centre, &reading)
+            );
+        }
+    }
+}
+
+/// Axis-aligned bounds (min, max) of the circular sector of radius `reach` around `origin`
+/// spanning `bearing ± half`.
+fn sector_bounds(origin: Point2, bearing: f64, half: f64, reach: f64) -> (Point2, Point2) {
+    let mut lo = origin;
+    let mut hi = origin;
+    let mut include = |a: f64| {
+        let p = Point2::new(origin.x + reach * a.cos(), origin.y + reach * a.sin());
+        lo = Point2::new(lo.x.min(p.x), lo.y.min(p.y));
+        hi = Point2::new(hi.x.max(p.x), hi.y.max(p.y));
+    };
+    include(bearing - half);
+    include(bearing + half);
+    for k in 0..4 {
+        let axis = k as f64 * std::f64::consts::FRAC_PI_2;
+        let off = (axis - bearing + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+            - std::f64::consts::PI;
+        if off.abs() <= half {
+            include(axis);
+        }
+    }
+    (lo, hi)
 }
 
 /// Rejects readings that cannot be interpreted.

@@ -1,0 +1,145 @@
+//! `cargo xtask bench`: the figures that matter for speed, measured on this machine with the
+//! project's own office and settings (criterion benches give the same per-function figures with
+//! statistics; this command gives the whole picture in one table).
+
+use placelearn_grid::{Pose, build_grid};
+use placelearn_harness::dataset::build_dataset;
+use placelearn_harness::environment_file::load_environment;
+use placelearn_harness::progress::Silent;
+use placelearn_harness::settings::Settings;
+use placelearn_harness::{ScoreMatrix, seeds::rng_for};
+use placelearn_learner::{
+    Metric, RegistrationWindow, TernaryGrid, register_naive, register_ternary,
+};
+use std::hint::black_box;
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+/// Options of `bench`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Repetitions of each timed operation (the median is reported).
+    #[arg(long, default_value_t = 15)]
+    reps: usize,
+}
+
+/// Median wall time of `reps` calls of `f`.
+fn median<T>(reps: usize, mut f: impl FnMut() -> T) -> Duration {
+    let mut times: Vec<Duration> = (0..reps.max(1))
+        .map(|_| {
+            let t = Instant::now();
+            black_box(f());
+            t.elapsed()
+        })
+        .collect();
+    times.sort();
+    times[times.len() / 2]
+}
+
+fn us(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e6
+}
+
+pub fn run(args: Args, root: &Path) -> anyhow::Result<()> {
+    let env = load_environment(&root.join("configs/office.toml"))?;
+    let mut settings = Settings::default();
+    settings.protocol.grids_per_place = 6;
+    let place = env.place("lower-left-room")?;
+    let mut rng = rng_for(1, &[1]);
+    let pose = Pose {
+        position: placelearn_sim::sample_position(&env, &settings.robot, place, &mut rng)?,
+        heading_rad: 0.3,
+    };
+
+    let scan = median(args.reps * 20, || {
+        settings
+            .sonar
+            .scan_ring(&env, &settings.robot, pose, &mut rng)
+    });
+    println!(
+        "ring scan (16 sonars × 11 rays)            {:>10.1} µs   {:>9.0} scans/s",
+        us(scan),
+        1.0 / scan.as_secs_f64()
+    );
+
+    let headings = settings.strategy.turret_headings(0.0);
+    let readings: Vec<_> = headings
+        .iter()
+        .flat_map(|&h| {
+            settings.sonar.scan_ring(
+                &env,
+                &settings.robot,
+                Pose {
+                    heading_rad: h,
+                    ..pose
+                },
+                &mut rng,
+            )
+        })
+        .collect();
+    let g = settings.grid;
+    let fuse = median(args.reps, || {
+        build_grid(
+            g.geometry(),
+            g.clamp_log_odds,
+            &settings.sensor_model,
+            pose.position,
+            &readings,
+        )
+    });
+    println!(
+        "grid fusion (720 readings, 64×64)          {:>10.1} µs   {:>9.0} readings/s",
+        us(fuse),
+        readings.len() as f64 / fuse.as_secs_f64()
+    );
+
+    let t = Instant::now();
+    let dataset = build_dataset(&env, &settings, 1995, &Silent)?;
+    let d = t.elapsed();
+    println!(
+        "one-position grids, simulated + fused      {:>10.1} ms   {:>9.1} grids/s ({} grids, {} threads)",
+        d.as_secs_f64() * 1e3 / dataset.grids.len() as f64,
+        dataset.grids.len() as f64 / d.as_secs_f64(),
+        dataset.grids.len(),
+        rayon::current_num_threads()
+    );
+
+    let (a, b) = (&dataset.grids[0].grid, &dataset.grids[1].grid);
+    let window = RegistrationWindow::half_grid(a.geometry());
+    let tau = 2.0 / 3.0;
+    let naive = median(3, || {
+        register_naive(a, b, &placelearn_learner::TernaryMatch { tau }, window)
+    });
+    let (ta, tb) = (TernaryGrid::new(a, tau)?, TernaryGrid::new(b, tau)?);
+    let fast = median(args.reps * 20, || register_ternary(&ta, &tb, window));
+    let same = register_naive(a, b, &placelearn_learner::TernaryMatch { tau }, window)?
+        == register_ternary(&ta, &tb, window)?;
+    println!(
+        "ternary registration 64×64, ±32 naive      {:>10.1} µs",
+        us(naive)
+    );
+    println!(
+        "ternary registration 64×64, ±32 fast       {:>10.1} µs   {:.0}× faster, identical result: {same}",
+        us(fast),
+        naive.as_secs_f64() / fast.as_secs_f64()
+    );
+    let mb = Metric::MoravecBlackwell;
+    let (ma, mbb) = (mb.prepare(a), mb.prepare(b));
+    let mbt = median(3, || mb.register(&ma, &mbb, window));
+    println!(
+        "Moravec/Blackwell registration 64×64, ±32  {:>10.1} µs",
+        us(mbt)
+    );
+
+    let t = Instant::now();
+    let m = ScoreMatrix::compute(&dataset, Metric::default(), window, &Silent)?;
+    let d = t.elapsed();
+    let pairs = m.len() * (m.len() - 1);
+    println!(
+        "score matrix, 36 grids (1260 pairs)        {:>10.1} ms   {:>9.1} µs/pair ({} threads)",
+        d.as_secs_f64() * 1e3,
+        us(d) / pairs as f64,
+        rayon::current_num_threads()
+    );
+    Ok(())
+}
