@@ -79,7 +79,6 @@ pub fn parse_pgm(bytes: &[u8]) -> Result<PgmImage, GridError> {
     let n = width * height;
     let pixels = match magic.as_str() {
         "P5" => {
-            drop(token);
             let data = bytes
                 .get(pos + 1..pos + 1 + n)
                 .ok_or_else(|| err("truncated PGM data"))?;

@@ -52,7 +52,7 @@ impl GridGeometry {
                 "a finite number > 0 (metres)",
             ));
         }
-        let cells = self.rows.checked_mul(self.cols).unwrap_or(usize::MAX);
+        let cells = self.rows.saturating_mul(self.cols);
         if cells > MAX_CELLS {
             return Err(GridError::InvalidParameter {
                 key: "grid.rows × grid.cols",

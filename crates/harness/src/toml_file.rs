@@ -25,11 +25,18 @@ pub fn toml_error(path: &Path, text: &str, e: &toml::de::Error) -> HarnessError 
         Some(span) => line_column(text, span.start),
         None => (1, 1),
     };
+    let source_line = text.lines().nth(line - 1).unwrap_or("").trim();
+    let message = e.message().trim();
+    let message = if source_line.is_empty() || message.contains(source_line) {
+        message.to_string()
+    } else {
+        format!("{message} (in `{}`)", source_line.chars().take(80).collect::<String>())
+    };
     HarnessError::Toml {
         path: path.to_path_buf(),
         line,
         column,
-        message: e.message().trim().to_string(),
+        message,
     }
 }
 
@@ -68,5 +75,6 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.starts_with("y.toml:3:"), "{e}");
+        assert!(e.contains("a = \"three\""), "the key is shown: {e}");
     }
 }

@@ -37,7 +37,9 @@ pub enum LearnerError {
         supported: u32,
     },
     /// The library file ends before its content does.
-    #[error("truncated place library: {what} needs {needed} bytes at offset {offset}, {available} left")]
+    #[error(
+        "truncated place library: {what} needs {needed} bytes at offset {offset}, {available} left"
+    )]
     Truncated {
         /// The field being read.
         what: &'static str,

@@ -1,1 +1,72 @@
-//! placeholder
+//! Case-based place learning (SPEC §5): cell matches, registration by exhaustive translation
+//! search, and a library of labelled evidence grids recognised by nearest neighbour.
+//!
+//! - [`CellMatch`] is the per-cell match `F`: the paper's ternary [`TernaryMatch`] and the
+//!   [`MoravecBlackwellMatch`] it is compared with. [`Metric`] names one of them as
+//!   configuration.
+//! - [`register_naive`] is the obviously-right reference search. [`register_ternary`] (bit
+//!   planes and popcount) and [`register_moravec_blackwell`] return exactly the same
+//!   [`Registration`] much faster: both run an exact branch and bound over the window's shifts,
+//!   bounding whole square sets of shifts at once from dilated and eroded copies of the stored
+//!   grid (see those two functions). [`Metric::prepare`] and [`Metric::register`] dispatch to
+//!   them so that each grid is prepared once.
+//! - [`PlaceLibrary`] learns by storing cases and recognises by registered score; it saves to and
+//!   loads from a versioned binary format ([`library_format`]).
+//!
+//! Shift `(d_row, d_col)` compares short-term cell `(r, c)` with stored cell
+//! `(r + d_row, c + d_col)`; only overlapping cells count.
+//!
+//! ```
+//! use placelearn_grid::{EvidenceGrid, GridGeometry, Point2};
+//! use placelearn_learner::{Metric, PlaceLibrary, RegistrationWindow};
+//!
+//! let geometry = GridGeometry { rows: 16, cols: 16, cell_m: 0.5 };
+//! // A room: occupied walls around an empty interior, unknown outside.
+//! let room = |top: usize, left: usize, centre: Point2| {
+//!     let mut cells = vec![0.0f32; 256];
+//!     for r in top..top + 8 {
+//!         for c in left..left + 6 {
+//!             let wall = r == top || r == top + 7 || c == left || c == left + 5;
+//!             cells[r * 16 + c] = if wall { 3.0 } else { -3.0 };
+//!         }
+//!     }
+//!     EvidenceGrid::from_log_odds(geometry, centre, 4.0, cells).unwrap()
+//! };
+//! let mut library =
+//!     PlaceLibrary::new(Metric::default(), RegistrationWindow::half_grid(&geometry)).unwrap();
+//! library.add("office", Point2::new(0.0, 0.0), room(4, 5, Point2::new(0.0, 0.0))).unwrap();
+//! // The robot stands 1 m further east: the room appears 2 cells further west.
+//! let seen = room(4, 3, Point2::new(1.0, 0.0));
+//! let found = library.recognize(&seen).unwrap();
+//! assert_eq!(found.place, "office");
+//! assert_eq!((found.registration.shift_rows, found.registration.shift_cols), (0, 2));
+//! assert_eq!(found.estimated_position, Point2::new(1.0, 0.0));
+//! ```
+#![warn(missing_docs)]
+
+mod cell_match;
+mod error;
+mod fast_moravec_blackwell;
+mod fast_ternary;
+mod library;
+pub mod library_format;
+mod metric;
+mod moravec_blackwell;
+mod registration;
+mod shift_tree;
+mod ternary;
+mod ternary_search;
+
+pub use cell_match::CellMatch;
+pub use error::LearnerError;
+pub use fast_moravec_blackwell::{MbGrid, register_moravec_blackwell};
+pub use fast_ternary::TernaryGrid;
+pub use library::{Case, PlaceLibrary, Recognition};
+pub use library_format::{LIBRARY_FORMAT_VERSION, LIBRARY_MAGIC};
+pub use metric::{Metric, PreparedGrid};
+pub use moravec_blackwell::{MB_MAX_CERTAINTY, MoravecBlackwellMatch, mb_certainty, mb_term};
+pub use registration::{Registration, RegistrationWindow, check_same_geometry, register_naive};
+pub use ternary::{
+    DEFAULT_TAU, TernaryMatch, classify, classify_with_threshold, log_odds_threshold, validate_tau,
+};
+pub use ternary_search::register_ternary;

@@ -116,7 +116,10 @@ pub(crate) fn overlap_cells(geometry: &GridGeometry, d_row: i32, d_col: i32) -> 
 }
 
 /// Errors unless the two geometries have the same rows, columns and cell size.
-pub fn check_same_geometry(short: &GridGeometry, stored: &GridGeometry) -> Result<(), LearnerError> {
+pub fn check_same_geometry(
+    short: &GridGeometry,
+    stored: &GridGeometry,
+) -> Result<(), LearnerError> {
     if short.rows == stored.rows && short.cols == stored.cols && short.cell_m == stored.cell_m {
         Ok(())
     } else {
@@ -182,7 +185,10 @@ mod tests {
         assert_eq!(w.row_shifts(&g), -2..=2);
         assert_eq!(w.col_shifts(&g), -1..=1);
         assert_eq!(w.shift_count(&g), 15);
-        assert_eq!(RegistrationWindow::half_grid(&g), RegistrationWindow::new(1, 2));
+        assert_eq!(
+            RegistrationWindow::half_grid(&g),
+            RegistrationWindow::new(1, 2)
+        );
         assert_eq!(overlap(2, 3), (0, 1));
         assert_eq!(overlap(-2, 3), (2, 3));
         assert_eq!(overlap_cells(&g, -1, 2), 2 * 3);

@@ -1,0 +1,165 @@
+//! Unit tests of the Moravec/Blackwell fast path: bounds, kernels and agreement with the naive loop.
+use super::*;
+use crate::cell_match::CellMatch;
+use crate::moravec_blackwell::MoravecBlackwellMatch;
+use crate::registration::register_naive;
+use placelearn_grid::Point2;
+
+#[test]
+fn tangents_bound_the_term_from_above() {
+    let table = tangents();
+    for i in 0..=20_000 {
+        let x = -0.99999 + i as f64 * (1.99999 / 20_000.0);
+        let f = x.ln_1p() * std::f64::consts::LOG2_E;
+        assert!(tangent_bound(table, x) >= f - 1e-12, "{x}");
+    }
+}
+
+#[test]
+fn window_extremes_match_their_definition() {
+    let geometry = GridGeometry {
+        rows: 7,
+        cols: 9,
+        cell_m: 0.2,
+    };
+    let v = (0..63)
+        .map(|i| [0.0, 1.5, -2.0, 3.0, -0.5][(i * 7) % 5])
+        .collect();
+    let grid = EvidenceGrid::from_log_odds(geometry, Point2::new(0.0, 0.0), 4.0, v).unwrap();
+    let m = MbGrid::new(&grid);
+    let cert = |y: i64, x: i64| {
+        if y < 0 || x < 0 || y >= 7 || x >= 9 {
+            0.0
+        } else {
+            m.cert[(y * 9 + x) as usize]
+        }
+    };
+    for (level, window) in m.windows.iter().enumerate() {
+        let k = 2i64 << level;
+        for y in -(PAD as i64)..7 {
+            for x in -(PAD as i64)..9 {
+                let vals: Vec<f64> = (0..k)
+                    .flat_map(|i| (0..k).map(move |j| (i, j)))
+                    .map(|(i, j)| cert(y + i, x + j))
+                    .collect();
+                let at = (y + PAD as i64) as usize * (9 + PAD) + (x + PAD as i64) as usize;
+                let hi = vals.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                let lo = vals.iter().copied().fold(f64::INFINITY, f64::min);
+                let [max, min] = window[at].map(f64::from);
+                assert!(max >= hi && max - hi < 1e-6);
+                assert!(min <= lo && lo - min < 1e-6);
+            }
+        }
+    }
+}
+
+#[test]
+fn set_bounds_bound_every_shift_of_the_set_and_are_exact_for_one_shift() {
+    let geometry = GridGeometry {
+        rows: 21,
+        cols: 26,
+        cell_m: 0.2,
+    };
+    let room = |top: usize, left: usize, seed: usize| {
+        let v = (0..geometry.cells())
+            .map(|i| {
+                let (r, c) = (i / 26, i % 26);
+                let inside = (top..top + 10).contains(&r) && (left..left + 12).contains(&c);
+                let wall = inside && (r == top || r == top + 9 || c == left || c == left + 11);
+                match ((i * 7919 + seed * 104_729) % 13, inside, wall) {
+                    (0, _, _) => 3.0,
+                    (1, _, _) => -0.7,
+                    (_, _, true) => 2.0 + (i % 3) as f32 * 0.5,
+                    (_, true, false) => -1.5 - (i % 4) as f32 * 0.5,
+                    _ => 0.0,
+                }
+            })
+            .collect();
+        EvidenceGrid::from_log_odds(geometry, Point2::new(0.0, 0.0), 4.0, v).unwrap()
+    };
+    let (ga, gb) = (room(2, 3, 1), room(8, 10, 2));
+    let (a, b) = (MbGrid::new(&ga), MbGrid::new(&gb));
+    let window = RegistrationWindow::new(20, 25);
+    let search = Search {
+        a: &a,
+        b: &b,
+        rows: (-20, 20),
+        cols: (-25, 25),
+        row_bound: line_bounds(20, &a.row_h, &b.row_h),
+        col_bound: line_bounds(25, &a.col_h, &b.col_h),
+        margin: 1e-9,
+        table: tangents(),
+    };
+    let no_pruning = Need {
+        score: f64::NEG_INFINITY,
+        strict: false,
+    };
+    let score = |dr: i32, dc: i32| {
+        let (r0, r1) = overlap(dr, 21);
+        let (c0, c1) = overlap(dc, 26);
+        let mut total = 0.0;
+        for r in r0..r1 {
+            for c in c0..c1 {
+                let (rb, cb) = ((r as i32 + dr) as usize, (c as i32 + dc) as usize);
+                total +=
+                    MoravecBlackwellMatch.cell_score(ga.log_odds_at(r, c), gb.log_odds_at(rb, cb));
+            }
+        }
+        total
+    };
+    for level in 0..=TOP_LEVEL {
+        let side = 1i32 << level;
+        for r0 in (-20..21).step_by(3) {
+            for c0 in (-25..26).step_by(4) {
+                let bound = search.bound(r0, c0, level, no_pruning).unwrap();
+                let mut best = f64::NEG_INFINITY;
+                for dr in r0..(r0 + side).min(21) {
+                    for dc in c0..(c0 + side).min(26) {
+                        best = best.max(score(dr, dc));
+                    }
+                }
+                if level == 0 {
+                    assert_eq!(bound, best, "({r0}, {c0})");
+                } else {
+                    assert!(
+                        bound >= best,
+                        "level {level} ({r0}, {c0}): {bound} < {best}"
+                    );
+                }
+            }
+        }
+    }
+    let fast = register_moravec_blackwell(&a, &b, window).unwrap();
+    assert_eq!(
+        fast,
+        register_naive(&ga, &gb, &MoravecBlackwellMatch, window).unwrap()
+    );
+}
+
+#[test]
+fn agrees_with_naive_exactly() {
+    let geometry = GridGeometry {
+        rows: 19,
+        cols: 23,
+        cell_m: 0.2,
+    };
+    let make = |seed: usize| {
+        let v = (0..geometry.cells())
+            .map(|i| {
+                let x = (i * 7919 + seed * 104_729) % 23;
+                if x < 9 { 0.0 } else { (x as f32 - 16.0) * 0.5 }
+            })
+            .collect();
+        EvidenceGrid::from_log_odds(geometry, Point2::new(0.0, 0.0), 4.0, v).unwrap()
+    };
+    let (ga, gb) = (make(1), make(2));
+    for w in [
+        RegistrationWindow::new(3, 4),
+        RegistrationWindow::new(9, 11),
+        RegistrationWindow::new(40, 40),
+    ] {
+        let fast = register_moravec_blackwell(&MbGrid::new(&ga), &MbGrid::new(&gb), w).unwrap();
+        let naive = register_naive(&ga, &gb, &MoravecBlackwellMatch, w).unwrap();
+        assert_eq!(fast, naive);
+    }
+}

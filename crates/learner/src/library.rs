@@ -1,0 +1,183 @@
+//! The case library: learning by storing labelled grids, recognition by nearest neighbour.
+
+use crate::error::{LearnerError, invalid};
+use crate::metric::{Metric, PreparedGrid};
+use crate::registration::{Registration, RegistrationWindow, check_same_geometry};
+use placelearn_grid::{EvidenceGrid, GridGeometry, Point2};
+
+/// One stored case: a training grid with its place name and the robot's true position.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Case {
+    /// The place the grid was taken in.
+    pub place: String,
+    /// The robot's (first) position when the grid was taken, metres.
+    pub position: Point2,
+    /// The evidence grid.
+    pub grid: EvidenceGrid,
+}
+
+/// The answer of [`PlaceLibrary::recognize`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Recognition {
+    /// The place of the best-matching case.
+    pub place: String,
+    /// Its registered score.
+    pub score: f64,
+    /// Index of the best-matching case in [`PlaceLibrary::cases`].
+    pub case_index: usize,
+    /// The best registration against that case.
+    pub registration: Registration,
+    /// Position estimate: the case's position plus the registration shift in metres.
+    pub estimated_position: Point2,
+}
+
+/// A library of cases, learned incrementally, with each stored grid prepared once.
+#[derive(Debug, Clone)]
+pub struct PlaceLibrary {
+    metric: Metric,
+    window: RegistrationWindow,
+    cases: Vec<Case>,
+    prepared: Vec<PreparedGrid>,
+}
+
+impl PartialEq for PlaceLibrary {
+    /// Libraries are equal when metric, window and cases are (the prepared grids follow).
+    fn eq(&self, other: &Self) -> bool {
+        self.metric == other.metric && self.window == other.window && self.cases == other.cases
+    }
+}
+
+impl PlaceLibrary {
+    /// An empty library that scores with `metric` over the shifts of `window`.
+    ///
+    /// Errors when the metric is invalid (e.g. `learner.tau` outside (0, 1)).
+    pub fn new(metric: Metric, window: RegistrationWindow) -> Result<Self, LearnerError> {
+        metric.validate()?;
+        Ok(Self {
+            metric,
+            window,
+            cases: Vec::new(),
+            prepared: Vec::new(),
+        })
+    }
+
+    /// Stores a training grid (learning). The same place may have many grids. Returns the new
+    /// case's index.
+    ///
+    /// Errors when the place name is empty, the position is not finite, or the grid's geometry
+    /// differs from the cases already stored.
+    pub fn add(
+        &mut self,
+        place: impl Into<String>,
+        position: Point2,
+        grid: EvidenceGrid,
+    ) -> Result<usize, LearnerError> {
+        let place = place.into();
+        if place.trim().is_empty() {
+            return Err(invalid(
+                "place",
+                format!("{place:?}"),
+                "a non-empty place name",
+            ));
+        }
+        if !(position.x.is_finite() && position.y.is_finite()) {
+            return Err(invalid(
+                "case position",
+                format!("{position:?}"),
+                "finite coordinates",
+            ));
+        }
+        if let Some(first) = self.cases.first() {
+            check_same_geometry(grid.geometry(), first.grid.geometry())?;
+        }
+        self.prepared.push(self.metric.prepare(&grid));
+        self.cases.push(Case {
+            place,
+            position,
+            grid,
+        });
+        Ok(self.cases.len() - 1)
+    }
+
+    /// The stored cases, in storage order.
+    pub fn cases(&self) -> &[Case] {
+        &self.cases
+    }
+
+    /// Number of stored cases.
+    pub fn len(&self) -> usize {
+        self.cases.len()
+    }
+
+    /// True when no case is stored.
+    pub fn is_empty(&self) -> bool {
+        self.cases.is_empty()
+    }
+
+    /// The distinct place names, in order of first appearance.
+    pub fn place_names(&self) -> Vec<&str> {
+        let mut names: Vec<&str> = Vec::new();
+        for case in &self.cases {
+            if !names.contains(&case.place.as_str()) {
+                names.push(&case.place);
+            }
+        }
+        names
+    }
+
+    /// The metric the library scores with.
+    pub fn metric(&self) -> Metric {
+        self.metric
+    }
+
+    /// The registration window.
+    pub fn window(&self) -> RegistrationWindow {
+        self.window
+    }
+
+    /// The geometry shared by every case, if any is stored.
+    pub fn geometry(&self) -> Option<GridGeometry> {
+        self.cases.first().map(|c| *c.grid.geometry())
+    }
+
+    /// Recognises the place of a new grid: the nearest neighbour by registered score (ties go to
+    /// the lowest case index), with the position estimate of that case's registration.
+    ///
+    /// Errors when the library is empty or the grid's geometry differs from the cases'.
+    pub fn recognize(&self, grid: &EvidenceGrid) -> Result<Recognition, LearnerError> {
+        self.recognize_prepared(&self.metric.prepare(grid))
+    }
+
+    /// [`recognize`](Self::recognize) for a grid already prepared with this library's metric.
+    pub fn recognize_prepared(&self, short: &PreparedGrid) -> Result<Recognition, LearnerError> {
+        if self.cases.is_empty() {
+            return Err(LearnerError::EmptyLibrary);
+        }
+        let mut best: Option<(usize, Registration)> = None;
+        for (index, stored) in self.prepared.iter().enumerate() {
+            let reg = self.metric.register(short, stored, self.window)?;
+            if best.is_none_or(|(_, b)| reg.score > b.score) {
+                best = Some((index, reg));
+            }
+        }
+        let (case_index, registration) = best.ok_or(LearnerError::EmptyLibrary)?;
+        let case = &self.cases[case_index];
+        let (dx, dy) = registration.shift_m(case.grid.geometry());
+        Ok(Recognition {
+            place: case.place.clone(),
+            score: registration.score,
+            case_index,
+            registration,
+            estimated_position: Point2::new(case.position.x + dx, case.position.y + dy),
+        })
+    }
+
+    /// The registration of `grid` against every case, in case order.
+    pub fn register_all(&self, grid: &EvidenceGrid) -> Result<Vec<Registration>, LearnerError> {
+        let short = self.metric.prepare(grid);
+        self.prepared
+            .iter()
+            .map(|stored| self.metric.register(&short, stored, self.window))
+            .collect()
+    }
+}

@@ -1,0 +1,274 @@
+//! The versioned binary format of a [`PlaceLibrary`].
+//!
+//! All numbers are little-endian. Version 1:
+//!
+//! | field | type |
+//! | --- | --- |
+//! | magic | the 8 bytes `PLACELIB` |
+//! | format version | u32 (1) |
+//! | metric kind | u8: 0 ternary, 1 Moravec/Blackwell |
+//! | tau (ternary only) | f32 |
+//! | window rows, cols | u64, u64 |
+//! | case count | u64 |
+//! | per case: name length, name | u32, UTF-8 bytes |
+//! | position x, y | f64, f64 |
+//! | grid rows, cols, cell size | u64, u64, f64 |
+//! | grid centre x, y | f64, f64 |
+//! | log-odds clamp | f32 |
+//! | log-odds, row-major | rows × cols f32 |
+//! | checksum | u64, FNV-1a of every byte before it |
+//!
+//! Reading checks every length against the bytes that remain before allocating, so a corrupt
+//! length cannot cause a giant allocation, and reports every defect as a [`LearnerError`].
+
+use crate::error::LearnerError;
+use crate::library::PlaceLibrary;
+use crate::metric::Metric;
+use crate::registration::RegistrationWindow;
+use placelearn_grid::{EvidenceGrid, GridGeometry, Point2};
+
+/// The first eight bytes of every place-library file.
+pub const LIBRARY_MAGIC: &[u8; 8] = b"PLACELIB";
+
+/// The format version this build writes and reads.
+pub const LIBRARY_FORMAT_VERSION: u32 = 1;
+
+/// Smallest possible encoded case (empty name is rejected, so 1 byte of name, 1 cell).
+const MIN_CASE_BYTES: usize = 4 + 1 + 16 + 24 + 16 + 4 + 4;
+
+/// FNV-1a, 64 bits.
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
+impl PlaceLibrary {
+    /// Encodes the library in the current format version (see [`crate::library_format`]).
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let cells: usize = self.cases().iter().map(|c| c.grid.log_odds().len()).sum();
+        let mut out = Vec::with_capacity(64 + self.len() * 96 + cells * 4);
+        out.extend_from_slice(LIBRARY_MAGIC);
+        out.extend_from_slice(&LIBRARY_FORMAT_VERSION.to_le_bytes());
+        match self.metric() {
+            Metric::Ternary { tau } => {
+                out.push(0);
+                out.extend_from_slice(&tau.to_le_bytes());
+            }
+            Metric::MoravecBlackwell => out.push(1),
+        }
+        let w = self.window();
+        out.extend_from_slice(&(w.max_shift_rows as u64).to_le_bytes());
+        out.extend_from_slice(&(w.max_shift_cols as u64).to_le_bytes());
+        out.extend_from_slice(&(self.len() as u64).to_le_bytes());
+        for case in self.cases() {
+            out.extend_from_slice(&(case.place.len() as u32).to_le_bytes());
+            out.extend_from_slice(case.place.as_bytes());
+            for v in [case.position.x, case.position.y] {
+                out.extend_from_slice(&v.to_le_bytes());
+            }
+            let g = case.grid.geometry();
+            out.extend_from_slice(&(g.rows as u64).to_le_bytes());
+            out.extend_from_slice(&(g.cols as u64).to_le_bytes());
+            out.extend_from_slice(&g.cell_m.to_le_bytes());
+            let centre = case.grid.centre();
+            for v in [centre.x, centre.y] {
+                out.extend_from_slice(&v.to_le_bytes());
+            }
+            out.extend_from_slice(&case.grid.clamp_log_odds().to_le_bytes());
+            for l in case.grid.log_odds() {
+                out.extend_from_slice(&l.to_le_bytes());
+            }
+        }
+        let checksum = fnv1a(&out);
+        out.extend_from_slice(&checksum.to_le_bytes());
+        out
+    }
+
+    /// Decodes a library written by [`to_bytes`](Self::to_bytes).
+    ///
+    /// Errors (never panics) on a foreign file, another format version, a truncated file, a
+    /// length that the remaining bytes cannot hold, NaN or non-finite values, an invalid metric or
+    /// geometry, trailing bytes, or a checksum mismatch.
+    pub fn from_bytes(bytes: &[u8]) -> Result<PlaceLibrary, LearnerError> {
+        let head = bytes.len().min(LIBRARY_MAGIC.len());
+        if bytes[..head] != LIBRARY_MAGIC[..head] {
+            return Err(LearnerError::NotALibrary);
+        }
+        let mut r = Reader { bytes, pos: 0 };
+        r.take(LIBRARY_MAGIC.len(), "magic header")?;
+        let version = r.u32("format version")?;
+        if version != LIBRARY_FORMAT_VERSION {
+            return Err(LearnerError::UnsupportedVersion {
+                found: version,
+                supported: LIBRARY_FORMAT_VERSION,
+            });
+        }
+        let metric_at = r.pos;
+        let metric = match r.u8("metric kind")? {
+            0 => Metric::Ternary { tau: r.f32("tau")? },
+            1 => Metric::MoravecBlackwell,
+            k => return Err(r.corrupt_at(metric_at, format!("unknown metric kind {k}"))),
+        };
+        let window_at = r.pos;
+        let rows = r.u64("window rows")?;
+        let cols = r.u64("window cols")?;
+        let window = RegistrationWindow::new(
+            usize::try_from(rows).map_err(|_| r.corrupt_at(window_at, "window too large"))?,
+            usize::try_from(cols).map_err(|_| r.corrupt_at(window_at, "window too large"))?,
+        );
+        let mut library = PlaceLibrary::new(metric, window)
+            .map_err(|e| r.corrupt_at(metric_at, e.to_string()))?;
+        let count = r.u64("case count")?;
+        // Every case needs at least MIN_CASE_BYTES (plus the checksum after the last).
+        let fits = (r.remaining().saturating_sub(8) / MIN_CASE_BYTES) as u64;
+        if count > fits {
+            return Err(LearnerError::Truncated {
+                what: "case list",
+                offset: r.pos,
+                needed: usize::try_from(count)
+                    .unwrap_or(usize::MAX)
+                    .saturating_mul(MIN_CASE_BYTES),
+                available: r.remaining(),
+            });
+        }
+        for index in 0..count {
+            read_case(&mut r, &mut library, index)?;
+        }
+        let body_len = r.pos;
+        let stored = r.u64("checksum")?;
+        if r.remaining() != 0 {
+            return Err(r.corrupt(format!(
+                "{} trailing bytes after the checksum",
+                r.remaining()
+            )));
+        }
+        if stored != fnv1a(&bytes[..body_len]) {
+            return Err(r.corrupt_at(body_len, "checksum mismatch: the file is damaged"));
+        }
+        Ok(library)
+    }
+}
+
+/// Reads one case and adds it to the library.
+fn read_case(
+    r: &mut Reader<'_>,
+    library: &mut PlaceLibrary,
+    index: u64,
+) -> Result<(), LearnerError> {
+    let case_at = r.pos;
+    let name_len = r.u32("place name length")? as usize;
+    let name = r.take(name_len, "place name")?;
+    let place = std::str::from_utf8(name)
+        .map_err(|_| r.corrupt_at(case_at, format!("case {index}: place name is not UTF-8")))?
+        .to_owned();
+    let position = r.point("case position")?;
+    let geometry_at = r.pos;
+    let rows = r.u64("grid rows")?;
+    let cols = r.u64("grid cols")?;
+    let cell_m = r.f64("grid cell size")?;
+    let geometry = GridGeometry {
+        rows: usize::try_from(rows).unwrap_or(usize::MAX),
+        cols: usize::try_from(cols).unwrap_or(usize::MAX),
+        cell_m,
+    };
+    geometry
+        .validate()
+        .map_err(|e| r.corrupt_at(geometry_at, format!("case {index}: {e}")))?;
+    let centre = r.point("grid centre")?;
+    let clamp = r.f32("log-odds clamp")?;
+    let cells = geometry.cells();
+    let values_at = r.pos;
+    let raw = r.take(cells.saturating_mul(4), "grid cells")?;
+    let mut values = Vec::with_capacity(cells);
+    for (i, chunk) in raw.chunks_exact(4).enumerate() {
+        let l = f32::from_le_bytes([chunk[0], chunk[1], chunk[2], chunk[3]]);
+        if l.is_nan() {
+            let (row, col) = (i / geometry.cols, i % geometry.cols);
+            return Err(r.corrupt_at(
+                values_at + 4 * i,
+                format!("case {index}: NaN log-odds at cell ({row}, {col})"),
+            ));
+        }
+        values.push(l);
+    }
+    let grid = EvidenceGrid::from_log_odds(geometry, centre, clamp, values)
+        .map_err(|e| r.corrupt_at(case_at, format!("case {index}: {e}")))?;
+    library
+        .add(place, position, grid)
+        .map_err(|e| r.corrupt_at(case_at, format!("case {index}: {e}")))?;
+    Ok(())
+}
+
+/// A bounds-checked little-endian cursor.
+struct Reader<'a> {
+    bytes: &'a [u8],
+    pos: usize,
+}
+
+impl<'a> Reader<'a> {
+    fn remaining(&self) -> usize {
+        self.bytes.len() - self.pos
+    }
+
+    fn take(&mut self, n: usize, what: &'static str) -> Result<&'a [u8], LearnerError> {
+        if n > self.remaining() {
+            return Err(LearnerError::Truncated {
+                what,
+                offset: self.pos,
+                needed: n,
+                available: self.remaining(),
+            });
+        }
+        let out = &self.bytes[self.pos..self.pos + n];
+        self.pos += n;
+        Ok(out)
+    }
+
+    fn array<const N: usize>(&mut self, what: &'static str) -> Result<[u8; N], LearnerError> {
+        let mut out = [0u8; N];
+        out.copy_from_slice(self.take(N, what)?);
+        Ok(out)
+    }
+
+    fn u8(&mut self, what: &'static str) -> Result<u8, LearnerError> {
+        Ok(self.array::<1>(what)?[0])
+    }
+
+    fn u32(&mut self, what: &'static str) -> Result<u32, LearnerError> {
+        self.array(what).map(u32::from_le_bytes)
+    }
+
+    fn u64(&mut self, what: &'static str) -> Result<u64, LearnerError> {
+        self.array(what).map(u64::from_le_bytes)
+    }
+
+    fn f32(&mut self, what: &'static str) -> Result<f32, LearnerError> {
+        self.array(what).map(f32::from_le_bytes)
+    }
+
+    fn f64(&mut self, what: &'static str) -> Result<f64, LearnerError> {
+        self.array(what).map(f64::from_le_bytes)
+    }
+
+    /// Two finite f64 coordinates.
+    fn point(&mut self, what: &'static str) -> Result<Point2, LearnerError> {
+        let at = self.pos;
+        let (x, y) = (self.f64(what)?, self.f64(what)?);
+        if !(x.is_finite() && y.is_finite()) {
+            return Err(self.corrupt_at(at, format!("{what} ({x}, {y}) is not finite")));
+        }
+        Ok(Point2::new(x, y))
+    }
+
+    fn corrupt(&self, reason: impl Into<String>) -> LearnerError {
+        self.corrupt_at(self.pos, reason)
+    }
+
+    fn corrupt_at(&self, offset: usize, reason: impl Into<String>) -> LearnerError {
+        LearnerError::Corrupt {
+            offset,
+            reason: reason.into(),
+        }
+    }
+}

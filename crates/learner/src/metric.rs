@@ -1,0 +1,200 @@
+//! The metric choice as configuration, dispatching each registration to its fast path.
+
+use crate::cell_match::CellMatch;
+use crate::error::LearnerError;
+use crate::fast_moravec_blackwell::{MbGrid, register_moravec_blackwell};
+use crate::fast_ternary::TernaryGrid;
+use crate::moravec_blackwell::MoravecBlackwellMatch;
+use crate::registration::{Registration, RegistrationWindow};
+use crate::ternary::{DEFAULT_TAU, TernaryMatch, validate_tau};
+use crate::ternary_search::register_ternary;
+use placelearn_grid::{EvidenceGrid, GridGeometry};
+use serde::{Deserialize, Serialize};
+
+/// Which cell match scores a pair of grids. In TOML: `kind = "ternary"` with `tau = 0.6667`,
+/// or `kind = "moravec-blackwell"`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case", tag = "kind", deny_unknown_fields)]
+pub enum Metric {
+    /// The paper's ternary match F with confidence threshold `tau` ∈ (0, 1).
+    Ternary {
+        /// Confidence threshold on the certainty `2p − 1`.
+        tau: f32,
+    },
+    /// Moravec & Blackwell's match, for comparison.
+    MoravecBlackwell,
+}
+
+impl Default for Metric {
+    /// The ternary match with τ = 2/3.
+    fn default() -> Self {
+        Metric::Ternary { tau: DEFAULT_TAU }
+    }
+}
+
+/// A grid prepared once for registration under one [`Metric`].
+#[derive(Debug, Clone, PartialEq)]
+pub enum PreparedGrid {
+    /// Bit planes for the ternary match.
+    Ternary(TernaryGrid),
+    /// Certainties for the Moravec/Blackwell match.
+    MoravecBlackwell(MbGrid),
+}
+
+impl PreparedGrid {
+    /// The geometry of the grid it was prepared from.
+    pub fn geometry(&self) -> &GridGeometry {
+        match self {
+            PreparedGrid::Ternary(t) => t.geometry(),
+            PreparedGrid::MoravecBlackwell(m) => m.geometry(),
+        }
+    }
+}
+
+impl Metric {
+    /// Checks the parameters (`learner.tau` in (0, 1)).
+    pub fn validate(&self) -> Result<(), LearnerError> {
+        match self {
+            Metric::Ternary { tau } => validate_tau(*tau),
+            Metric::MoravecBlackwell => Ok(()),
+        }
+    }
+
+    /// The cell match itself, for [`register_naive`](crate::register_naive).
+    pub fn cell_match(&self) -> Box<dyn CellMatch> {
+        match *self {
+            Metric::Ternary { tau } => Box::new(TernaryMatch { tau }),
+            Metric::MoravecBlackwell => Box::new(MoravecBlackwellMatch),
+        }
+    }
+
+    /// Prepares a grid once so that it can be registered against many others.
+    ///
+    /// Never fails; an out-of-range `tau` is reported by [`Metric::validate`] and by
+    /// [`Metric::register`].
+    pub fn prepare(&self, grid: &EvidenceGrid) -> PreparedGrid {
+        match *self {
+            Metric::Ternary { tau } => PreparedGrid::Ternary(TernaryGrid::build(grid, tau)),
+            Metric::MoravecBlackwell => PreparedGrid::MoravecBlackwell(MbGrid::new(grid)),
+        }
+    }
+
+    /// Registers two grids prepared by this metric with its fast path: the same result as
+    /// [`register_naive`](crate::register_naive) with this metric's cell match.
+    ///
+    /// Errors when the metric is invalid, when the grids were prepared for another metric (or
+    /// another `tau`), or when their geometries differ.
+    pub fn register(
+        &self,
+        short: &PreparedGrid,
+        stored: &PreparedGrid,
+        window: RegistrationWindow,
+    ) -> Result<Registration, LearnerError> {
+        self.validate()?;
+        match (self, short, stored) {
+            (Metric::Ternary { tau }, PreparedGrid::Ternary(a), PreparedGrid::Ternary(b))
+                if a.tau().to_bits() == tau.to_bits() && b.tau().to_bits() == tau.to_bits() =>
+            {
+                register_ternary(a, b, window)
+            }
+            (
+                Metric::MoravecBlackwell,
+                PreparedGrid::MoravecBlackwell(a),
+                PreparedGrid::MoravecBlackwell(b),
+            ) => register_moravec_blackwell(a, b, window),
+            _ => Err(LearnerError::MetricMismatch(format!(
+                "grids prepared as {} and {} registered with {}",
+                describe(short),
+                describe(stored),
+                self.label()
+            ))),
+        }
+    }
+
+    /// Prepares both grids and registers them (for one-off pairs).
+    pub fn register_grids(
+        &self,
+        short: &EvidenceGrid,
+        stored: &EvidenceGrid,
+        window: RegistrationWindow,
+    ) -> Result<Registration, LearnerError> {
+        self.register(&self.prepare(short), &self.prepare(stored), window)
+    }
+
+    /// A label for reports: `ternary(tau=0.667)` or `moravec-blackwell`.
+    pub fn label(&self) -> String {
+        match self {
+            Metric::Ternary { tau } => format!("ternary(tau={tau})"),
+            Metric::MoravecBlackwell => "moravec-blackwell".into(),
+        }
+    }
+}
+
+fn describe(p: &PreparedGrid) -> String {
+    match p {
+        PreparedGrid::Ternary(t) => format!("ternary(tau={})", t.tau()),
+        PreparedGrid::MoravecBlackwell(_) => "moravec-blackwell".into(),
+    }
+}
+
+impl CellMatch for Metric {
+    fn name(&self) -> &'static str {
+        match self {
+            Metric::Ternary { .. } => "ternary",
+            Metric::MoravecBlackwell => "moravec-blackwell",
+        }
+    }
+
+    fn cell_score(&self, short_log_odds: f32, stored_log_odds: f32) -> f64 {
+        match *self {
+            Metric::Ternary { tau } => {
+                TernaryMatch { tau }.cell_score(short_log_odds, stored_log_odds)
+            }
+            Metric::MoravecBlackwell => {
+                MoravecBlackwellMatch.cell_score(short_log_odds, stored_log_odds)
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use placelearn_grid::Point2;
+
+    #[test]
+    fn deserializes_from_a_kind_tag() {
+        use serde::de::value::{Error, MapDeserializer};
+        let parse = |pairs: Vec<(&'static str, &'static str)>| {
+            Metric::deserialize(MapDeserializer::<_, Error>::new(pairs.into_iter()))
+        };
+        assert_eq!(
+            parse(vec![("kind", "moravec-blackwell")]).unwrap(),
+            Metric::MoravecBlackwell
+        );
+        let err = parse(vec![("kind", "ternary")]).unwrap_err().to_string();
+        assert!(err.contains("tau"), "{err}");
+        assert!(parse(vec![("kind", "fft")]).is_err());
+    }
+
+    #[test]
+    fn mismatched_preparations_are_refused() {
+        let g = EvidenceGrid::new(GridGeometry::default(), Point2::new(0.0, 0.0)).unwrap();
+        let w = RegistrationWindow::new(1, 1);
+        let t = Metric::default();
+        let mb = Metric::MoravecBlackwell;
+        let err = t.register(&t.prepare(&g), &mb.prepare(&g), w).unwrap_err();
+        assert!(matches!(err, LearnerError::MetricMismatch(_)), "{err}");
+        let other = Metric::Ternary { tau: 0.5 };
+        assert!(
+            t.register(&other.prepare(&g), &other.prepare(&g), w)
+                .is_err()
+        );
+        let bad = Metric::Ternary { tau: 1.5 };
+        let err = bad
+            .register(&bad.prepare(&g), &bad.prepare(&g), w)
+            .unwrap_err();
+        assert!(err.to_string().contains("learner.tau"), "{err}");
+        assert!(t.register(&t.prepare(&g), &t.prepare(&g), w).is_ok());
+    }
+}

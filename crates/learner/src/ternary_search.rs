@@ -1,0 +1,310 @@
+//! The ternary match's bounds for the branch and bound over shifts (see `shift_tree.rs`).
+//!
+//! For a set of shifts `(d_row, d_col) ∈ [R0, R0 + k) × [C0, C0 + k)`, the best score of any
+//! shift is at most the sum over the short-term grid's confident cells of the best product that
+//! cell can get within the set: `+1` if the stored k × k window starting at the cell's shifted
+//! position holds a cell of its class (`D_k`), `−1` if the window is entirely of the opposite
+//! class (`E_k`), `0` otherwise. With the bit planes of [`TernaryGrid`] that is
+//! `popcount((P_A & D_k(P_B)) | (N_A & D_k(N_B))) − popcount((P_A & E_k(N_B)) | (N_A & E_k(P_B)))`
+//! per word, the same cost as one exact score. Cheaper still, agreeing cells are at most
+//! `Σ min(occA, occB) + min(emptyA, emptyB)` over the rows of a row shift (and over the columns
+//! of a column shift).
+//!
+//! The kernels are compiled three times, for plain x86-64, with `popcnt`, and with
+//! `popcnt` + BMI2 + AVX2 (LLVM vectorises the popcounts over rows), and the best variant the
+//! CPU supports is chosen at run time.
+
+use crate::error::LearnerError;
+use crate::fast_ternary::{LEVELS, PAD, TernaryGrid, funnel};
+use crate::registration::{
+    Registration, RegistrationWindow, check_same_geometry, overlap, overlap_cells,
+};
+use crate::shift_tree::{Need, SetBound, TOP_LEVEL, best_shift};
+
+const _: () = assert!(TOP_LEVEL == LEVELS, "one dilation level per tree level");
+
+/// Registers two prepared grids with the ternary match: exactly the result of
+/// [`register_naive`](crate::register_naive) with [`TernaryMatch`](crate::TernaryMatch) of the
+/// same `tau`, found much faster.
+///
+/// An exact score costs two popcounts per 64 cells. An exact branch and bound covers the window
+/// with 16 × 16 sets of shifts, split into quadrants down to single shifts, visited best bound
+/// first. The bound of a k × k set sums, over the short-term grid's confident cells, `+1` if the
+/// stored k × k window at the cell's shifted position holds a cell of its class and `−1` if that
+/// window is entirely of the opposite class (dilated and eroded bit planes, two popcounts per 64
+/// cells); row and column class counts give cheaper bounds still. A set is dropped only when its
+/// bound cannot beat the best score so far under the tie-break rule. The kernels are compiled for
+/// plain x86-64, `popcnt` and `popcnt` + BMI2 + AVX2, chosen at run time.
+///
+/// Errors when the grids differ in geometry or were prepared with different thresholds.
+pub fn register_ternary(
+    short: &TernaryGrid,
+    stored: &TernaryGrid,
+    window: RegistrationWindow,
+) -> Result<Registration, LearnerError> {
+    check_same_geometry(&short.geometry, &stored.geometry)?;
+    if short.tau.to_bits() != stored.tau.to_bits() {
+        return Err(LearnerError::MetricMismatch(format!(
+            "ternary grids prepared with tau {} and {}",
+            short.tau, stored.tau
+        )));
+    }
+    Ok(register_with_tier(short, stored, window, Tier::detect()))
+}
+
+/// [`register_ternary`] with a given kernel variant (the tests run every variant).
+fn register_with_tier(
+    short: &TernaryGrid,
+    stored: &TernaryGrid,
+    window: RegistrationWindow,
+    tier: Tier,
+) -> Registration {
+    let search = Search::new(short, stored, window, tier);
+    let (score, d_row, d_col) = best_shift(&search, search.rows, search.cols);
+    Registration {
+        score,
+        shift_rows: d_row,
+        shift_cols: d_col,
+        overlap_cells: overlap_cells(&short.geometry, d_row, d_col),
+    }
+}
+
+/// Which compiled variant of the row kernels the CPU can run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Tier {
+    /// Plain code (software popcount).
+    Portable,
+    /// `popcnt` instruction.
+    #[cfg(target_arch = "x86_64")]
+    Popcnt,
+    /// `popcnt`, BMI2 shifts and AVX2 vectors.
+    #[cfg(target_arch = "x86_64")]
+    Avx2,
+}
+
+impl Tier {
+    /// The best tier of this CPU (feature detection is cached by std).
+    fn detect() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("popcnt") {
+                if std::arch::is_x86_feature_detected!("bmi2")
+                    && std::arch::is_x86_feature_detected!("avx2")
+                {
+                    return Tier::Avx2;
+                }
+                return Tier::Popcnt;
+            }
+        }
+        Tier::Portable
+    }
+}
+
+/// One kernel call: short-term rows `lo..hi` against the stored planes of `level` at anchor
+/// `(r0, c0)`.
+#[derive(Debug, Clone, Copy)]
+struct Job {
+    lo: usize,
+    hi: usize,
+    r0: i32,
+    c0: i32,
+    level: usize,
+}
+
+/// The state of one search.
+struct Search<'a> {
+    a: &'a TernaryGrid,
+    b: &'a TernaryGrid,
+    /// Row and column shifts of the window, inclusive.
+    rows: (i32, i32),
+    cols: (i32, i32),
+    /// Agreement bounds per row shift and per column shift, indexed from the window's start.
+    row_bound: Vec<i64>,
+    col_bound: Vec<i64>,
+    tier: Tier,
+}
+
+/// `Σ min(occA, occB) + min(emptyA, emptyB)` over the overlapping lines, for every shift from
+/// `-m` to `m`.
+fn line_bounds(m: i32, a: (&[i32], &[i32]), b: (&[i32], &[i32])) -> Vec<i64> {
+    let len = a.0.len();
+    (-m..=m)
+        .map(|d| {
+            let (lo, hi) = overlap(d, len);
+            let j = (lo as i64 + i64::from(d)) as usize;
+            let n = hi - lo;
+            let occ: i32 = a.0[lo..hi]
+                .iter()
+                .zip(&b.0[j..j + n])
+                .map(|(x, y)| *x.min(y))
+                .sum();
+            let emp: i32 = a.1[lo..hi]
+                .iter()
+                .zip(&b.1[j..j + n])
+                .map(|(x, y)| *x.min(y))
+                .sum();
+            i64::from(occ) + i64::from(emp)
+        })
+        .collect()
+}
+
+impl<'a> Search<'a> {
+    fn new(a: &'a TernaryGrid, b: &'a TernaryGrid, window: RegistrationWindow, tier: Tier) -> Self {
+        let g = &a.geometry;
+        let (mr, mc) = (*window.row_shifts(g).end(), *window.col_shifts(g).end());
+        Self {
+            a,
+            b,
+            rows: (-mr, mr),
+            cols: (-mc, mc),
+            row_bound: line_bounds(mr, (&a.row_occ, &a.row_emp), (&b.row_occ, &b.row_emp)),
+            col_bound: line_bounds(mc, (&a.col_occ, &a.col_emp), (&b.col_occ, &b.col_emp)),
+            tier,
+        }
+    }
+
+    /// Short-term rows that can meet a confident stored cell for row shifts `[r0, r0 + k)`.
+    fn row_range(&self, r0: i32, k: i32) -> (usize, usize) {
+        let rows = self.a.geometry.rows as i64;
+        let (r0, k) = (i64::from(r0), i64::from(k));
+        let (b_lo, b_hi) = (self.b.known_rows.0 as i64, self.b.known_rows.1 as i64);
+        let lo = 0
+            .max(1 - r0 - k)
+            .max(self.a.known_rows.0 as i64)
+            .max(b_lo - r0 - k + 1);
+        let hi = rows
+            .min(rows - r0)
+            .min(self.a.known_rows.1 as i64)
+            .min(b_hi - r0);
+        (lo as usize, hi.max(lo) as usize)
+    }
+}
+
+impl SetBound for Search<'_> {
+    fn bound(&self, r0: i32, c0: i32, level: usize, need: Need) -> Option<f64> {
+        let side = 1i32 << level;
+        // The cheap bounds first: the best row shift and the best column shift of the set.
+        let rows = (r0.max(self.rows.0) - self.rows.0) as usize
+            ..=((r0 + side - 1).min(self.rows.1) - self.rows.0) as usize;
+        let cols = (c0.max(self.cols.0) - self.cols.0) as usize
+            ..=((c0 + side - 1).min(self.cols.1) - self.cols.0) as usize;
+        let row_max = self.row_bound[rows].iter().copied().max().unwrap_or(0);
+        let col_max = self.col_bound[cols].iter().copied().max().unwrap_or(0);
+        if need.hopeless(row_max.min(col_max) as f64) {
+            return None;
+        }
+        let (lo, hi) = self.row_range(r0, side);
+        let job = Job {
+            lo,
+            hi,
+            r0,
+            c0,
+            level,
+        };
+        let (a, b) = (self.a, self.b);
+        // SAFETY (every `unsafe` below): the tier's CPU features were detected by `Tier::detect`.
+        let bound = match (self.tier, level) {
+            (Tier::Portable, 0) => exact_rows(a, b, job),
+            (Tier::Portable, _) => bound_rows(a, b, job),
+            #[cfg(target_arch = "x86_64")]
+            (Tier::Popcnt, 0) => unsafe { exact_popcnt(a, b, job) },
+            #[cfg(target_arch = "x86_64")]
+            (Tier::Popcnt, _) => unsafe { bound_popcnt(a, b, job) },
+            #[cfg(target_arch = "x86_64")]
+            (Tier::Avx2, 0) => unsafe { exact_avx2(a, b, job) },
+            #[cfg(target_arch = "x86_64")]
+            (Tier::Avx2, _) => unsafe { bound_avx2(a, b, job) },
+        };
+        Some(bound as f64)
+    }
+}
+
+/// Generates a kernel compiled with the given CPU features.
+macro_rules! with_features {
+    ($name:ident, $features:literal, $kernel:ident) => {
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)]
+        fn $name(a: &TernaryGrid, b: &TernaryGrid, job: Job) -> i64 {
+            $kernel(a, b, job)
+        }
+    };
+}
+
+with_features!(exact_popcnt, "popcnt", exact_rows);
+with_features!(exact_avx2, "popcnt,bmi2,avx2", exact_rows);
+with_features!(bound_popcnt, "popcnt", bound_rows);
+with_features!(bound_avx2, "popcnt,bmi2,avx2", bound_rows);
+
+/// Short-term word column `w` (rows `job.lo..job.hi`) and the two stored word columns holding
+/// its cells at column shift `job.c0` (rows shifted by `job.r0`), each as a slice of equal
+/// length.
+#[inline(always)]
+fn columns<'p>(
+    a_plane: &'p [u64],
+    b_plane: &'p [u64],
+    a: &TernaryGrid,
+    job: Job,
+    w: usize,
+) -> (&'p [u64], &'p [u64], &'p [u64]) {
+    let n = job.hi - job.lo;
+    let q = job.c0.div_euclid(64) as isize;
+    let u = (a.words as isize + w as isize + q) as usize;
+    let ya = job.lo + PAD;
+    let yb = (ya as isize + job.r0 as isize) as usize;
+    let col_a = &a_plane[(a.words + w) * a.prows + ya..][..n];
+    let col_b0 = &b_plane[u * a.prows + yb..][..n];
+    let col_b1 = &b_plane[(u + 1) * a.prows + yb..][..n];
+    (col_a, col_b0, col_b1)
+}
+
+/// The exact score at shift `(job.r0, job.c0)`: `Σ popcount(K) − 2·popcount(K & (P_A ^ P_B))`.
+#[inline(always)]
+fn exact_rows(a: &TernaryGrid, b: &TernaryGrid, job: Job) -> i64 {
+    let s = job.c0.rem_euclid(64) as u32;
+    let mut acc = 0i64;
+    for w in a.known_words.0..a.known_words.1 {
+        let (pa, pb0, pb1) = columns(&a.base[0], &b.base[0], a, job, w);
+        let (na, nb0, nb1) = columns(&a.base[1], &b.base[1], a, job, w);
+        let mut agree = 0u32;
+        let mut differ = 0u32;
+        for i in 0..pa.len() {
+            let p_b = funnel(pb0[i], pb1[i], s);
+            let n_b = funnel(nb0[i], nb1[i], s);
+            let known = (pa[i] | na[i]) & (p_b | n_b);
+            agree += known.count_ones();
+            differ += (known & (pa[i] ^ p_b)).count_ones();
+        }
+        acc += i64::from(agree) - 2 * i64::from(differ);
+    }
+    acc
+}
+
+/// The dilation/erosion bound of the set of side `2^level` at `(job.r0, job.c0)`, with
+/// `job.level` selecting the stored grid's planes.
+#[inline(always)]
+fn bound_rows(a: &TernaryGrid, b: &TernaryGrid, job: Job) -> i64 {
+    let s = job.c0.rem_euclid(64) as u32;
+    let [dp, dn, ep, en] = &b.levels[job.level - 1];
+    let mut acc = 0i64;
+    for w in a.known_words.0..a.known_words.1 {
+        let (pa, dp0, dp1) = columns(&a.base[0], dp, a, job, w);
+        let (na, dn0, dn1) = columns(&a.base[1], dn, a, job, w);
+        let (_, ep0, ep1) = columns(&a.base[0], ep, a, job, w);
+        let (_, en0, en1) = columns(&a.base[1], en, a, job, w);
+        let mut plus = 0u32;
+        let mut minus = 0u32;
+        for i in 0..pa.len() {
+            let d_p = funnel(dp0[i], dp1[i], s);
+            let d_n = funnel(dn0[i], dn1[i], s);
+            let e_p = funnel(ep0[i], ep1[i], s);
+            let e_n = funnel(en0[i], en1[i], s);
+            plus += ((pa[i] & d_p) | (na[i] & d_n)).count_ones();
+            minus += ((pa[i] & e_n) | (na[i] & e_p)).count_ones();
+        }
+        acc += i64::from(plus) - i64::from(minus);
+    }
+    acc
+}
+
+#[cfg(test)]
+mod tests;

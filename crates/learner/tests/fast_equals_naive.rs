@@ -1,0 +1,198 @@
+//! Property tests: the fast paths return exactly what the naive loop returns, over random grids
+//! of many shapes (tiny, wider than 64 columns, not multiples of 64) and random windows
+//! (including windows larger than the grid).
+
+use placelearn_grid::{EvidenceGrid, GridGeometry, Point2};
+use placelearn_learner::{
+    Metric, MoravecBlackwellMatch, RegistrationWindow, TernaryGrid, TernaryMatch,
+    log_odds_threshold, register_naive, register_ternary,
+};
+use proptest::prelude::*;
+use proptest::strategy::Union;
+
+/// One cell: often at the prior, often confident, sometimes exactly on (or one ulp either side
+/// of) the classification boundary.
+fn cell(threshold: f32, prior_weight: u32) -> BoxedStrategy<f32> {
+    let t = threshold;
+    Union::new_weighted(vec![
+        (prior_weight, Just(0.0f32).boxed()),
+        (3, (t..4.0f32).boxed()),
+        (3, (-4.0f32..-t).boxed()),
+        (2, (-4.0f32..4.0).boxed()),
+        (
+            1,
+            prop::sample::select(vec![
+                t,
+                -t,
+                t.next_up(),
+                t.next_down(),
+                -t.next_up(),
+                -t.next_down(),
+            ])
+            .boxed(),
+        ),
+    ])
+    .boxed()
+}
+
+#[derive(Debug, Clone)]
+struct Case {
+    tau: f32,
+    short: EvidenceGrid,
+    stored: EvidenceGrid,
+    window: RegistrationWindow,
+}
+
+fn case() -> impl Strategy<Value = Case> {
+    let tau = prop_oneof![Just(2.0f32 / 3.0), Just(0.5f32), 0.05f32..0.95];
+    let rows = 1usize..=14;
+    let cols = prop_oneof![1usize..=12, 60usize..=70, 124usize..=131];
+    let prior = prop_oneof![Just(1u32), Just(6), Just(30)];
+    (tau, rows, cols, prior).prop_flat_map(|(tau, rows, cols, prior)| {
+        let t = log_odds_threshold(tau);
+        let geometry = GridGeometry {
+            rows,
+            cols,
+            cell_m: 0.15,
+        };
+        let grid = prop::collection::vec(cell(t, prior), rows * cols).prop_map(move |v| {
+            EvidenceGrid::from_log_odds(geometry, Point2::new(0.0, 0.0), 4.0, v).unwrap()
+        });
+        let window = (0..=rows + 3, 0..=cols + 3).prop_map(|(r, c)| RegistrationWindow::new(r, c));
+        (grid.clone(), grid, window).prop_map(move |(short, stored, window)| Case {
+            tau,
+            short,
+            stored,
+            window,
+        })
+    })
+}
+
+/// A room-like grid: walls (+3) around an empty (−3) rectangle, speckled with random cells
+/// (some on the class boundary), everything else at the prior.
+fn room(
+    geometry: GridGeometry,
+    (top, left, h, w): (usize, usize, usize, usize),
+    tau: f32,
+    seed: u64,
+) -> EvidenceGrid {
+    let t = log_odds_threshold(tau);
+    let mut state = seed | 1;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    };
+    let values = (0..geometry.cells())
+        .map(|i| {
+            let (r, c) = (i / geometry.cols, i % geometry.cols);
+            let inside = r >= top && r < top + h && c >= left && c < left + w;
+            let wall = inside && (r == top || r + 1 == top + h || c == left || c + 1 == left + w);
+            match (next() % 20, inside, wall) {
+                (0, _, _) => 3.5,
+                (1, _, _) => -3.5,
+                (2, _, _) => t,
+                (3, _, _) => -t.next_up(),
+                (4, _, _) => 0.0,
+                (_, _, true) => 2.5,
+                (_, true, false) => -2.5,
+                _ => 0.0,
+            }
+        })
+        .collect();
+    EvidenceGrid::from_log_odds(geometry, Point2::new(0.0, 0.0), 4.0, values).unwrap()
+}
+
+/// Two room grids of one shape: the same room seen from two places (or two different rooms).
+fn room_case() -> impl Strategy<Value = Case> {
+    let rows = 12usize..=30;
+    let cols = prop_oneof![12usize..=36, 62usize..=70, 127usize..=130];
+    let tau = prop_oneof![Just(2.0f32 / 3.0), 0.3f32..0.9];
+    (rows, cols, tau, any::<u64>(), any::<bool>()).prop_flat_map(|(rows, cols, tau, seed, same)| {
+        let geometry = GridGeometry {
+            rows,
+            cols,
+            cell_m: 0.15,
+        };
+        let rect = move || {
+            (
+                0..rows / 2,
+                0..cols / 2,
+                rows / 3..=rows / 2,
+                cols / 3..=cols / 2,
+            )
+        };
+        (rect(), rect(), 0..=rows / 2 + 2, 0..=cols / 2 + 2).prop_map(move |(ra, rb, wr, wc)| {
+            let rb = if same { (rb.0, rb.1, ra.2, ra.3) } else { rb };
+            Case {
+                tau,
+                short: room(geometry, ra, tau, seed),
+                stored: room(geometry, rb, tau, seed.wrapping_add(7)),
+                window: RegistrationWindow::new(wr, wc),
+            }
+        })
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    #[test]
+    fn fast_paths_equal_naive_on_room_grids(c in room_case()) {
+        let naive = register_naive(&c.short, &c.stored, &TernaryMatch { tau: c.tau }, c.window)
+            .unwrap();
+        let metric = Metric::Ternary { tau: c.tau };
+        prop_assert_eq!(metric.register_grids(&c.short, &c.stored, c.window).unwrap(), naive);
+        let naive = register_naive(&c.short, &c.stored, &MoravecBlackwellMatch, c.window).unwrap();
+        let fast = Metric::MoravecBlackwell.register_grids(&c.short, &c.stored, c.window).unwrap();
+        prop_assert_eq!(fast, naive);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(160))]
+
+    #[test]
+    fn fast_ternary_equals_naive(c in case()) {
+        let naive = register_naive(&c.short, &c.stored, &TernaryMatch { tau: c.tau }, c.window)
+            .unwrap();
+        let fast = register_ternary(
+            &TernaryGrid::new(&c.short, c.tau).unwrap(),
+            &TernaryGrid::new(&c.stored, c.tau).unwrap(),
+            c.window,
+        )
+        .unwrap();
+        prop_assert_eq!(fast, naive);
+        let metric = Metric::Ternary { tau: c.tau };
+        let via_metric = metric
+            .register(&metric.prepare(&c.short), &metric.prepare(&c.stored), c.window)
+            .unwrap();
+        prop_assert_eq!(via_metric, naive);
+    }
+
+    #[test]
+    fn fast_moravec_blackwell_equals_naive(c in case()) {
+        let naive = register_naive(&c.short, &c.stored, &MoravecBlackwellMatch, c.window).unwrap();
+        let fast = Metric::MoravecBlackwell.register_grids(&c.short, &c.stored, c.window).unwrap();
+        let tolerance = 1e-9 * naive.score.abs().max(1.0);
+        prop_assert!((fast.score - naive.score).abs() <= tolerance, "{:?} vs {:?}", fast, naive);
+        // Same summation order: the results are in fact identical.
+        prop_assert_eq!(fast, naive);
+    }
+
+    #[test]
+    fn a_grid_registers_with_itself_at_zero_shift(c in case()) {
+        let metric = Metric::Ternary { tau: c.tau };
+        let p = metric.prepare(&c.short);
+        let r = metric.register(&p, &p, c.window).unwrap();
+        let known = match &p {
+            placelearn_learner::PreparedGrid::Ternary(t) => t.known_cells(),
+            _ => unreachable!(),
+        };
+        // Self-match scores every confident cell, and no other shift can (the extreme
+        // confident cell in the shift's direction has no confident partner).
+        prop_assert_eq!(r.score, known as f64);
+        prop_assert_eq!((r.shift_rows, r.shift_cols), (0, 0));
+    }
+}
