@@ -2,14 +2,24 @@
 //! (criterion). The readings are exact ranges in a 5 m × 4 m room, 45 ring scans 1° apart.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use placelearn_grid::{GridGeometry, Point2, SensingStrategy, SensorModel, SonarReading, build_grid};
+use placelearn_grid::{
+    GridGeometry, Point2, SensingStrategy, SensorModel, SonarReading, build_grid,
+};
 use std::hint::black_box;
 
 fn room_distance(o: Point2, bearing: f64) -> f64 {
     let (hx, hy) = (2.5, 2.0);
     let (dx, dy) = (bearing.cos(), bearing.sin());
-    let tx = if dx.abs() < 1e-12 { f64::INFINITY } else { ((hx * dx.signum()) - o.x) / dx };
-    let ty = if dy.abs() < 1e-12 { f64::INFINITY } else { ((hy * dy.signum()) - o.y) / dy };
+    let tx = if dx.abs() < 1e-12 {
+        f64::INFINITY
+    } else {
+        ((hx * dx.signum()) - o.x) / dx
+    };
+    let ty = if dy.abs() < 1e-12 {
+        f64::INFINITY
+    } else {
+        ((hy * dy.signum()) - o.y) / dy
+    };
     tx.min(ty).min(6.477)
 }
 
@@ -18,7 +28,10 @@ fn one_position_readings(centre: Point2) -> Vec<SonarReading> {
     for heading in SensingStrategy::one_position().turret_headings(0.2) {
         for i in 0..16 {
             let bearing = heading + i as f64 * std::f64::consts::TAU / 16.0;
-            let origin = Point2::new(centre.x + 0.225 * bearing.cos(), centre.y + 0.225 * bearing.sin());
+            let origin = Point2::new(
+                centre.x + 0.225 * bearing.cos(),
+                centre.y + 0.225 * bearing.sin(),
+            );
             out.push(SonarReading {
                 origin,
                 bearing_rad: bearing,

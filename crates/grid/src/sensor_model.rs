@@ -255,6 +255,64 @@ impl SensorModel {
     }
 }
 
+/// Axis-aligned bounds (min, max) of the circular sector of radius `reach` around `origin`
+/// spanning `bearing ± half`.
+fn sector_bounds(origin: Point2, bearing: f64, half: f64, reach: f64) -> (Point2, Point2) {
+    let mut lo = origin;
+    let mut hi = origin;
+    let mut include = |a: f64| {
+        let p = Point2::new(origin.x + reach * a.cos(), origin.y + reach * a.sin());
+        lo = Point2::new(lo.x.min(p.x), lo.y.min(p.y));
+        hi = Point2::new(hi.x.max(p.x), hi.y.max(p.y));
+    };
+    include(bearing - half);
+    include(bearing + half);
+    for k in 0..4 {
+        let axis = k as f64 * std::f64::consts::FRAC_PI_2;
+        let off = (axis - bearing + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+            - std::f64::consts::PI;
+        if off.abs() <= half {
+            include(axis);
+        }
+    }
+    (lo, hi)
+}
+
+/// Rejects readings that cannot be interpreted.
+pub fn check_reading(r: &SonarReading) -> Result<(), GridError> {
+    if !(r.origin.x.is_finite() && r.origin.y.is_finite()) {
+        return Err(GridError::InvalidReading(format!(
+            "non-finite origin {:?}",
+            r.origin
+        )));
+    }
+    if !r.bearing_rad.is_finite() {
+        return Err(GridError::InvalidReading(format!(
+            "non-finite bearing {}",
+            r.bearing_rad
+        )));
+    }
+    if !(r.range_m.is_finite() && r.range_m >= 0.0) {
+        return Err(GridError::InvalidReading(format!(
+            "range {} m: must be a finite number ≥ 0",
+            r.range_m
+        )));
+    }
+    if !(r.max_range_m.is_finite() && r.max_range_m > 0.0) {
+        return Err(GridError::InvalidReading(format!(
+            "max range {} m: must be a finite number > 0",
+            r.max_range_m
+        )));
+    }
+    if !(r.halfcone_rad > 0.0 && r.halfcone_rad < std::f64::consts::FRAC_PI_2) {
+        return Err(GridError::InvalidReading(format!(
+            "half-cone {}°: allowed range is 0° < halfcone < 90°",
+            r.halfcone_rad.to_degrees()
+        )));
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 impl SensorModel {
     /// The obviously-right slow path: one beam evaluated over every cell of the grid.
@@ -336,62 +394,4 @@ mod tests {
             );
         }
     }
-}
-
-/// Axis-aligned bounds (min, max) of the circular sector of radius `reach` around `origin`
-/// spanning `bearing ± half`.
-fn sector_bounds(origin: Point2, bearing: f64, half: f64, reach: f64) -> (Point2, Point2) {
-    let mut lo = origin;
-    let mut hi = origin;
-    let mut include = |a: f64| {
-        let p = Point2::new(origin.x + reach * a.cos(), origin.y + reach * a.sin());
-        lo = Point2::new(lo.x.min(p.x), lo.y.min(p.y));
-        hi = Point2::new(hi.x.max(p.x), hi.y.max(p.y));
-    };
-    include(bearing - half);
-    include(bearing + half);
-    for k in 0..4 {
-        let axis = k as f64 * std::f64::consts::FRAC_PI_2;
-        let off = (axis - bearing + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
-            - std::f64::consts::PI;
-        if off.abs() <= half {
-            include(axis);
-        }
-    }
-    (lo, hi)
-}
-
-/// Rejects readings that cannot be interpreted.
-pub fn check_reading(r: &SonarReading) -> Result<(), GridError> {
-    if !(r.origin.x.is_finite() && r.origin.y.is_finite()) {
-        return Err(GridError::InvalidReading(format!(
-            "non-finite origin {:?}",
-            r.origin
-        )));
-    }
-    if !r.bearing_rad.is_finite() {
-        return Err(GridError::InvalidReading(format!(
-            "non-finite bearing {}",
-            r.bearing_rad
-        )));
-    }
-    if !(r.range_m.is_finite() && r.range_m >= 0.0) {
-        return Err(GridError::InvalidReading(format!(
-            "range {} m: must be a finite number ≥ 0",
-            r.range_m
-        )));
-    }
-    if !(r.max_range_m.is_finite() && r.max_range_m > 0.0) {
-        return Err(GridError::InvalidReading(format!(
-            "max range {} m: must be a finite number > 0",
-            r.max_range_m
-        )));
-    }
-    if !(r.halfcone_rad > 0.0 && r.halfcone_rad < std::f64::consts::FRAC_PI_2) {
-        return Err(GridError::InvalidReading(format!(
-            "half-cone {}°: allowed range is 0° < halfcone < 90°",
-            r.halfcone_rad.to_degrees()
-        )));
-    }
-    Ok(())
 }

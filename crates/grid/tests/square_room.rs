@@ -134,7 +134,7 @@ fn more_readings_make_cells_more_certain_and_clamp_holds() {
     let many: Vec<_> = all.iter().cycle().take(all.len() * 5).copied().collect();
     let saturated = grid_at(centre, &many);
     assert!(saturated.log_odds().iter().all(|l| l.abs() <= 4.0));
-    assert!(saturated.log_odds().iter().any(|l| *l == 4.0));
+    assert!(saturated.log_odds().contains(&4.0));
 }
 
 #[test]

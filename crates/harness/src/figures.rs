@@ -1,24 +1,113 @@
-//! Figures of a study (placeholder until the plotting module lands).
+//! Figures of the studies, styled like the paper's (SPEC §6): learning curves with 95%
+//! confidence intervals (Figures 3–5a), the crossover scaling curve (Figure 5b) with its CSV,
+//! the office map (Figure 1) and example evidence grids (Figure 2), as PNG and SVG.
+//!
+//! Drawing uses plotters with the embedded DejaVu Sans font (no system fonts are needed);
+//! every file is replaced atomically and every failure is a [`HarnessError::Plot`] or an I/O
+//! error naming the file.
+//!
+//! [`HarnessError::Plot`]: crate::error::HarnessError::Plot
 
+mod canvas;
+mod crossover;
+mod csv_plot;
+mod curves;
+mod environment;
+mod grids;
+mod select;
+
+pub use csv_plot::plot_csv;
+pub use environment::{draw_office, render_environment};
+pub use grids::{draw_example_grids, render_grid_png};
+
+use crate::atomic_file::write_atomic;
 use crate::error::Result;
-use crate::experiment::Experiment;
+use crate::experiment::{Experiment, FigureKind, FigureSpec};
+use crate::progress::Silent;
 use crate::study::{StudyOutcome, StudyResults, Workbench};
+use canvas::write_figure;
+use crossover::{CrossoverPlot, crossover_table};
+use curves::{CurvePlot, Line};
+use select::{chance, label, selected};
 use std::path::Path;
 
-/// Draws the figures an experiment file asks for.
-pub fn draw_study_figures(
-    _exp: &Experiment,
-    _results: &StudyResults,
-    _out_dir: &Path,
-) -> Result<()> {
+/// The learning-curve figure `spec` asks for, from `results`.
+fn learning_curve(spec: &FigureSpec, results: &StudyResults) -> CurvePlot {
+    let excluded: Vec<&str> = spec.filter.keys().map(String::as_str).collect();
+    let lines = selected(&results.conditions, &spec.filter, &excluded)
+        .into_iter()
+        .map(|(identity, c, rows)| Line {
+            chance: chance(c),
+            ..Line::from_rows(label(&identity), rows.iter(), spec.measure)
+        })
+        .collect();
+    CurvePlot {
+        title: spec.title.clone(),
+        measure: spec.measure,
+        lines,
+        error_bars: spec.error_bars,
+    }
+}
+
+/// Draws the figures an experiment file asks for into `out_dir`: `<file>.png` and `<file>.svg`
+/// for each, and for crossover figures also `<file>.csv`.
+pub fn draw_study_figures(exp: &Experiment, results: &StudyResults, out_dir: &Path) -> Result<()> {
+    for spec in &exp.file.figures {
+        let png = out_dir.join(format!("{}.png", spec.file));
+        let svg = out_dir.join(format!("{}.svg", spec.file));
+        match spec.kind {
+            FigureKind::LearningCurve => {
+                let plot = learning_curve(spec, results);
+                write_figure(&plot, &png)?;
+                write_figure(&plot, &svg)?;
+            }
+            FigureKind::Crossover => {
+                let table = crossover_table(spec, results);
+                let csv = out_dir.join(format!("{}.csv", spec.file));
+                write_atomic(&csv, table.to_csv().as_bytes())?;
+                let plot = CrossoverPlot {
+                    title: spec.title.clone(),
+                    table,
+                };
+                write_figure(&plot, &png)?;
+                write_figure(&plot, &svg)?;
+            }
+        }
+    }
     Ok(())
 }
 
-/// Draws Figure 1 (the office) and Figure 2 (example grids).
+/// Draws Figure 1 (the office of the first study's environment) and Figure 2 (example grids
+/// from the `fig3` study's dataset, or the first study's) into `out_dir`. Does nothing when
+/// there are no outcomes.
 pub fn draw_office_and_grids(
-    _wb: &mut Workbench,
-    _outcomes: &[(Experiment, StudyOutcome)],
-    _out_dir: &Path,
+    wb: &mut Workbench,
+    outcomes: &[(Experiment, StudyOutcome)],
+    out_dir: &Path,
 ) -> Result<()> {
-    Ok(())
+    let Some((first, _)) = outcomes.first() else {
+        return Ok(());
+    };
+    let env = wb.environment(&first.environment_path)?;
+    let mut studied: Vec<String> = Vec::new();
+    for c in outcomes.iter().flat_map(|(e, _)| &e.conditions) {
+        for p in &c.settings.protocol.places {
+            if !studied.contains(p) {
+                studied.push(p.clone());
+            }
+        }
+    }
+    draw_office(&env, &studied, out_dir)?;
+    let (exp, _) = outcomes
+        .iter()
+        .find(|(e, _)| e.name() == "fig3")
+        .unwrap_or(&outcomes[0]);
+    let Some(condition) = exp.conditions.first() else {
+        return Ok(());
+    };
+    let (_, dataset) = wb.dataset(exp, condition, &Silent)?;
+    draw_example_grids(&dataset, out_dir)
 }
+
+#[cfg(test)]
+mod tests;

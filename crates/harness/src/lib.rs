@@ -21,6 +21,7 @@ pub mod experiment;
 pub mod figures;
 pub mod progress;
 pub mod protocol;
+pub mod readings_csv;
 pub mod report;
 pub mod reproduce;
 pub mod results_table;

@@ -503,6 +503,28 @@ pub fn check_claims(outcomes: &[(Experiment, StudyOutcome)]) -> Vec<ClaimCheck> 
     v
 }
 
+/// A hypothesis about why a claim departs from the paper here (labelled as such in the report).
+fn hypothesis(claim: &str) -> &'static str {
+    match claim.split('.').next().unwrap_or("") {
+        "2" => {
+            "The paper's office (Figure 1) is not in its text; in this office the rooms share size, doors and some furniture, and the table areas are mirror images, so some grids of different places match better than grids of the same place seen from another position. The accuracy ceiling depends on how alike the places are, which the paper does not quantify."
+        }
+        "4b" | "4c" => {
+            "Noise here is independent per reading and each grid fuses 720 (or 1440) readings, so the evidence grid averages it away; larger noise also spreads the occupied arcs over more cells, which makes registration of grids taken at different sub-cell offsets more tolerant. The paper's simulator (the Nomad software) may model noise differently (e.g. per scan, or correlated), which the text does not say."
+        }
+        "5b" => {
+            "With one-position grids and six places the curve does not reach 90% within 35 training cases, so the crossover at k = 6 is missing; the crossovers that exist lie close to a line."
+        }
+        "6" => {
+            "F counts agreement on confident cells, of which the large, confidently empty floor dominates; the Moravec/Blackwell match weighs the same cells by their certainty and in this simulation no cells are confident in opposite directions often enough for its unbounded penalties to hurt."
+        }
+        "4a" => "The two-position advantage is measured by the mean accuracy over the whole curve.",
+        "1" | "3" => "See the curves.",
+        "5a" => "See Figure 5(a).",
+        _ => "No hypothesis recorded.",
+    }
+}
+
 fn figure_list(exp: &Experiment) -> String {
     exp.file
         .figures
@@ -536,11 +558,12 @@ pub fn write_report(
         md,
         "Paper: Langley & Pfleger (1995), *Case-Based Acquisition of Place Knowledge*. The physical Nomad robot of the paper cannot be rerun here: every number below comes from the simulator.\n"
     );
+    let checks = check_claims(outcomes);
     let _ = writeln!(
         md,
         "## The paper's claims\n\n| claim | measured | verdict |\n|---|---|---|"
     );
-    for c in check_claims(outcomes) {
+    for c in &checks {
         let _ = writeln!(
             md,
             "| {} | {} | {} |",
@@ -548,6 +571,20 @@ pub fn write_report(
             c.evidence.replace('|', "/"),
             c.verdict.text()
         );
+    }
+    let missed: Vec<&ClaimCheck> = checks
+        .iter()
+        .filter(|c| matches!(c.verdict, Verdict::NotReproduced | Verdict::Partly))
+        .collect();
+    if !missed.is_empty() {
+        let _ = writeln!(md, "\n## Where the simulation departs from the paper\n");
+        let _ = writeln!(
+            md,
+            "The verdicts above follow from the stated rules; nothing was tuned to move them. What follows are hypotheses about the differences, not measurements.\n"
+        );
+        for c in missed {
+            let _ = writeln!(md, "- *{}* {}", c.claim, hypothesis(&c.claim));
+        }
     }
     let _ = writeln!(
         md,

@@ -30,7 +30,10 @@ pub fn toml_error(path: &Path, text: &str, e: &toml::de::Error) -> HarnessError 
     let message = if source_line.is_empty() || message.contains(source_line) {
         message.to_string()
     } else {
-        format!("{message} (in `{}`)", source_line.chars().take(80).collect::<String>())
+        format!(
+            "{message} (in `{}`)",
+            source_line.chars().take(80).collect::<String>()
+        )
     };
     HarnessError::Toml {
         path: path.to_path_buf(),

@@ -1,1 +1,129 @@
-fn main() {}
+//! `placelearn`: the command-line tool of the reproduction of Langley & Pfleger (1995) — draw an
+//! environment, simulate scans and grids, train and use a place library, run and plot studies.
+
+#[path = "placelearn/common.rs"]
+mod common;
+#[path = "placelearn/grid.rs"]
+mod grid;
+#[path = "placelearn/plot.rs"]
+mod plot;
+#[path = "placelearn/recognize.rs"]
+mod recognize;
+#[path = "placelearn/render.rs"]
+mod render;
+#[path = "placelearn/run.rs"]
+mod run;
+#[path = "placelearn/scan.rs"]
+mod scan;
+#[path = "placelearn/train.rs"]
+mod train;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Case-based acquisition of place knowledge: a simulated Nomad 200 with a 16-sonar ring builds
+/// evidence grids; a case library recognises places by registering grids.
+#[derive(Debug, Parser)]
+#[command(name = "placelearn", version, arg_required_else_help = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Draw an environment with its places, and optionally robot poses and sonar cones, to PNG
+    /// or SVG
+    Render(render::RenderArgs),
+    /// Simulate ring scans at a pose; print them, or write them as recorded-readings CSV
+    Scan(scan::ScanArgs),
+    /// Build an evidence grid at a pose with a sensing strategy; write PGM + YAML and PNG
+    Grid(grid::GridArgs),
+    /// Build a place library from simulated labelled grids or from recorded readings
+    Train(train::TrainArgs),
+    /// Load a library and recognise a grid, recorded readings or a simulated grid: print place,
+    /// score and position estimate
+    ///
+    /// The grid geometry and clamp are the library's; the sensor model, robot and sonar come from
+    /// --settings.
+    Recognize(recognize::RecognizeArgs),
+    /// Run one experiment file with a progress bar, writing its CSV and figures
+    Run(run::RunArgs),
+    /// Plot a results CSV
+    Plot(plot::PlotArgs),
+}
+
+/// A message on one line: newlines folded into spaces.
+fn one_line(message: &str) -> String {
+    message
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// The error and its causes on one line, leaving out a cause whose text is already shown (the
+/// harness's I/O errors print their source themselves).
+fn error_line(e: &anyhow::Error) -> String {
+    let mut out = String::new();
+    for cause in e.chain() {
+        let text = one_line(&cause.to_string());
+        if !out.contains(&text) {
+            if !out.is_empty() {
+                out.push_str(": ");
+            }
+            out.push_str(&text);
+        }
+    }
+    out
+}
+
+/// A clap error on one line: its first paragraph and any tip.
+fn clap_line(e: &clap::Error) -> String {
+    let text = e.render().to_string();
+    let mut paragraphs = text.split("\n\n");
+    let mut out = one_line(paragraphs.next().unwrap_or("invalid arguments"));
+    for tip in paragraphs.flat_map(str::lines).map(str::trim) {
+        if tip.starts_with("tip:") {
+            out.push_str("; ");
+            out.push_str(tip);
+        }
+    }
+    let out = out.strip_prefix("error: ").unwrap_or(&out).to_string();
+    format!("{out}; see --help")
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => {
+            let _ = e.print(); // --help, --version
+            return ExitCode::SUCCESS;
+        }
+        Err(e) if e.kind() == clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            let _ = e.print();
+            return ExitCode::from(2);
+        }
+        Err(e) => {
+            eprintln!("error: {}", clap_line(&e));
+            return ExitCode::from(2);
+        }
+    };
+    let result = match &cli.command {
+        Command::Render(a) => render::run(a),
+        Command::Scan(a) => scan::run(a),
+        Command::Grid(a) => grid::run(a),
+        Command::Train(a) => train::run(a),
+        Command::Recognize(a) => recognize::run(a),
+        Command::Run(a) => run::run(a),
+        Command::Plot(a) => plot::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {}", error_line(&e));
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,165 @@
+//! `placelearn recognize`: recognise the place of a grid, of recorded readings or of a simulated
+//! grid with a saved library.
+
+use crate::common::{SimArgs, Site, SiteArgs, StrategyArg, simulate_site};
+use crate::train::recorded_grid;
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use placelearn_grid::export::parse_pgm;
+use placelearn_grid::{EvidenceGrid, Point2, log_odds_from_probability};
+use placelearn_harness::HarnessError;
+use placelearn_harness::environment_file::load_environment;
+use placelearn_harness::readings_csv::read_readings;
+use placelearn_harness::settings::Settings;
+use placelearn_learner::{PlaceLibrary, Recognition};
+use std::path::{Path, PathBuf};
+
+/// Options of `recognize`.
+#[derive(Debug, Args)]
+#[command(group = clap::ArgGroup::new("input").required(true).args(["readings", "pgm", "environment"]))]
+pub struct RecognizeArgs {
+    /// Library file written by `placelearn train`
+    pub library: PathBuf,
+    /// Recognise each case of these recorded readings (CSV; a place label, if present, is
+    /// reported as the truth)
+    #[arg(long, value_name = "CSV")]
+    pub readings: Option<PathBuf>,
+    /// Recognise this grid image written by `placelearn grid` (its .yaml beside it gives the cell
+    /// size and position; without it the library's cell size and a centre at (0, 0) are assumed)
+    #[arg(long, value_name = "FILE.pgm")]
+    pub pgm: Option<PathBuf>,
+    /// Simulate a new grid in this environment file at the pose of --x/--y or --place
+    #[arg(long, value_name = "FILE")]
+    pub environment: Option<PathBuf>,
+    #[command(flatten)]
+    pub site: SiteArgs,
+    /// Sensing strategy of a simulated grid [default: one, or the settings file's]
+    #[arg(long, value_enum)]
+    pub strategy: Option<StrategyArg>,
+    #[command(flatten)]
+    pub sim: SimArgs,
+}
+
+fn line(r: &Recognition) -> String {
+    format!(
+        "place {}  score {:.3}  position ({:.3}, {:.3}) m  case {}",
+        r.place, r.score, r.estimated_position.x, r.estimated_position.y, r.case_index
+    )
+}
+
+/// A grid from a PGM image and its map_server YAML, for a library's geometry and clamp.
+fn pgm_grid(path: &Path, library: &PlaceLibrary, clamp: f32) -> Result<EvidenceGrid> {
+    let bytes = std::fs::read(path).map_err(|e| HarnessError::io(path, e))?;
+    let image = parse_pgm(&bytes)
+        .map_err(HarnessError::from)
+        .with_context(|| path.display().to_string())?;
+    let mut geometry = library.geometry().context("the library has no cases")?;
+    (geometry.rows, geometry.cols) = (image.height, image.width);
+    let mut origin = None;
+    let yaml = path.with_extension("yaml");
+    if let Ok(text) = std::fs::read_to_string(&yaml) {
+        for l in text.lines() {
+            if let Some(v) = l.strip_prefix("resolution:") {
+                geometry.cell_m = v
+                    .trim()
+                    .parse()
+                    .with_context(|| format!("{}: bad resolution {v:?}", yaml.display()))?;
+            } else if let Some(v) = l.strip_prefix("origin:") {
+                let v: Vec<f64> = v
+                    .trim()
+                    .trim_matches(['[', ']'])
+                    .split(',')
+                    .filter_map(|s| s.trim().parse().ok())
+                    .collect();
+                let [x, y, ..] = v[..] else {
+                    bail!("{}: bad origin {l:?}: expected [x, y, yaw]", yaml.display());
+                };
+                origin = Some(Point2::new(x, y));
+            }
+        }
+    }
+    let centre = origin.map_or(Point2::new(0.0, 0.0), |o| {
+        Point2::new(
+            o.x + geometry.cols as f64 * geometry.cell_m / 2.0,
+            o.y + geometry.rows as f64 * geometry.cell_m / 2.0,
+        )
+    });
+    let cells = image
+        .pixels
+        .iter()
+        .map(|&g| log_odds_from_probability(1.0 - f64::from(g) / 255.0) as f32)
+        .collect();
+    Ok(EvidenceGrid::from_log_odds(geometry, centre, clamp, cells).map_err(HarnessError::from)?)
+}
+
+/// The settings with the library's grid geometry and clamp.
+fn settings_for(library: &PlaceLibrary, mut s: Settings) -> Settings {
+    if let Some(first) = library.cases().first() {
+        let g = first.grid.geometry();
+        (s.grid.rows, s.grid.cols, s.grid.cell_m) = (g.rows, g.cols, g.cell_m);
+        s.grid.clamp_log_odds = first.grid.clamp_log_odds();
+    }
+    s
+}
+
+/// Runs `recognize`.
+pub fn run(args: &RecognizeArgs) -> Result<()> {
+    let site_given = args.site.place.is_some() || args.site.x.is_some();
+    if site_given && args.environment.is_none() {
+        bail!("--x/--y and --place simulate a grid: they need --environment FILE");
+    }
+    let settings = args.sim.settings(args.strategy)?;
+    let bytes = std::fs::read(&args.library).map_err(|e| HarnessError::io(&args.library, e))?;
+    let name = args.library.display().to_string();
+    let library = PlaceLibrary::from_bytes(&bytes).context(name.clone())?;
+    let settings = settings_for(&library, settings);
+    let recognise = |g: &EvidenceGrid| library.recognize(g).context(name.clone());
+    if let Some(csv) = &args.readings {
+        let cases = read_readings(csv, &settings.robot, &settings.sonar)?;
+        let (mut right, mut labelled) = (0, 0);
+        for case in &cases {
+            let r = recognise(&recorded_grid(csv, &settings, case)?)?;
+            let truth = match &case.place {
+                Some(p) => {
+                    labelled += 1;
+                    right += usize::from(*p == r.place);
+                    format!("  truth {p}")
+                }
+                None => String::new(),
+            };
+            println!("case_id {}  {}{truth}", case.case_id, line(&r));
+        }
+        if labelled > 0 {
+            println!("recognised {right} of {labelled} labelled cases");
+        }
+        return Ok(());
+    }
+    if let Some(pgm) = &args.pgm {
+        let clamp = settings.grid.clamp_log_odds;
+        println!("{}", line(&recognise(&pgm_grid(pgm, &library, clamp)?)?));
+        return Ok(());
+    }
+    let Some(env_path) = &args.environment else {
+        bail!("give --readings CSV, --pgm FILE or --environment FILE with a pose");
+    };
+    let env = load_environment(env_path)?;
+    let site = args.site.resolve(&env, &settings)?;
+    let (grid, positions) = simulate_site(&env, &settings, args.sim.seed, &site)?;
+    let r = recognise(&grid)?;
+    println!("{}", line(&r));
+    let truth = match site {
+        Site::Place { place, .. } => env.places()[place].name.clone(),
+        Site::Pose(_) => env
+            .places()
+            .iter()
+            .find(|p| p.region.contains(positions[0]))
+            .map_or("(no place)".into(), |p| p.name.clone()),
+    };
+    println!(
+        "truth {truth}  position ({:.3}, {:.3}) m  error {:.3} m",
+        positions[0].x,
+        positions[0].y,
+        positions[0].distance(r.estimated_position)
+    );
+    Ok(())
+}

@@ -1,0 +1,60 @@
+//! `placelearn run`: run one experiment file with a progress bar, writing its CSV and figures.
+
+use anyhow::Result;
+use clap::Args;
+use placelearn_harness::environment_file::place_names;
+use placelearn_harness::progress::TerminalProgress;
+use placelearn_harness::reproduce::run_experiment;
+use placelearn_harness::{Experiment, RunOptions, Scale, Workbench};
+use std::path::PathBuf;
+
+/// Options of `run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Experiment file (TOML), e.g. experiments/fig3.toml
+    pub experiment: PathBuf,
+    /// Output folder for <name>.csv and the figures
+    #[arg(short, long, value_name = "DIR", default_value = "results")]
+    pub output: PathBuf,
+    /// Run the small, fast version (the file's [quick] overrides)
+    #[arg(long)]
+    pub quick: bool,
+    /// Recompute every condition, ignoring those an interrupted run already finished
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// Runs `run`.
+pub fn run(args: &RunArgs) -> Result<()> {
+    let scale = if args.quick {
+        Scale::Quick
+    } else {
+        Scale::Full
+    };
+    let exp = Experiment::load(&args.experiment, scale, place_names)?;
+    let mut wb = Workbench::new();
+    let options = RunOptions {
+        force: args.force,
+        stop_after: None,
+    };
+    let progress = TerminalProgress::default();
+    if let Some(o) = run_experiment(&mut wb, &exp, &args.output, options, &progress)? {
+        let mut files = vec![format!("{}.csv", exp.name())];
+        files.extend(
+            exp.file
+                .figures
+                .iter()
+                .map(|f| format!("{0}.png, {0}.svg", f.file)),
+        );
+        println!(
+            "{}: {} condition(s) in {:.1} s ({} resumed); wrote {} in {}",
+            exp.name(),
+            o.results.conditions.len(),
+            o.elapsed.as_secs_f64(),
+            o.resumed,
+            files.join(", "),
+            args.output.display()
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,186 @@
+//! Shared plotting machinery: the embedded DejaVu font, PNG/SVG output (written atomically),
+//! the colour palette, point markers and text styles used by every figure.
+
+use crate::atomic_file::write_atomic;
+use crate::error::{HarnessError, Result};
+use plotters::coord::{CoordTranslate, Shift};
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use std::path::Path;
+use std::sync::Once;
+
+/// The font family every figure uses (DejaVu Sans, embedded: the machine may have no fonts).
+pub(crate) const FONT: &str = "sans-serif";
+
+/// Registers the embedded DejaVu Sans under [`FONT`], once per process.
+pub(crate) fn ensure_font() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        // The embedded fonts are valid TrueType; if registration ever failed, drawing text would
+        // report `FontUnavailable`, which becomes a `HarnessError::Plot`.
+        let _ = plotters::style::register_font(FONT, FontStyle::Normal, dejavu::sans::regular());
+        let _ = plotters::style::register_font(FONT, FontStyle::Bold, dejavu::sans::bold());
+    });
+}
+
+/// A drawing that can be rendered on any plotters backend.
+pub(crate) trait Figure {
+    /// Image size in pixels.
+    fn size(&self) -> (u32, u32);
+    /// Draws the whole figure on `root` (already the full image).
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String>;
+}
+
+/// Turns any displayable backend error into the message of a [`HarnessError::Plot`].
+pub(crate) fn msg<E: std::fmt::Display>(e: E) -> String {
+    e.to_string()
+}
+
+/// A plotting error on `path`.
+pub(crate) fn plot_error(path: &Path, message: impl Into<String>) -> HarnessError {
+    HarnessError::Plot {
+        path: path.to_path_buf(),
+        message: message.into(),
+    }
+}
+
+/// Renders `fig` to `path`: PNG or SVG by the file's extension, replacing the file atomically.
+pub(crate) fn write_figure(fig: &impl Figure, path: &Path) -> Result<()> {
+    ensure_font();
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default();
+    match ext.as_str() {
+        "png" => write_png(fig, path),
+        "svg" => {
+            let mut svg = String::new();
+            {
+                let root = SVGBackend::with_string(&mut svg, fig.size()).into_drawing_area();
+                fig.draw(&root)
+                    .and_then(|()| root.present().map_err(msg))
+                    .map_err(|m| plot_error(path, m))?;
+            }
+            write_atomic(path, svg.as_bytes())
+        }
+        other => Err(plot_error(
+            path,
+            format!("unknown image format {other:?}: use a .png or .svg file name"),
+        )),
+    }
+}
+
+/// Renders to a temporary PNG beside `path`, then renames it over `path`.
+fn write_png(fig: &impl Figure, path: &Path) -> Result<()> {
+    if let Some(dir) = path.parent()
+        && !dir.as_os_str().is_empty()
+    {
+        std::fs::create_dir_all(dir).map_err(|e| HarnessError::io(dir, e))?;
+    }
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    // The encoder picks the format from the extension, so the temporary name ends in `.png`.
+    let tmp = path.with_file_name(format!(".{stem}.tmp-{}.png", std::process::id()));
+    let drawn = {
+        let root = BitMapBackend::new(&tmp, fig.size()).into_drawing_area();
+        fig.draw(&root).and_then(|()| root.present().map_err(msg))
+    };
+    if let Err(m) = drawn {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(plot_error(path, m));
+    }
+    std::fs::rename(&tmp, path).map_err(|e| HarnessError::io(path, e))
+}
+
+/// Line colours: distinct, print-friendly, readable on white.
+pub(crate) const PALETTE: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(23, 190, 207),
+];
+
+/// The colour of series `i`.
+pub(crate) fn colour(i: usize) -> RGBColor {
+    PALETTE[i % PALETTE.len()]
+}
+
+/// The point marker of series `i`, centred on (0, 0) in pixels: filled circle, triangle,
+/// square, cross, open circle, then again.
+pub(crate) fn marker<DB: DrawingBackend>(
+    i: usize,
+    c: RGBColor,
+) -> DynElement<'static, DB, (i32, i32)> {
+    match i % 5 {
+        0 => Circle::new((0, 0), 4, c.filled()).into_dyn(),
+        1 => TriangleMarker::new((0, 0), 5, c.filled()).into_dyn(),
+        2 => Rectangle::new([(-4, -4), (4, 4)], c.filled()).into_dyn(),
+        3 => Cross::new((0, 0), 4, c.stroke_width(2)).into_dyn(),
+        _ => Circle::new((0, 0), 4, c.stroke_width(2)).into_dyn(),
+    }
+}
+
+/// A text style of the figure font at `size` pixels, black.
+pub(crate) fn text(size: f64) -> TextStyle<'static> {
+    TextStyle::from((FONT, size).into_font()).color(&BLACK)
+}
+
+/// A text style anchored at its centre.
+pub(crate) fn centred(size: f64) -> TextStyle<'static> {
+    text(size).pos(Pos::new(HPos::Center, VPos::Center))
+}
+
+/// Draws `title` centred in the top `height` pixels of `root` and returns the area below.
+pub(crate) fn title_band<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    height: u32,
+    size: f64,
+) -> Result<DrawingArea<DB, Shift>, String> {
+    let (top, rest) = root.split_vertically(height);
+    let (w, h) = top.dim_in_pixel();
+    top.draw_text(title, &centred(size), (w as i32 / 2, h as i32 / 2 + 2))
+        .map_err(msg)?;
+    Ok(rest)
+}
+
+/// Draws a one-pixel black frame just inside the edges of a chart's plotting area.
+pub(crate) fn frame<DB: DrawingBackend, CT: CoordTranslate>(
+    area: &DrawingArea<DB, CT>,
+) -> Result<(), String> {
+    let plot = area.strip_coord_spec();
+    let (w, h) = plot.dim_in_pixel();
+    plot.draw(&Rectangle::new(
+        [(0, 0), (w as i32 - 1, h as i32 - 1)],
+        BLACK.stroke_width(1),
+    ))
+    .map_err(msg)
+}
+
+/// Splits `text` into lines of at most `max_px` pixels at `size` (words separated by spaces).
+pub(crate) fn wrap<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    words: &str,
+    size: f64,
+    max_px: u32,
+) -> Vec<String> {
+    let style = text(size);
+    let width = |s: &str| area.estimate_text_size(s, &style).map_or(0, |(w, _)| w);
+    let mut lines: Vec<String> = Vec::new();
+    for word in words.split_whitespace() {
+        match lines.last_mut() {
+            Some(last) if width(&format!("{last} {word}")) <= max_px => {
+                last.push(' ');
+                last.push_str(word);
+            }
+            _ => lines.push(word.to_string()),
+        }
+    }
+    lines
+}

@@ -1,0 +1,260 @@
+//! Learning-curve figures (Figures 3, 4 and 5a): mean recognition accuracy or position error
+//! against the number of stored training cases, one line per condition, with 95% confidence
+//! intervals as error bars and the chance level as a dashed line.
+
+use super::canvas::{FONT, Figure, colour, frame, marker, msg, text, title_band};
+use crate::experiment::Measure;
+use crate::results_table::CurveRow;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// Image size of a learning-curve figure.
+pub(crate) const CURVE_SIZE: (u32, u32) = (800, 560);
+
+/// One point of a curve: training count, mean and 95% CI half-width.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct CurvePoint {
+    /// Number of stored training cases.
+    pub n: f64,
+    /// Mean over runs.
+    pub mean: f64,
+    /// Half-width of the 95% confidence interval.
+    pub ci: f64,
+}
+
+/// One line of a figure.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Line {
+    /// Legend entry; `None` for the only, unlabelled line.
+    pub label: Option<String>,
+    /// Points in increasing training count.
+    pub points: Vec<CurvePoint>,
+    /// Chance accuracy of this line's condition (1 / number of places), if known.
+    pub chance: Option<f64>,
+}
+
+impl Line {
+    /// The points of `rows` that measure `measure`, sorted by training count.
+    pub fn from_rows<'a>(
+        label: Option<String>,
+        rows: impl IntoIterator<Item = &'a CurveRow>,
+        measure: Measure,
+    ) -> Self {
+        let mut points: Vec<CurvePoint> = rows
+            .into_iter()
+            .filter(|r| r.measure == measure)
+            .map(|r| CurvePoint {
+                n: r.n_train as f64,
+                mean: r.mean,
+                ci: r.ci95,
+            })
+            .collect();
+        points.sort_by(|a, b| a.n.total_cmp(&b.n));
+        Self {
+            label,
+            points,
+            chance: None,
+        }
+    }
+}
+
+/// A learning-curve figure.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct CurvePlot {
+    /// Title above the plot.
+    pub title: String,
+    /// The y-axis measure.
+    pub measure: Measure,
+    /// The lines, in legend order.
+    pub lines: Vec<Line>,
+    /// Draw 95% confidence intervals.
+    pub error_bars: bool,
+}
+
+/// The y-axis label of a measure.
+pub(crate) fn measure_label(measure: Measure) -> &'static str {
+    match measure {
+        Measure::Accuracy => "Recognition accuracy",
+        Measure::PositionErrorM => "Error in estimated position (m)",
+    }
+}
+
+/// `1/k` when `p` is the reciprocal of a whole number `k`, else `p` to two decimals.
+fn fraction(p: f64) -> String {
+    let k = 1.0 / p;
+    if (k - k.round()).abs() < 1e-6 {
+        format!("1/{}", k.round())
+    } else {
+        format!("{p:.2}")
+    }
+}
+
+/// The chance levels of the lines, largest first, and whether they differ between lines.
+fn chance_levels(lines: &[Line]) -> (Vec<f64>, bool) {
+    let levels = super::select::distinct_levels(lines.iter().filter_map(|l| l.chance));
+    let differ = levels.len() > 1;
+    (levels, differ)
+}
+
+impl Figure for CurvePlot {
+    fn size(&self) -> (u32, u32) {
+        CURVE_SIZE
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        root.fill(&WHITE).map_err(msg)?;
+        let area = title_band(root, &self.title, 40, 19.0)?;
+        let x_max = self
+            .lines
+            .iter()
+            .flat_map(|l| l.points.iter().map(|p| p.n))
+            .fold(1.0, f64::max);
+        let y_max = match self.measure {
+            Measure::Accuracy => 1.0,
+            Measure::PositionErrorM => {
+                let top = self
+                    .lines
+                    .iter()
+                    .flat_map(|l| l.points.iter())
+                    .map(|p| p.mean + if self.error_bars { p.ci } else { 0.0 })
+                    .filter(|v| v.is_finite())
+                    .fold(0.0, f64::max);
+                (top * 1.08).max(0.1)
+            }
+        };
+        let x_end = x_max + 1.0;
+        let mut chart = ChartBuilder::on(&area)
+            .margin_left(12)
+            .margin_right(28)
+            .margin_bottom(10)
+            .x_label_area_size(52)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.0..x_end, 0.0..y_max)
+            .map_err(msg)?;
+        let x_fmt = |x: &f64| format!("{x:.0}");
+        let y_fmt = |y: &f64| match self.measure {
+            Measure::Accuracy => format!("{y:.1}"),
+            Measure::PositionErrorM if y_max < 1.0 => format!("{y:.2}"),
+            Measure::PositionErrorM => format!("{y:.1}"),
+        };
+        chart
+            .configure_mesh()
+            .light_line_style(TRANSPARENT)
+            .bold_line_style(RGBColor(232, 232, 232))
+            .axis_style(BLACK.stroke_width(1))
+            .x_labels(((x_end / 5.0).ceil() as usize + 1).clamp(2, 12))
+            .y_labels(11)
+            .x_label_formatter(&x_fmt)
+            .y_label_formatter(&y_fmt)
+            .label_style(text(14.0))
+            .axis_desc_style(text(16.0))
+            .x_desc("Number of training cases")
+            .y_desc(measure_label(self.measure))
+            .draw()
+            .map_err(msg)?;
+        // A closed frame around the plot, as in the paper.
+        frame(chart.plotting_area())?;
+        let grey = RGBColor(110, 110, 110).to_rgba();
+        let mut chance_label = None;
+        if self.measure == Measure::Accuracy {
+            let (levels, differ) = chance_levels(&self.lines);
+            for (k, &p) in levels.iter().enumerate() {
+                // Levels that differ between lines take the colour of their line.
+                let c = if differ {
+                    let i = self.lines.iter().position(|l| l.chance == Some(p));
+                    i.map_or(grey, |i| colour(i).mix(0.75))
+                } else {
+                    grey
+                };
+                chart
+                    .draw_series(DashedLineSeries::new(
+                        [(0.0, p), (x_end, p)],
+                        6,
+                        5,
+                        c.stroke_width(1),
+                    ))
+                    .map_err(msg)?;
+                if k == 0 {
+                    chance_label = Some(if differ {
+                        "chance level 1/k (dashed)".to_string()
+                    } else {
+                        format!("chance level ({})", fraction(p))
+                    });
+                }
+            }
+        }
+        let n_lines = self.lines.len();
+        for (i, line) in self.lines.iter().enumerate() {
+            let c = colour(i);
+            // Spread the error bars of different lines apart a little so they stay readable.
+            let dodge = if self.error_bars && n_lines > 1 {
+                (i as f64 - (n_lines - 1) as f64 / 2.0) * (0.5 / n_lines as f64)
+            } else {
+                0.0
+            };
+            let pts: Vec<(f64, f64)> = line.points.iter().map(|p| (p.n + dodge, p.mean)).collect();
+            if self.error_bars {
+                chart
+                    .draw_series(line.points.iter().map(|p| {
+                        let lo = (p.mean - p.ci).max(0.0);
+                        let hi = (p.mean + p.ci).min(y_max);
+                        ErrorBar::new_vertical(
+                            p.n + dodge,
+                            lo,
+                            p.mean,
+                            hi,
+                            c.mix(0.85).stroke_width(1),
+                            6,
+                        )
+                    }))
+                    .map_err(msg)?;
+            }
+            chart
+                .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))
+                .map_err(msg)?;
+            let series = chart
+                .draw_series(
+                    pts.iter()
+                        .map(|&p| EmptyElement::at(p) + marker::<DB>(i, c)),
+                )
+                .map_err(msg)?;
+            if let Some(label) = &line.label {
+                series.label(label.clone()).legend(move |(x, y)| {
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(-12, 0), (12, 0)], c.stroke_width(2))
+                        + marker::<DB>(i, c)
+                });
+            }
+        }
+        if let Some(label) = &chance_label {
+            // An empty series carries the chance entry, so that it comes last in the legend.
+            chart
+                .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
+                .map_err(msg)?
+                .label(label.clone())
+                .legend(move |(x, y)| {
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(-13, 0), (-6, 0)], grey.stroke_width(1))
+                        + PathElement::new(vec![(-3, 0), (3, 0)], grey.stroke_width(1))
+                        + PathElement::new(vec![(6, 0), (13, 0)], grey.stroke_width(1))
+                });
+        }
+        if chance_label.is_some() || self.lines.iter().any(|l| l.label.is_some()) {
+            let position = match self.measure {
+                Measure::Accuracy => SeriesLabelPosition::LowerRight,
+                Measure::PositionErrorM => SeriesLabelPosition::UpperRight,
+            };
+            chart
+                .configure_series_labels()
+                .position(position)
+                .margin(14)
+                .legend_area_size(34)
+                .label_font((FONT, 14.0))
+                .background_style(WHITE.mix(0.92))
+                .border_style(BLACK.stroke_width(1))
+                .draw()
+                .map_err(msg)?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,347 @@
+//! Runs the built `placelearn` binary on real files: every subcommand's outputs exist and make
+//! sense, and bad input gives a one-line error and a non-zero exit code, never a panic.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// Command-line arguments from a template: whitespace-separated words, each `{}` replaced by the
+/// next value (so values may contain spaces).
+macro_rules! args {
+    ($template:expr $(, $value:expr)* $(,)?) => {{
+        let mut values = vec![$(($value).to_string()),*].into_iter();
+        $template
+            .split_whitespace()
+            .map(|w| if w == "{}" { values.next().expect("a value per {}") } else { w.to_string() })
+            .collect::<Vec<String>>()
+    }};
+}
+
+const OFFICE_PLACES: [&str; 8] = [
+    "lower-left-room",
+    "lower-right-room",
+    "middle-right-room",
+    "upper-left-room",
+    "left-of-table",
+    "right-of-table",
+    "middle-left-room",
+    "upper-right-room",
+];
+
+fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn office() -> String {
+    workspace()
+        .join("configs/office.toml")
+        .display()
+        .to_string()
+}
+
+/// A fresh, empty folder for one test, removed when dropped.
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(name: &str) -> Self {
+        let dir =
+            std::env::temp_dir().join(format!("placelearn-cli-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        TempDir(dir)
+    }
+
+    /// The path of `name` inside, as an argument.
+    fn file(&self, name: &str) -> String {
+        self.0.join(name).display().to_string()
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// Exit code, standard output and standard error of one run.
+fn placelearn(args: &[String]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_placelearn"))
+        .args(args)
+        .output()
+        .expect("run placelearn");
+    let text = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
+    (
+        out.status.code().unwrap_or(-1),
+        text(&out.stdout),
+        text(&out.stderr),
+    )
+}
+
+/// Runs and expects success; returns standard output.
+fn ok(args: Vec<String>) -> String {
+    let (code, stdout, stderr) = placelearn(&args);
+    assert_eq!(code, 0, "{args:?}\nstdout: {stdout}\nstderr: {stderr}");
+    stdout
+}
+
+/// Runs and expects a one-line error and no panic; returns it.
+fn fails(args: Vec<String>) -> String {
+    let (code, stdout, stderr) = placelearn(&args);
+    assert_ne!(code, 0, "{args:?} should fail: {stdout}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(
+        stderr.trim_end().lines().count(),
+        1,
+        "not one line: {stderr}"
+    );
+    assert!(stderr.starts_with("error: "), "{stderr}");
+    stderr
+}
+
+/// Width and height of a PNG from its IHDR chunk.
+fn png_size(path: &str) -> (u32, u32) {
+    let b = std::fs::read(path).unwrap();
+    assert_eq!(&b[..8], b"\x89PNG\r\n\x1a\n", "{path} is not a PNG");
+    let be = |i: usize| u32::from_be_bytes(b[i..i + 4].try_into().unwrap());
+    (be(16), be(20))
+}
+
+/// The place names of `recognize` output lines (`... place <name>  score ...`).
+fn recognised_places(stdout: &str) -> Vec<String> {
+    stdout
+        .lines()
+        .filter_map(|l| l.split("place ").nth(1)?.split_whitespace().next())
+        .map(String::from)
+        .collect()
+}
+
+#[test]
+fn render_draws_the_office_with_poses_and_cones() {
+    let dir = TempDir::new("render");
+    let png = dir.file("office.png");
+    ok(args!(
+        "render {} -o {} --pose 2.5,2,90 --place left-of-table --cones",
+        office(),
+        png
+    ));
+    let (w, h) = png_size(&png);
+    assert!(
+        (300..=5000).contains(&w) && (200..=5000).contains(&h),
+        "{w} × {h}"
+    );
+    let svg = dir.file("office.svg");
+    ok(args!("render {} -o {}", office(), svg));
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
+}
+
+#[test]
+fn scan_prints_one_reading_per_sonar() {
+    let out = ok(args!("scan {} --x 2.5 --y 2 --heading-deg 90", office()));
+    let mut lines = out.lines();
+    let header = "case_id,scan_id,x_m,y_m,heading_deg,sensor,range_m,place";
+    assert_eq!(lines.next(), Some(header));
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 16);
+    for (i, row) in rows.iter().enumerate() {
+        assert_eq!(row[5], i.to_string());
+        let range: f64 = row[6].parse().unwrap();
+        assert!((0.15..=6.477).contains(&range), "{range}");
+    }
+}
+
+#[test]
+fn grid_writes_pgm_yaml_and_png() {
+    let dir = TempDir::new("grid");
+    let out = ok(args!(
+        "grid {} --place lower-left-room -o {}",
+        office(),
+        dir.file("g.pgm")
+    ));
+    assert!(out.contains("64 × 64 cells"), "{out}");
+    let bytes = std::fs::read(dir.file("g.pgm")).unwrap();
+    let header = b"P5\n64 64\n255\n";
+    assert_eq!(&bytes[..header.len()], header);
+    assert_eq!(bytes.len(), header.len() + 64 * 64);
+    let yaml = std::fs::read_to_string(dir.file("g.yaml")).unwrap();
+    assert!(
+        yaml.contains("image: g.pgm") && yaml.contains("resolution: 0.15"),
+        "{yaml}"
+    );
+    assert_eq!(png_size(&dir.file("g.png")), (256, 256));
+}
+
+#[test]
+fn train_on_simulated_cases_then_recognise_new_grids() {
+    let dir = TempDir::new("train");
+    let (lib, places) = (dir.file("lib.bin"), ["lower-left-room", "right-of-table"]);
+    let train = "train {} --places lower-left-room,right-of-table --cases-per-place 2 -o {}";
+    let out = ok(args!(train, office(), lib));
+    assert!(out.starts_with("stored 4 cases of 2 places"), "{out}");
+    // A new grid (another seed) in a trained place.
+    let recognise = "recognize {} --environment {} --place right-of-table --seed 2";
+    let out = ok(args!(recognise, lib, office()));
+    assert!(
+        places.contains(&recognised_places(&out)[0].as_str()),
+        "{out}"
+    );
+    assert!(out.lines().next().unwrap().contains(" m  case "), "{out}");
+    // A grid image written by `grid`.
+    let pgm = dir.file("g.pgm");
+    ok(args!("grid {} --x 2.5 --y 2 --seed 3 -o {}", office(), pgm));
+    let out = ok(args!("recognize {} --pgm {}", lib, pgm));
+    assert!(
+        places.contains(&recognised_places(&out)[0].as_str()),
+        "{out}"
+    );
+}
+
+#[test]
+fn train_and_recognise_from_recorded_readings() {
+    let dir = TempDir::new("readings");
+    let text = std::fs::read_to_string(workspace().join("configs/example-readings.csv")).unwrap();
+    let (head, body) = text.split_once('\n').unwrap();
+    // Cases 2, 5, 8 (one of each place) are the test set.
+    let split = |test: bool| {
+        let case = |l: &str| l.split(',').next().unwrap().parse::<u64>().unwrap();
+        let rows = body.lines().filter(|l| (case(l) % 3 == 2) == test);
+        std::iter::once(head)
+            .chain(rows)
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    let (train, test, lib) = (
+        dir.file("train.csv"),
+        dir.file("test.csv"),
+        dir.file("lib.bin"),
+    );
+    std::fs::write(&train, split(false)).unwrap();
+    std::fs::write(&test, split(true)).unwrap();
+    let out = ok(args!("train --readings {} -o {}", train, lib));
+    assert!(out.starts_with("stored 6 cases of 3 places"), "{out}");
+    let out = ok(args!("recognize {} --readings {}", lib, test));
+    let found = recognised_places(&out);
+    assert_eq!(found.len(), 3, "{out}");
+    assert!(
+        found.iter().all(|p| OFFICE_PLACES.contains(&p.as_str())),
+        "{out}"
+    );
+    assert!(
+        out.contains("recognised ") && out.contains(" of 3 labelled cases"),
+        "{out}"
+    );
+    // Unlabelled readings recorded with `scan --csv` are recognised too.
+    let csv = dir.file("new.csv");
+    ok(args!(
+        "scan {} --x 9.5 --y 6 --scans 45 --csv {}",
+        office(),
+        csv
+    ));
+    let out = ok(args!("recognize {} --readings {}", lib, csv));
+    assert_eq!(recognised_places(&out).len(), 1, "{out}");
+}
+
+#[test]
+fn run_a_tiny_experiment_then_plot_it() {
+    let dir = TempDir::new("run");
+    let exp = dir.file("tiny.toml");
+    let env = office().replace('\\', "/");
+    let text = format!(
+        "name = \"tiny\"\ntitle = \"Tiny\"\nenvironment = \"{env}\"\nseed = 7\n\
+         [settings.protocol]\nplaces = [\"lower-left-room\", \"right-of-table\"]\n\
+         grids_per_place = 3\nruns = 5\nn_train = 4\nn_test = 1\n\
+         [[figures]]\nfile = \"tiny-accuracy\"\ntitle = \"Tiny accuracy\"\n"
+    );
+    std::fs::write(&exp, text).unwrap();
+    let results = dir.file("results");
+    ok(args!("run {} -o {}", exp, results));
+    let csv = std::fs::read_to_string(dir.file("results/tiny.csv")).unwrap();
+    assert!(
+        csv.starts_with("study,n_train,measure,runs,mean,ci95,seed\n"),
+        "{csv}"
+    );
+    assert_eq!(csv.lines().count(), 1 + 4 * 2, "{csv}");
+    assert!(csv.contains("tiny,4,accuracy,5,"), "{csv}");
+    assert!(png_size(&dir.file("results/tiny-accuracy.png")).0 > 100);
+    let plot = dir.file("plot.png");
+    let csv_path = dir.file("results/tiny.csv");
+    ok(args!(
+        "plot {} -o {} --measure position_error_m",
+        csv_path,
+        plot
+    ));
+    assert!(png_size(&plot).0 > 100);
+}
+
+#[test]
+fn bad_input_gives_a_one_line_error() {
+    let dir = TempDir::new("bad");
+    let out = dir.file("out.png");
+    let e = fails(args!("render no-such-office.toml -o {}", out));
+    assert!(e.contains("no-such-office.toml"), "{e}");
+
+    let bad_env = dir.file("bad-env.toml");
+    std::fs::write(&bad_env, "name = \"x\"\nwalls = 3\n").unwrap();
+    let e = fails(args!("render {} -o {}", bad_env, out));
+    assert!(e.contains("bad-env.toml:2:"), "{e}");
+
+    let settings = dir.file("bad-settings.toml");
+    std::fs::write(&settings, "[sonar]\nerorr = 0.1\n").unwrap();
+    let e = fails(args!(
+        "scan {} --x 2.5 --y 2 --settings {}",
+        office(),
+        settings
+    ));
+    assert!(
+        e.contains("bad-settings.toml:2:") && e.contains("erorr"),
+        "{e}"
+    );
+
+    let e = fails(args!("scan {} --place kitchen", office()));
+    assert!(
+        e.contains("\"kitchen\"") && e.contains("lower-left-room"),
+        "{e}"
+    );
+
+    let e = fails(args!("grid {} --x 2.5 --y 2 --error -1 -o g.pgm", office()));
+    assert!(
+        e.contains("sonar.error") && e.contains("0 ≤ error < 1"),
+        "{e}"
+    );
+
+    let e = fails(args!("scan {} --x 0.1 --y 0.1", office()));
+    assert!(e.contains("overlaps"), "{e}");
+
+    let e = fails(args!("scna"));
+    assert!(e.contains("'scna'"), "{e}");
+    assert_eq!(placelearn(&args!("scna")).0, 2);
+
+    let e = fails(args!("recognize {} --pgm x.pgm", bad_env));
+    assert!(e.contains("not a place library"), "{e}");
+
+    let readings = dir.file("bad.csv");
+    let text = "case_id,scan_id,x_m,y_m,heading_deg,sensor,range_m,place\n0,0,1,1,0,16,1,a\n";
+    std::fs::write(&readings, text).unwrap();
+    let e = fails(args!("train --readings {} -o lib.bin", readings));
+    assert!(
+        e.contains("bad.csv:2:") && e.contains("sensor") && e.contains("0 to 15"),
+        "{e}"
+    );
+}
+
+#[test]
+fn every_subcommand_explains_its_options() {
+    for (sub, option) in [
+        ("render", "--cones"),
+        ("scan", "--heading-deg"),
+        ("grid", "--strategy"),
+        ("train", "--cases-per-place"),
+        ("recognize", "--readings"),
+        ("run", "--quick"),
+        ("plot", "--measure"),
+    ] {
+        let out = ok(args!("{} --help", sub));
+        assert!(
+            out.contains(option) && out.contains("[default"),
+            "{sub}: {out}"
+        );
+    }
+}
