@@ -478,7 +478,7 @@ fn metric_claims(r: Option<&StudyResults>) -> Vec<ClaimCheck> {
     } else {
         Verdict::NotReproduced
     };
-    let evidence = format!(
+    let mut evidence = format!(
         "area under the accuracy curve {} (F) vs {} (M/B); final accuracy {} ± {} vs {} ± {}. Rule: F has the larger area and its final CI lies above M/B's (partly: larger area only).",
         pct(area(&f)),
         pct(area(&mb)),
@@ -487,6 +487,34 @@ fn metric_claims(r: Option<&StudyResults>) -> Vec<ClaimCheck> {
         pct(lm.1),
         pct(lm.2)
     );
+    // Other clamps of the same study, reported beside the judged (first) condition.
+    let mut clamps: Vec<&str> = Vec::new();
+    for (c, _) in &r.conditions {
+        if let Some(v) = c.value("grid.clamp_log_odds")
+            && !clamps.contains(&v)
+        {
+            clamps.push(v);
+        }
+    }
+    for clamp in clamps.iter().skip(1) {
+        let at = |m: &str| {
+            curve(
+                r,
+                &[("learner.metric", m), ("grid.clamp_log_odds", clamp)],
+                Measure::Accuracy,
+            )
+        };
+        if let (Some(f), Some(mb)) = (at("ternary"), at("moravec-blackwell")) {
+            let _ = write!(
+                evidence,
+                " With clamp ±{clamp}: area {} (F) vs {} (M/B), final {} vs {}.",
+                pct(area(&f)),
+                pct(area(&mb)),
+                pct(last(&f).1),
+                pct(last(&mb).1)
+            );
+        }
+    }
     vec![ClaimCheck {
         claim: c6.into(),
         evidence,
@@ -516,7 +544,7 @@ fn hypothesis(claim: &str) -> &'static str {
             "With one-position grids and six places the curve does not reach 90% within 35 training cases, so the crossover at k = 6 is missing; the crossovers that exist lie close to a line."
         }
         "6" => {
-            "F counts agreement on confident cells, of which the large, confidently empty floor dominates; the Moravec/Blackwell match weighs the same cells by their certainty and in this simulation no cells are confident in opposite directions often enough for its unbounded penalties to hurt."
+            "The clamp on cell log-odds (±4 by default, p ≤ 0.982) bounds the Moravec/Blackwell penalty for two confidently opposite cells at log2(1 − 0.964²) ≈ −3.8 per cell instead of the paper's −∞, which removes the weakness the paper names. The `metric` study also runs a ±9 clamp (p ≤ 0.9999), where that penalty reaches about −11 per cell; the numbers for that clamp are in the table above (if M/B still keeps up with F there, the clamp is not the cause)."
         }
         "4a" => "The two-position advantage is measured by the mean accuracy over the whole curve.",
         "1" | "3" => "See the curves.",
