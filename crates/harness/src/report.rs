@@ -133,14 +133,14 @@ fn figure3_claims(r: Option<&StudyResults>) -> Vec<ClaimCheck> {
     let (first, end) = (acc[0], last(&acc));
     let to70 = cases_to(&acc, 0.7);
     let rises = end.1 - end.2 > first.1 + first.2;
-    let several = to70.is_none_or(|c| c > places as f64);
+    let several = to70.is_some_and(|c| c > places as f64);
     let v1 = match (rises, several) {
         (true, true) => Verdict::Reproduced,
         (true, false) => Verdict::Partly,
         _ => Verdict::NotReproduced,
     };
     let e1 = format!(
-        "accuracy {} ± {} after 1 case, {} ± {} after {}; 70% first reached after {} cases ({} places). Rule: the last point's CI lies above the first's, and 70% needs more cases than places.",
+        "accuracy {} ± {} after 1 case, {} ± {} after {}; 70% first reached after {} cases ({} places). Rule: the last point's CI lies above the first's, and 70% is reached but only after more cases than places.",
         pct(first.1),
         pct(first.2),
         pct(end.1),
@@ -361,6 +361,7 @@ fn figure5_claims(r: Option<&StudyResults>) -> Vec<ClaimCheck> {
         }
     }
     let mut slower_all = true;
+    let mut fewer_places_not_better = false;
     let mut e5a = Vec::new();
     let mut e5b = Vec::new();
     let mut linear = 0;
@@ -382,6 +383,9 @@ fn figure5_claims(r: Option<&StudyResults>) -> Vec<ClaimCheck> {
         }
         strategies += 1;
         let areas: Vec<f64> = curves.iter().map(|(_, c)| area(c)).collect();
+        if areas.last() >= areas.first() {
+            fewer_places_not_better = true;
+        }
         if !areas.windows(2).all(|w| w[1] < w[0]) {
             slower_all = false;
         }
@@ -421,6 +425,8 @@ fn figure5_claims(r: Option<&StudyResults>) -> Vec<ClaimCheck> {
     }
     let v5a = if strategies == 0 {
         Verdict::NotRun
+    } else if fewer_places_not_better {
+        Verdict::NotReproduced
     } else if slower_all {
         Verdict::Reproduced
     } else {
@@ -439,7 +445,7 @@ fn figure5_claims(r: Option<&StudyResults>) -> Vec<ClaimCheck> {
         ClaimCheck {
             claim: c5a.into(),
             evidence: format!(
-                "{}. Rule: the area under the curve falls with every added place.",
+                "{}. Rule: the area under the curve falls with every added place (partly: it falls from the fewest to the most places but not at every step; not reproduced: it does not fall overall).",
                 e5a.join("; ")
             ),
             verdict: v5a,
@@ -513,6 +519,15 @@ fn metric_claims(r: Option<&StudyResults>) -> Vec<ClaimCheck> {
                 pct(last(&f).1),
                 pct(last(&mb).1)
             );
+            let _ = write!(
+                evidence,
+                "{}",
+                if area(&mb) >= area(&f) {
+                    " M/B is not behind F at this clamp either, so the clamp does not explain the result."
+                } else {
+                    " F is ahead at this clamp: the clamp is part of the explanation."
+                }
+            );
         }
     }
     vec![ClaimCheck {
@@ -535,16 +550,16 @@ pub fn check_claims(outcomes: &[(Experiment, StudyOutcome)]) -> Vec<ClaimCheck> 
 fn hypothesis(claim: &str) -> &'static str {
     match claim.split('.').next().unwrap_or("") {
         "2" => {
-            "The paper's office (Figure 1) is not in its text; in this office the rooms share size, doors and some furniture, and the table areas are mirror images, so some grids of different places match better than grids of the same place seen from another position. The accuracy ceiling depends on how alike the places are, which the paper does not quantify."
+            "The paper's office (Figure 1) is not in its text. In this office the right-hand rooms share size and door position, and open floor dominates every grid, so grids of different places can match better than grids of the same place seen from another position. The accuracy ceiling depends on how alike the places are, which the paper does not quantify."
         }
         "4b" | "4c" => {
-            "Noise here is independent per reading and each grid fuses 720 (or 1440) readings, so the evidence grid averages it away; larger noise also spreads the occupied arcs over more cells, which makes registration of grids taken at different sub-cell offsets more tolerant. The paper's simulator (the Nomad software) may model noise differently (e.g. per scan, or correlated), which the text does not say."
+            "Noise here is independent per reading and each grid fuses 720 (or 1440) readings, so the evidence grid averages it away; larger noise also spreads the occupied arcs over more cells, which may make registration of grids taken at different sub-cell offsets more tolerant. A confound: a noisy echo pushed beyond the maximum range (6.477 m) becomes \"no echo\" and is ignored, so high noise also removes some far-wall evidence (at error 0.45 most echoes beyond about 4.5 m can be lost). The paper's simulator may model noise differently (per scan, or correlated), which the text does not say."
         }
         "5b" => {
-            "With one-position grids and six places the curve does not reach 90% within 35 training cases, so the crossover at k = 6 is missing; the crossovers that exist lie close to a line."
+            "A crossover that is \"not reached\" means the curve stays below 90% within the training cases the protocol stores; the rule then cannot call the trend linear even if the crossovers that exist lie on a line. A longer protocol (more training cases, a larger pool) would settle it."
         }
         "6" => {
-            "The clamp on cell log-odds (±4 by default, p ≤ 0.982) bounds the Moravec/Blackwell penalty for two confidently opposite cells at log2(1 − 0.964²) ≈ −3.8 per cell instead of the paper's −∞, which removes the weakness the paper names. The `metric` study also runs a ±9 clamp (p ≤ 0.9999), where that penalty reaches about −11 per cell; the numbers for that clamp are in the table above (if M/B still keeps up with F there, the clamp is not the cause)."
+            "The clamp on cell log-odds (±4 by default, p ≤ 0.982) bounds the Moravec/Blackwell penalty for two confidently opposite cells at log2(1 − 0.964²) ≈ −3.8 per cell instead of the paper's −∞, which removes the weakness the paper names. The `metric` study also runs a ±9 clamp (p ≤ 0.9999), where that penalty reaches about −11 per cell; the table above says whether that changes the comparison. Other candidates: F counts agreement on confident cells, which the large, confidently empty floor dominates, while M/B weighs the same cells by their certainty; and few cells are confident in opposite directions after registration."
         }
         "4a" => "The two-position advantage is measured by the mean accuracy over the whole curve.",
         "1" | "3" => "See the curves.",
