@@ -47,6 +47,11 @@ pub fn subsets(n: usize, k: usize) -> Vec<Vec<usize>> {
 }
 
 /// The partition of one run: `(test, train in storage order)`.
+///
+/// # Panics
+///
+/// When the pool is smaller than `n_test + n_train`; [`crate::settings::Settings::validate`]
+/// rejects such settings before any work starts.
 pub fn partition(
     pool: &[usize],
     protocol: &ProtocolSettings,
@@ -54,6 +59,12 @@ pub fn partition(
     subset: usize,
     run: usize,
 ) -> (Vec<usize>, Vec<usize>) {
+    assert!(
+        pool.len() >= protocol.n_test + protocol.n_train,
+        "pool of {} grids is smaller than n_test + n_train = {} (unvalidated settings)",
+        pool.len(),
+        protocol.n_test + protocol.n_train
+    );
     let mut order = pool.to_vec();
     order.shuffle(&mut rng_for(
         seed,
@@ -153,5 +164,35 @@ mod tests {
         assert!(test.iter().all(|t| !train.contains(t)));
         assert_eq!(partition(&pool, &p, 9, 0, 3), (test.clone(), train.clone()));
         assert_ne!(partition(&pool, &p, 9, 0, 4), (test, train));
+    }
+}
+
+#[cfg(test)]
+mod unbiased_partitions {
+    use super::*;
+
+    /// With one stored case, accuracy depends only on the partitions: its expectation is
+    /// (g − 1)/(N − 1) for g grids per place out of N. A biased shuffle or seed would show.
+    #[test]
+    fn one_case_accuracy_matches_its_expectation() {
+        let p = ProtocolSettings {
+            n_train: 33,
+            n_test: 3,
+            ..ProtocolSettings::default()
+        };
+        let pool: Vec<usize> = (0..36).collect();
+        let runs = 40_000;
+        let mut same = 0usize;
+        for run in 0..runs {
+            let (test, train) = partition(&pool, &p, 1995, 0, run);
+            same += test.iter().filter(|&&t| t / 6 == train[0] / 6).count();
+        }
+        let rate = same as f64 / (runs * 3) as f64;
+        let expected = 5.0 / 35.0;
+        // Standard error ≈ 0.001 at 40 000 runs; allow 5 of them.
+        assert!(
+            (rate - expected).abs() < 0.005,
+            "rate {rate}, expected {expected}"
+        );
     }
 }

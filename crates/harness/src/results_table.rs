@@ -43,7 +43,7 @@ pub fn curve_rows(curve: &LearningCurve) -> Vec<CurveRow> {
 /// The CSV header for a study with sweep `keys`.
 pub fn header(keys: &[String]) -> String {
     let mut cols = vec!["study".to_string()];
-    cols.extend(keys.iter().cloned());
+    cols.extend(keys.iter().map(|k| csv_field(k)));
     cols.extend(["n_train", "measure", "runs", "mean", "ci95", "seed"].map(String::from));
     cols.join(",")
 }
@@ -59,7 +59,7 @@ pub fn condition_lines(
     let mut out = String::new();
     for r in rows {
         let mut cols = vec![study.to_string()];
-        cols.extend(values.iter().map(|(_, v)| v.clone()));
+        cols.extend(values.iter().map(|(_, v)| csv_field(v)));
         cols.push(r.n_train.to_string());
         cols.push(r.measure.name().to_string());
         cols.push(r.runs.to_string());
@@ -70,6 +70,15 @@ pub fn condition_lines(
         out.push('\n');
     }
     out
+}
+
+/// A CSV field, quoted when it holds a comma, a quote or a line break.
+pub fn csv_field(v: &str) -> String {
+    if v.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", v.replace('"', "\"\""))
+    } else {
+        v.to_string()
+    }
 }
 
 /// Reads back the rows of a CSV written by [`condition_lines`] (with its header), checking that
@@ -109,4 +118,28 @@ pub fn parse_rows(path: &Path, text: &str, keys: usize) -> Result<Vec<CurveRow>>
         });
     }
     Ok(rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rows_round_trip_even_with_commas_in_labels() {
+        let values = vec![("protocol.places".to_string(), "a,b \"c\"".to_string())];
+        let rows = vec![CurveRow {
+            n_train: 3,
+            measure: Measure::PositionErrorM,
+            runs: 40,
+            mean: 0.1 + 0.2,
+            ci95: 1e-17,
+        }];
+        let text = format!(
+            "{}\n{}",
+            header(&["protocol.places".into()]),
+            condition_lines("s", &values, 9, &rows)
+        );
+        assert!(text.contains("\"a,b \"\"c\"\"\""), "{text}");
+        assert_eq!(parse_rows(Path::new("x.csv"), &text, 1).unwrap(), rows);
+    }
 }

@@ -43,7 +43,8 @@ impl GridSettings {
     }
 }
 
-/// Which cell match, in files: `kind = "ternary"` (with `tau`) or `kind = "moravec-blackwell"`.
+/// Which cell match, in files: `learner.metric = "ternary"` (with `learner.tau`) or
+/// `learner.metric = "moravec-blackwell"`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum MetricKind {

@@ -80,11 +80,16 @@ impl std::fmt::Debug for Workbench {
     }
 }
 
-/// FNV-1a hash of a string, for file names of partial results.
-fn fnv(s: &str) -> u64 {
-    s.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+/// FNV-1a hash of bytes, for file names of partial results.
+fn fnv_bytes(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
         (h ^ b as u64).wrapping_mul(0x100_0000_01b3)
     })
+}
+
+/// FNV-1a hash of a string.
+fn fnv(s: &str) -> u64 {
+    fnv_bytes(s.as_bytes())
 }
 
 /// Folder of the finished conditions of an unfinished study.
@@ -183,11 +188,17 @@ impl Workbench {
         let mut conditions = Vec::with_capacity(exp.conditions.len());
         let (mut resumed, mut computed) = (0, 0);
         for (i, c) in exp.conditions.iter().enumerate() {
+            // Everything the condition's rows depend on: settings, seed, the environment file's
+            // bytes and this build's version, so a rerun after an edit does not reuse stale rows.
+            let env_bytes = std::fs::read(&exp.environment_path)
+                .map_err(|e| HarnessError::io(&exp.environment_path, e))?;
             let fingerprint = format!(
-                "{}|{:?}|{}",
+                "{}|{:?}|{}|{:016x}|{}",
                 exp.environment_path.display(),
                 c.settings,
-                exp.file.seed
+                exp.file.seed,
+                fnv_bytes(&env_bytes),
+                env!("CARGO_PKG_VERSION")
             );
             let file = partial.join(format!("{i:03}-{:016x}.csv", fnv(&fingerprint)));
             let rows = if file.exists() {

@@ -27,7 +27,7 @@ fn expect(body: &str, needles: &[&str]) {
 
 #[test]
 fn unknown_key_names_line_and_key() {
-    // Line 5: the header takes 4 lines.
+    // Line 6: the header takes 4 lines, then the table header.
     expect("[settings.sonar]\nerorr = 0.1\n", &["bad.toml:6:", "erorr"]);
 }
 

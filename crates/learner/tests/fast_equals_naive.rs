@@ -12,13 +12,14 @@ use proptest::strategy::Union;
 
 /// One cell: often at the prior, often confident, sometimes exactly on (or one ulp either side
 /// of) the classification boundary.
-fn cell(threshold: f32, prior_weight: u32) -> BoxedStrategy<f32> {
+fn cell(threshold: f32, prior_weight: u32, clamp: f32) -> BoxedStrategy<f32> {
     let t = threshold;
     Union::new_weighted(vec![
         (prior_weight, Just(0.0f32).boxed()),
-        (3, (t..4.0f32).boxed()),
-        (3, (-4.0f32..-t).boxed()),
-        (2, (-4.0f32..4.0).boxed()),
+        (3, (t..clamp).boxed()),
+        (3, (-clamp..-t).boxed()),
+        (2, (-clamp..clamp).boxed()),
+        (1, prop::sample::select(vec![clamp, -clamp]).boxed()),
         (
             1,
             prop::sample::select(vec![
@@ -48,15 +49,18 @@ fn case() -> impl Strategy<Value = Case> {
     let rows = 1usize..=14;
     let cols = prop_oneof![1usize..=12, 60usize..=70, 124usize..=131];
     let prior = prop_oneof![Just(1u32), Just(6), Just(30)];
-    (tau, rows, cols, prior).prop_flat_map(|(tau, rows, cols, prior)| {
+    // Clamps of the studies (±4, ±9) and beyond, where Moravec/Blackwell certainties near ±1
+    // stress its bounds.
+    let clamp = prop_oneof![Just(4.0f32), Just(9.0f32), Just(20.0f32)];
+    (tau, rows, cols, prior, clamp).prop_flat_map(|(tau, rows, cols, prior, clamp)| {
         let t = log_odds_threshold(tau);
         let geometry = GridGeometry {
             rows,
             cols,
             cell_m: 0.15,
         };
-        let grid = prop::collection::vec(cell(t, prior), rows * cols).prop_map(move |v| {
-            EvidenceGrid::from_log_odds(geometry, Point2::new(0.0, 0.0), 4.0, v).unwrap()
+        let grid = prop::collection::vec(cell(t, prior, clamp), rows * cols).prop_map(move |v| {
+            EvidenceGrid::from_log_odds(geometry, Point2::new(0.0, 0.0), clamp, v).unwrap()
         });
         let window = (0..=rows + 3, 0..=cols + 3).prop_map(|(r, c)| RegistrationWindow::new(r, c));
         (grid.clone(), grid, window).prop_map(move |(short, stored, window)| Case {
