@@ -35,6 +35,10 @@ pub enum Measure {
     Accuracy,
     /// Distance between the true and the estimated position, metres.
     PositionErrorM,
+    /// Per-run accuracy averaged over the whole curve (1 … n_train stored cases): the
+    /// normalised area under the learning curve, with its own 95% CI over runs. One row per
+    /// condition, at the largest n_train.
+    AccuracyArea,
 }
 
 impl Measure {
@@ -43,6 +47,7 @@ impl Measure {
         match self {
             Measure::Accuracy => "accuracy",
             Measure::PositionErrorM => "position_error_m",
+            Measure::AccuracyArea => "accuracy_area",
         }
     }
 }

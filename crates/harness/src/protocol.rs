@@ -23,6 +23,8 @@ pub struct CurvePoint {
 pub struct LearningCurve {
     /// One point per number of training cases, from 1.
     pub points: Vec<CurvePoint>,
+    /// Per-run accuracy averaged over all training counts (area under the curve).
+    pub accuracy_area: RunningStats,
 }
 
 /// All `k`-subsets of `0..n`, in lexicographic order.
@@ -96,6 +98,7 @@ pub fn run_protocol(
     let mut points = vec![CurvePoint::default(); protocol.n_train];
     let mut correct = vec![0usize; protocol.n_train];
     let mut error_sum = vec![0.0f64; protocol.n_train];
+    let mut accuracy_area = RunningStats::default();
     for (s, places) in place_sets.iter().enumerate() {
         let pool = dataset.pool(places);
         for run in 0..protocol.runs {
@@ -125,9 +128,14 @@ pub fn run_protocol(
                 points[k].accuracy.push(correct[k] as f64 / n_test);
                 points[k].position_error_m.push(error_sum[k] / n_test);
             }
+            let total: usize = correct.iter().sum();
+            accuracy_area.push(total as f64 / (n_test * protocol.n_train as f64));
         }
     }
-    LearningCurve { points }
+    LearningCurve {
+        points,
+        accuracy_area,
+    }
 }
 
 #[cfg(test)]

@@ -71,6 +71,28 @@ pub fn area(curve: &[Point]) -> f64 {
     curve.iter().map(|p| p.1).sum::<f64>() / curve.len().max(1) as f64
 }
 
+/// Mean accuracy over the whole curve with its 95% CI over runs (the `accuracy_area` row) of
+/// the first condition matching `filter`.
+pub fn area_stat(results: &StudyResults, filter: &[(&str, &str)]) -> Option<(f64, f64)> {
+    let (_, rows) = results
+        .conditions
+        .iter()
+        .find(|(c, _)| filter.iter().all(|(k, v)| c.value(k) == Some(v)))?;
+    rows.iter()
+        .find(|r| r.measure == Measure::AccuracyArea)
+        .map(|r| (r.mean, r.ci95))
+}
+
+/// True when `a` exceeds `b` by more than the 95% CI of their difference (treating the two as
+/// independent, which is conservative for the paired runs of this harness).
+pub fn clearly_above(a: (f64, f64), b: (f64, f64)) -> bool {
+    a.0 - b.0 > (a.1 * a.1 + b.1 * b.1).sqrt()
+}
+
+fn pct_ci(s: (f64, f64)) -> String {
+    format!("{} ± {}", pct(s.0), pct(s.1))
+}
+
 /// Training cases at which the curve first reaches `level` (interpolated).
 pub fn cases_to(curve: &[Point], level: f64) -> Option<f64> {
     let xy: Vec<(f64, f64)> = curve.iter().map(|p| (p.0 as f64, p.1)).collect();
@@ -232,15 +254,18 @@ fn figure4_claims(r: Option<&StudyResults>) -> Vec<ClaimCheck> {
     };
     let mut lines = Vec::new();
     let mut faster = 0;
+    let area_of =
+        |pos: &str, e: &str| area_stat(r, &[("strategy.positions", pos), ("sonar.error", e)]);
     for e in &errors {
-        if let (Some(one), Some(two)) = (get("1", e), get("2", e)) {
-            let (a1, a2) = (area(&one), area(&two));
-            if a2 > a1 {
+        if let (Some(one), Some(two), Some(a1), Some(a2)) =
+            (get("1", e), get("2", e), area_of("1", e), area_of("2", e))
+        {
+            if clearly_above(a2, a1) {
                 faster += 1;
             }
             lines.push(format!(
                 "error {e}: mean accuracy over the curve {} (one) vs {} (two); cases to 90%: {} vs {}; final {} vs {}",
-                pct(a1), pct(a2), fmt_cases(cases_to(&one, 0.9)), fmt_cases(cases_to(&two, 0.9)), pct(last(&one).1), pct(last(&two).1)
+                pct_ci(a1), pct_ci(a2), fmt_cases(cases_to(&one, 0.9)), fmt_cases(cases_to(&two, 0.9)), pct(last(&one).1), pct(last(&two).1)
             ));
         }
     }
@@ -255,7 +280,7 @@ fn figure4_claims(r: Option<&StudyResults>) -> Vec<ClaimCheck> {
         Verdict::NotReproduced
     };
     let e4a = format!(
-        "{}. Rule: two-position has the larger area under the curve at all {n} noise levels (it does at {faster}).",
+        "{}. Rule: two-position's mean accuracy over the curve exceeds one-position's by more than the 95% CI of the difference at all {n} noise levels (it does at {faster}).",
         lines.join("; ")
     );
     let (lo, hi) = (
@@ -265,15 +290,14 @@ fn figure4_claims(r: Option<&StudyResults>) -> Vec<ClaimCheck> {
     let mut slowed = 0;
     let mut detail = Vec::new();
     for pos in ["1", "2"] {
-        if let (Some(a), Some(b)) = (get(pos, &lo), get(pos, &hi)) {
-            let diff = area(&a) - area(&b);
-            if diff > 0.0 {
+        if let (Some(a), Some(b)) = (area_of(pos, &lo), area_of(pos, &hi)) {
+            if clearly_above(a, b) {
                 slowed += 1;
             }
             detail.push(format!(
-                "{pos}-position: area {} at error {lo}, {} at error {hi}",
-                pct(area(&a)),
-                pct(area(&b))
+                "{pos}-position: mean accuracy over the curve {} at error {lo}, {} at error {hi}",
+                pct_ci(a),
+                pct_ci(b)
             ));
         }
     }
@@ -283,7 +307,7 @@ fn figure4_claims(r: Option<&StudyResults>) -> Vec<ClaimCheck> {
         _ => Verdict::NotReproduced,
     };
     let e4b = format!(
-        "{}. Rule: the area under the curve is smaller at the highest noise for both strategies.",
+        "{}. Rule: the mean accuracy over the curve is lower at the highest noise than at the lowest, by more than the 95% CI of the difference, for both strategies.",
         detail.join("; ")
     );
     let (v4c, e4c) = match (get("1", &lo), get("1", &hi)) {
@@ -382,17 +406,29 @@ fn figure5_claims(r: Option<&StudyResults>) -> Vec<ClaimCheck> {
             continue;
         }
         strategies += 1;
-        let areas: Vec<f64> = curves.iter().map(|(_, c)| area(c)).collect();
-        if areas.last() >= areas.first() {
+        let areas: Vec<(f64, f64)> = ks
+            .iter()
+            .filter_map(|k| {
+                area_stat(
+                    r,
+                    &[("strategy.positions", pos), ("protocol.subset_size", k)],
+                )
+            })
+            .collect();
+        if areas.len() < 2 || !clearly_above(areas[0], areas[areas.len() - 1]) {
             fewer_places_not_better = true;
         }
-        if !areas.windows(2).all(|w| w[1] < w[0]) {
+        if !areas.windows(2).all(|w| clearly_above(w[0], w[1])) {
             slower_all = false;
         }
         e5a.push(format!(
-            "{pos}-position area under the curve for k = {}: {}",
+            "{pos}-position mean accuracy over the curve for k = {}: {}",
             ks.join(", "),
-            areas.iter().map(|a| pct(*a)).collect::<Vec<_>>().join(", ")
+            areas
+                .iter()
+                .map(|a| pct_ci(*a))
+                .collect::<Vec<_>>()
+                .join(", ")
         ));
         let cross: Vec<(f64, Option<f64>)> =
             curves.iter().map(|(k, c)| (*k, cases_to(c, 0.9))).collect();
@@ -445,7 +481,7 @@ fn figure5_claims(r: Option<&StudyResults>) -> Vec<ClaimCheck> {
         ClaimCheck {
             claim: c5a.into(),
             evidence: format!(
-                "{}. Rule: the area under the curve falls with every added place (partly: it falls from the fewest to the most places but not at every step; not reproduced: it does not fall overall).",
+                "{}. Rule: the mean accuracy over the curve falls with every added place by more than the 95% CI of the difference (partly: it falls clearly from the fewest to the most places but not at every step; not reproduced: not even that).",
                 e5a.join("; ")
             ),
             verdict: v5a,
@@ -477,17 +513,19 @@ fn metric_claims(r: Option<&StudyResults>) -> Vec<ClaimCheck> {
         return vec![not_run(c6, "metric")];
     };
     let (lf, lm) = (last(&f), last(&mb));
-    let verdict = if area(&f) > area(&mb) && lf.1 - lf.2 > lm.1 + lm.2 {
+    let af = area_stat(r, &[("learner.metric", "ternary")]).unwrap_or((area(&f), 0.0));
+    let am = area_stat(r, &[("learner.metric", "moravec-blackwell")]).unwrap_or((area(&mb), 0.0));
+    let verdict = if clearly_above(af, am) && lf.1 - lf.2 > lm.1 + lm.2 {
         Verdict::Reproduced
-    } else if area(&f) > area(&mb) {
+    } else if clearly_above(af, am) {
         Verdict::Partly
     } else {
         Verdict::NotReproduced
     };
     let mut evidence = format!(
-        "area under the accuracy curve {} (F) vs {} (M/B); final accuracy {} ± {} vs {} ± {}. Rule: F has the larger area and its final CI lies above M/B's (partly: larger area only).",
-        pct(area(&f)),
-        pct(area(&mb)),
+        "mean accuracy over the curve {} (F) vs {} (M/B); final accuracy {} ± {} vs {} ± {}. Rule: F's mean accuracy over the curve exceeds M/B's by more than the 95% CI of the difference and its final CI lies above M/B's (partly: the first only).",
+        pct_ci(af),
+        pct_ci(am),
         pct(lf.1),
         pct(lf.2),
         pct(lm.1),

@@ -37,6 +37,13 @@ pub fn curve_rows(curve: &LearningCurve) -> Vec<CurveRow> {
             });
         }
     }
+    rows.push(CurveRow {
+        n_train: curve.points.len(),
+        measure: Measure::AccuracyArea,
+        runs: curve.accuracy_area.count(),
+        mean: curve.accuracy_area.mean(),
+        ci95: curve.accuracy_area.ci95(),
+    });
     rows
 }
 
@@ -107,6 +114,7 @@ pub fn parse_rows(path: &Path, text: &str, keys: usize) -> Result<Vec<CurveRow>>
         let measure = match field(1) {
             "accuracy" => Measure::Accuracy,
             "position_error_m" => Measure::PositionErrorM,
+            "accuracy_area" => Measure::AccuracyArea,
             other => return Err(bad(format!("unknown measure {other:?}"))),
         };
         rows.push(CurveRow {

@@ -258,7 +258,7 @@ fn run_a_tiny_experiment_then_plot_it() {
         csv.starts_with("study,n_train,measure,runs,mean,ci95,seed\n"),
         "{csv}"
     );
-    assert_eq!(csv.lines().count(), 1 + 4 * 2, "{csv}");
+    assert_eq!(csv.lines().count(), 1 + 4 * 2 + 1, "{csv}");
     assert!(csv.contains("tiny,4,accuracy,5,"), "{csv}");
     assert!(png_size(&dir.file("results/tiny-accuracy.png")).0 > 100);
     let plot = dir.file("plot.png");

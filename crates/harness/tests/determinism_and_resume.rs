@@ -40,8 +40,8 @@ fn csv_is_identical_for_one_and_two_threads_and_reruns() {
     assert_eq!(two, again);
     assert_eq!(
         one.lines().count(),
-        1 + 2 * 6 * 2,
-        "header + conditions × n_train × measures"
+        1 + 2 * (6 * 2 + 1),
+        "header + conditions × (n_train × 2 measures + area)"
     );
     let _ = std::fs::remove_dir_all(dir);
 }

@@ -86,9 +86,14 @@ fn killed_run_resumes_to_the_uninterrupted_csv() {
             done.len()
         );
         for f in &done {
-            // Each finished condition is whole: header + 4 training counts × 2 measures.
+            // Each finished condition is whole: header + 4 training counts × 2 measures + area.
             let text = std::fs::read_to_string(f).unwrap();
-            assert_eq!(text.lines().count(), 1 + 4 * 2, "{}: {text}", f.display());
+            assert_eq!(
+                text.lines().count(),
+                1 + 4 * 2 + 1,
+                "{}: {text}",
+                f.display()
+            );
             assert!(reference.contains(text.lines().nth(1).unwrap()), "{text}");
         }
     } else {

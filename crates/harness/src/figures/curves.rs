@@ -76,6 +76,7 @@ pub(crate) fn measure_label(measure: Measure) -> &'static str {
     match measure {
         Measure::Accuracy => "Recognition accuracy",
         Measure::PositionErrorM => "Error in estimated position (m)",
+        Measure::AccuracyArea => "Mean accuracy over the curve",
     }
 }
 
@@ -110,7 +111,7 @@ impl Figure for CurvePlot {
             .flat_map(|l| l.points.iter().map(|p| p.n))
             .fold(1.0, f64::max);
         let y_max = match self.measure {
-            Measure::Accuracy => 1.0,
+            Measure::Accuracy | Measure::AccuracyArea => 1.0,
             Measure::PositionErrorM => {
                 let top = self
                     .lines
@@ -133,7 +134,7 @@ impl Figure for CurvePlot {
             .map_err(msg)?;
         let x_fmt = |x: &f64| format!("{x:.0}");
         let y_fmt = |y: &f64| match self.measure {
-            Measure::Accuracy => format!("{y:.1}"),
+            Measure::Accuracy | Measure::AccuracyArea => format!("{y:.1}"),
             Measure::PositionErrorM if y_max < 1.0 => format!("{y:.2}"),
             Measure::PositionErrorM => format!("{y:.1}"),
         };
@@ -241,7 +242,7 @@ impl Figure for CurvePlot {
         }
         if chance_label.is_some() || self.lines.iter().any(|l| l.label.is_some()) {
             let position = match self.measure {
-                Measure::Accuracy => SeriesLabelPosition::LowerRight,
+                Measure::Accuracy | Measure::AccuracyArea => SeriesLabelPosition::LowerRight,
                 Measure::PositionErrorM => SeriesLabelPosition::UpperRight,
             };
             chart
