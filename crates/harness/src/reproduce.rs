@@ -53,6 +53,9 @@ pub fn reproduce(
 ) -> Result<Vec<(Experiment, StudyOutcome)>> {
     let experiments = load_all(dir, scale)?;
     let mut wb = Workbench::new();
+    for exp in &experiments {
+        wb.check_places(exp)?;
+    }
     let mut outcomes = Vec::new();
     for exp in experiments {
         if let Some(o) = run_experiment(&mut wb, &exp, out_dir, options, progress)? {

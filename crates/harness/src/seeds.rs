@@ -10,6 +10,8 @@ pub const STREAM_POSITIONS: u64 = 1;
 pub const STREAM_NOISE: u64 = 2;
 /// Stream tag: partitions and storage orders of the runs.
 pub const STREAM_RUNS: u64 = 3;
+/// Stream tag: the check, before any work, that the robot fits in every place.
+pub const STREAM_PLACE_CHECK: u64 = 4;
 
 /// SplitMix64 finaliser: a bijective mixing of 64 bits.
 fn mix(mut z: u64) -> u64 {

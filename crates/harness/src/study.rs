@@ -113,6 +113,37 @@ impl Workbench {
         Ok(env)
     }
 
+    /// Checks, before any work, that the robot fits somewhere in every place of every condition
+    /// (a place filled by furniture, or too narrow for the robot's disc, would otherwise be found
+    /// only when its first grid is simulated).
+    pub fn check_places(&mut self, exp: &Experiment) -> Result<()> {
+        let env = self.environment(&exp.environment_path)?;
+        let mut checked: Vec<(String, u64)> = Vec::new();
+        for c in &exp.conditions {
+            let robot = c.settings.robot;
+            for name in &c.settings.protocol.places {
+                let key = (name.clone(), robot.radius_m.to_bits());
+                if checked.contains(&key) {
+                    continue;
+                }
+                let place = env.place(name)?;
+                let mut rng =
+                    crate::seeds::rng_for(exp.file.seed, &[crate::seeds::STREAM_PLACE_CHECK]);
+                placelearn_sim::sample_position(&env, &robot, place, &mut rng).map_err(|e| {
+                    HarnessError::config(
+                        &exp.path,
+                        format!(
+                            "{e} (robot radius {} m); enlarge the place or move the furniture",
+                            robot.radius_m
+                        ),
+                    )
+                })?;
+                checked.push(key);
+            }
+        }
+        Ok(())
+    }
+
     /// The dataset of a condition, simulated once.
     pub fn dataset(
         &mut self,
@@ -180,6 +211,7 @@ impl Workbench {
         progress: &dyn Progress,
     ) -> Result<Option<StudyOutcome>> {
         let start = Instant::now();
+        self.check_places(exp)?;
         let keys = exp.sweep_keys();
         let partial = partial_dir(out_dir, exp.name());
         if options.force && partial.exists() {

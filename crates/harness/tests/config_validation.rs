@@ -215,3 +215,38 @@ proptest! {
         let _ = std::fs::remove_dir_all(dir);
     }
 }
+
+#[test]
+fn place_without_room_for_the_robot_is_refused_before_any_work() {
+    use placelearn_harness::progress::Silent;
+    use placelearn_harness::{RunOptions, Workbench};
+    let dir = common::scratch("full-place");
+    let env = dir.join("cupboard.toml");
+    std::fs::write(
+        &env,
+        "name = \"c\"\n[[walls]]\npoints = [[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]]\nclosed = true\n\
+         [[obstacles]]\nrect = { min = [0.2, 0.2], max = [1.8, 1.8] }\n\
+         [[places]]\nname = \"open\"\nrect = { min = [2.2, 2.2], max = [3.8, 3.8] }\n\
+         [[places]]\nname = \"cupboard\"\nrect = { min = [0.5, 0.5], max = [1.5, 1.5] }\n",
+    )
+    .unwrap();
+    let path = dir.join("e.toml");
+    std::fs::write(
+        &path,
+        "name = \"e\"\ntitle = \"t\"\nenvironment = \"cupboard.toml\"\nseed = 1\n\
+         [settings.protocol]\nplaces = [\"open\", \"cupboard\"]\ngrids_per_place = 2\nruns = 1\nn_train = 2\nn_test = 1\n",
+    )
+    .unwrap();
+    let exp = Experiment::load(&path, Scale::Full, place_names).unwrap();
+    let out = dir.join("out");
+    let e = Workbench::new()
+        .run_study(&exp, &out, RunOptions::default(), &Silent)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("e.toml") && e.contains("cupboard") && e.contains("no collision-free"),
+        "{e}"
+    );
+    assert!(!out.exists(), "nothing was written before the check");
+    let _ = std::fs::remove_dir_all(dir);
+}
