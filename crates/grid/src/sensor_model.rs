@@ -139,18 +139,35 @@ impl SensorModel {
         centre: Point2,
         reading: &SonarReading,
     ) {
-        let (range, occupied_arc) = if reading.is_echo() {
-            (reading.range_m, true)
+        if let Some((range, occupied_arc)) = self.beam_range(reading) {
+            self.apply_beam(evidence, geometry, centre, reading, range, occupied_arc);
+        }
+    }
+
+    /// The range a reading's beam covers and whether it has an occupied arc: the measured range
+    /// with its arc for an echo; for a reading without echo, nothing (`Ignore`) or free space to
+    /// `range_m` (`ClearTo`).
+    fn beam_range(&self, reading: &SonarReading) -> Option<(f64, bool)> {
+        if reading.is_echo() {
+            return Some((reading.range_m, true));
+        }
+        match self.no_echo {
+            NoEchoPolicy::Ignore => None,
+            NoEchoPolicy::ClearTo { range_m } => Some((
+                range_m.min(reading.max_range_m) + self.range_uncertainty_m,
+                false,
+            )),
+        }
+    }
+
+    /// How far from the transducer a beam of `range` changes cells: past the occupied arc, or
+    /// to the end of the empty region when there is no arc.
+    fn reach(&self, range: f64, arc: bool) -> f64 {
+        if arc {
+            range + self.range_uncertainty_m
         } else {
-            match self.no_echo {
-                NoEchoPolicy::Ignore => return,
-                NoEchoPolicy::ClearTo { range_m } => (
-                    range_m.min(reading.max_range_m) + self.range_uncertainty_m,
-                    false,
-                ),
-            }
-        };
-        self.apply_beam(evidence, geometry, centre, reading, range, occupied_arc);
+            range - self.range_uncertainty_m
+        }
     }
 
     /// Cell-by-cell evidence of one beam of range `range` (with or without its occupied arc).
@@ -163,15 +180,18 @@ impl SensorModel {
         range: f64,
         arc: bool,
     ) {
-        let eps = self.range_uncertainty_m;
-        let half = reading.halfcone_rad;
-        let reach = if arc { range + eps } else { range - eps };
+        let reach = self.reach(range, arc);
         if reach <= 0.0 {
             return;
         }
         // Bounding box of the sector (origin, both edge rays, and the arc's extreme points
         // where an axis direction lies inside the cone), one cell of margin, clipped.
-        let (lo, hi) = sector_bounds(reading.origin, reading.bearing_rad, half, reach);
+        let (lo, hi) = sector_bounds(
+            reading.origin,
+            reading.bearing_rad,
+            reading.halfcone_rad,
+            reach,
+        );
         let (r_top, c_left) = geometry.fractional_index(centre, Point2::new(lo.x, hi.y));
         let (r_bottom, c_right) = geometry.fractional_index(centre, Point2::new(hi.x, lo.y));
         let clip = |v: f64, n: usize| (v.max(0.0) as usize).min(n);
@@ -207,7 +227,7 @@ impl SensorModel {
         let eps = self.range_uncertainty_m;
         let r_min = self.min_range_m;
         let half = reading.halfcone_rad;
-        let reach = if arc { range + eps } else { range - eps };
+        let reach = self.reach(range, arc);
         if reach <= 0.0 {
             return;
         }
@@ -323,13 +343,8 @@ impl SensorModel {
         reading: &SonarReading,
     ) -> Vec<f32> {
         let mut evidence = vec![0.0; geometry.cells()];
-        let (range, arc) = match (reading.is_echo(), self.no_echo) {
-            (true, _) => (reading.range_m, true),
-            (false, NoEchoPolicy::Ignore) => return evidence,
-            (false, NoEchoPolicy::ClearTo { range_m }) => (
-                range_m.min(reading.max_range_m) + self.range_uncertainty_m,
-                false,
-            ),
+        let Some((range, arc)) = self.beam_range(reading) else {
+            return evidence;
         };
         self.beam_cells(
             &mut evidence,

@@ -46,6 +46,21 @@ fn csv_is_identical_for_one_and_two_threads_and_reruns() {
     let _ = std::fs::remove_dir_all(dir);
 }
 
+/// Runs `exp` in a fresh workbench and stops it after one freshly computed condition, as an
+/// interruption would.
+fn interrupt_after_first_condition(
+    exp: &Experiment,
+    out: &Path,
+) -> Option<placelearn_harness::StudyOutcome> {
+    let options = RunOptions {
+        force: false,
+        stop_after: Some(1),
+    };
+    Workbench::new()
+        .run_study(exp, out, options, &Silent)
+        .unwrap()
+}
+
 #[test]
 fn interrupted_sweep_resumes_to_the_same_csv() {
     let dir = common::scratch("resume");
@@ -54,18 +69,7 @@ fn interrupted_sweep_resumes_to_the_same_csv() {
     let reference = run_csv(&exp, &dir.join("whole"), 2);
 
     let out = dir.join("interrupted");
-    let mut wb = Workbench::new();
-    let stopped = wb
-        .run_study(
-            &exp,
-            &out,
-            RunOptions {
-                force: false,
-                stop_after: Some(1),
-            },
-            &Silent,
-        )
-        .unwrap();
+    let stopped = interrupt_after_first_condition(&exp, &out);
     assert!(stopped.is_none(), "the run should stop after one condition");
     let partial = partial_dir(&out, "tiny");
     let finished: Vec<_> = std::fs::read_dir(&partial)
@@ -97,17 +101,8 @@ fn interrupted_sweep_resumes_to_the_same_csv() {
     );
 
     // --force ignores leftovers of an interrupted run.
+    interrupt_after_first_condition(&exp, &out);
     let mut wb = Workbench::new();
-    wb.run_study(
-        &exp,
-        &out,
-        RunOptions {
-            force: false,
-            stop_after: Some(1),
-        },
-        &Silent,
-    )
-    .unwrap();
     let o = wb
         .run_study(
             &exp,

@@ -126,6 +126,41 @@ pub(crate) fn marker<DB: DrawingBackend>(
     }
 }
 
+/// A chart with metric axes, as every plot of this module uses.
+pub(crate) type MetricChart<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// Draws series `i` as a line with its marker at every point, and its legend entry when
+/// `label` is given.
+pub(crate) fn draw_marked_line<'a, DB: DrawingBackend + 'a>(
+    chart: &mut MetricChart<'a, DB>,
+    pts: &[(f64, f64)],
+    i: usize,
+    label: Option<String>,
+) -> std::result::Result<(), String> {
+    let c = colour(i);
+    chart
+        .draw_series(LineSeries::new(pts.to_vec(), c.stroke_width(2)))
+        .map_err(msg)?;
+    let series = chart
+        .draw_series(
+            pts.iter()
+                .map(|&p| EmptyElement::at(p) + marker::<DB>(i, c)),
+        )
+        .map_err(msg)?;
+    if let Some(label) = label {
+        series.label(label).legend(move |(x, y)| {
+            EmptyElement::at((x, y))
+                + PathElement::new(vec![(-12, 0), (12, 0)], c.stroke_width(2))
+                + marker::<DB>(i, c)
+        });
+    }
+    Ok(())
+}
+
 /// A text style of the figure font at `size` pixels, black.
 pub(crate) fn text(size: f64) -> TextStyle<'static> {
     TextStyle::from((FONT, size).into_font()).color(&BLACK)

@@ -2,7 +2,7 @@
 //! first reaches a threshold, against a sweep key, one line per series; and the same numbers
 //! as a small CSV.
 
-use super::canvas::{FONT, Figure, colour, frame, marker, msg, text, title_band};
+use super::canvas::{FONT, Figure, draw_marked_line, frame, msg, text, title_band};
 use super::select::{label, selected};
 use crate::experiment::{FigureSpec, Measure};
 use crate::statistics::crossover;
@@ -215,29 +215,13 @@ impl Figure for CrossoverPlot {
             .map_err(msg)?;
         frame(chart.plotting_area())?;
         for (i, line) in t.lines.iter().enumerate() {
-            let c = colour(i);
             let pts: Vec<(f64, f64)> = line
                 .points
                 .iter()
                 .filter_map(|p| p.cases.map(|y| (p.x, y)))
                 .filter(|(x, _)| x.is_finite())
                 .collect();
-            chart
-                .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))
-                .map_err(msg)?;
-            let series = chart
-                .draw_series(
-                    pts.iter()
-                        .map(|&p| EmptyElement::at(p) + marker::<DB>(i, c)),
-                )
-                .map_err(msg)?;
-            if let Some(l) = label(&line.identity) {
-                series.label(l).legend(move |(x, y)| {
-                    EmptyElement::at((x, y))
-                        + PathElement::new(vec![(-12, 0), (12, 0)], c.stroke_width(2))
-                        + marker::<DB>(i, c)
-                });
-            }
+            draw_marked_line(&mut chart, &pts, i, label(&line.identity))?;
         }
         if t.lines.iter().any(|l| !l.identity.is_empty()) {
             chart

@@ -2,7 +2,7 @@
 //! against the number of stored training cases, one line per condition, with 95% confidence
 //! intervals as error bars and the chance level as a dashed line.
 
-use super::canvas::{FONT, Figure, colour, frame, marker, msg, text, title_band};
+use super::canvas::{FONT, Figure, colour, draw_marked_line, frame, msg, text, title_band};
 use crate::experiment::Measure;
 use crate::results_table::CurveRow;
 use plotters::coord::Shift;
@@ -210,22 +210,7 @@ impl Figure for CurvePlot {
                     }))
                     .map_err(msg)?;
             }
-            chart
-                .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))
-                .map_err(msg)?;
-            let series = chart
-                .draw_series(
-                    pts.iter()
-                        .map(|&p| EmptyElement::at(p) + marker::<DB>(i, c)),
-                )
-                .map_err(msg)?;
-            if let Some(label) = &line.label {
-                series.label(label.clone()).legend(move |(x, y)| {
-                    EmptyElement::at((x, y))
-                        + PathElement::new(vec![(-12, 0), (12, 0)], c.stroke_width(2))
-                        + marker::<DB>(i, c)
-                });
-            }
+            draw_marked_line(&mut chart, &pts, i, line.label.clone())?;
         }
         if let Some(label) = &chance_label {
             // An empty series carries the chance entry, so that it comes last in the legend.
