@@ -162,35 +162,20 @@ impl Figure for EnvironmentMap<'_> {
                 (g.mix(0.08), g.to_rgba(), RGBColor(120, 120, 120).to_rgba())
             };
             tints.push(ink);
-            let pts: Vec<(f64, f64)> = place.region.vertices().iter().map(|p| (p.x, p.y)).collect();
-            chart
-                .draw_series(std::iter::once(Polygon::new(pts.clone(), fill.filled())))
-                .map_err(msg)?;
-            let mut outline = pts.clone();
-            outline.extend(pts.first().copied());
-            chart
-                .draw_series(std::iter::once(PathElement::new(
-                    outline,
-                    line.stroke_width(1),
-                )))
-                .map_err(msg)?;
+            draw_outlined(
+                &mut chart,
+                place.region.vertices(),
+                fill.filled(),
+                line.stroke_width(1),
+            )?;
         }
         for o in self.env.obstacles() {
-            let pts: Vec<(f64, f64)> = o.polygon.vertices().iter().map(|p| (p.x, p.y)).collect();
-            chart
-                .draw_series(std::iter::once(Polygon::new(
-                    pts.clone(),
-                    RGBColor(175, 175, 175).filled(),
-                )))
-                .map_err(msg)?;
-            let mut outline = pts.clone();
-            outline.extend(pts.first().copied());
-            chart
-                .draw_series(std::iter::once(PathElement::new(
-                    outline,
-                    RGBColor(90, 90, 90).stroke_width(1),
-                )))
-                .map_err(msg)?;
+            draw_outlined(
+                &mut chart,
+                o.polygon.vertices(),
+                RGBColor(175, 175, 175).filled(),
+                RGBColor(90, 90, 90).stroke_width(1),
+            )?;
         }
         chart
             .draw_series(self.env.walls().iter().map(|(a, b)| {
@@ -346,4 +331,23 @@ pub fn draw_office(env: &Environment, studied: &[String], out_dir: &Path) -> Res
     );
     write_figure(&map, &out_dir.join("fig1.png"))?;
     write_figure(&map, &out_dir.join("fig1.svg"))
+}
+
+/// Draws a filled polygon with its closed outline.
+fn draw_outlined<'a, DB: DrawingBackend + 'a>(
+    chart: &mut super::canvas::MetricChart<'a, DB>,
+    vertices: &[Point2],
+    fill: ShapeStyle,
+    stroke: ShapeStyle,
+) -> std::result::Result<(), String> {
+    let pts: Vec<(f64, f64)> = vertices.iter().map(|p| (p.x, p.y)).collect();
+    chart
+        .draw_series(std::iter::once(Polygon::new(pts.clone(), fill)))
+        .map_err(msg)?;
+    let mut outline = pts.clone();
+    outline.extend(pts.first().copied());
+    chart
+        .draw_series(std::iter::once(PathElement::new(outline, stroke)))
+        .map_err(msg)?;
+    Ok(())
 }
