@@ -2,12 +2,8 @@
 //! project's own office and settings (criterion benches give the same per-function figures with
 //! statistics; this command gives the whole picture in one table).
 
-use placelearn_grid::{Pose, build_grid};
-use placelearn_harness::dataset::build_dataset;
-use placelearn_harness::environment_file::load_environment;
 use placelearn_harness::progress::Silent;
-use placelearn_harness::settings::Settings;
-use placelearn_harness::{ScoreMatrix, seeds::rng_for};
+use placelearn_harness::{ScanPlan, ScoreMatrix, Settings, build_dataset, load_environment};
 use placelearn_learner::{
     Metric, RegistrationWindow, TernaryGrid, register_naive, register_ternary,
 };
@@ -42,19 +38,19 @@ fn us(d: Duration) -> f64 {
 
 pub fn run(args: Args, root: &Path) -> anyhow::Result<()> {
     let env = load_environment(&root.join("configs/office.toml"))?;
-    let mut settings = Settings::default();
-    settings.protocol.grids_per_place = 6;
-    let place = env.place("lower-left-room")?;
-    let mut rng = rng_for(1, &[1]);
-    let pose = Pose {
-        position: placelearn_sim::sample_position(&env, &settings.robot, place, &mut rng)?,
-        heading_rad: 0.3,
-    };
+    let raw = Settings::default();
+    let places: Vec<&str> = raw.protocol.places.iter().map(String::as_str).collect();
+    let settings = raw.check(&places)?;
+    // Grid 0 of the lower-left room, as the experiments draw it.
+    let place = env.place_index("lower-left-room")?;
+    let plan = ScanPlan::for_grid(&env, &settings, 1995, place, 0)?;
+    let mut noise = ScanPlan::noise_for_grid(1995, place, 0);
+    let pose = plan.poses(&settings)[0];
 
     let scan = median(args.reps * 20, || {
         settings
-            .sonar
-            .scan_ring(&env, &settings.robot, pose, &mut rng)
+            .sonar()
+            .scan_ring(&env, settings.robot(), pose, &mut noise)
     });
     println!(
         "ring scan (16 sonars × 11 rays)            {:>10.1} µs   {:>9.0} scans/s",
@@ -62,31 +58,8 @@ pub fn run(args: Args, root: &Path) -> anyhow::Result<()> {
         1.0 / scan.as_secs_f64()
     );
 
-    let headings = settings.strategy.turret_headings(0.0);
-    let readings: Vec<_> = headings
-        .iter()
-        .flat_map(|&h| {
-            settings.sonar.scan_ring(
-                &env,
-                &settings.robot,
-                Pose {
-                    heading_rad: h,
-                    ..pose
-                },
-                &mut rng,
-            )
-        })
-        .collect();
-    let g = settings.grid;
-    let fuse = median(args.reps, || {
-        build_grid(
-            g.geometry(),
-            g.clamp_log_odds,
-            &settings.sensor_model,
-            pose.position,
-            &readings,
-        )
-    });
+    let readings = plan.readings(&env, &settings, &mut noise);
+    let fuse = median(args.reps, || plan.grid(&settings, &readings));
     println!(
         "grid fusion (720 readings, 64×64)          {:>10.1} µs   {:>9.0} readings/s",
         us(fuse),

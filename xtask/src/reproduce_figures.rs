@@ -4,8 +4,8 @@
 
 use anyhow::{Context, bail};
 use placelearn_harness::progress::TerminalProgress;
-use placelearn_harness::reproduce::reproduce;
-use placelearn_harness::{RunOptions, Scale};
+
+use placelearn_harness::{RunOptions, Scale, reproduce};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 

@@ -8,7 +8,7 @@ pub enum GridError {
     /// A parameter is outside its allowed range.
     #[error("invalid {key} = {value}: allowed range is {allowed}")]
     InvalidParameter {
-        /// The parameter's name as it appears in config files.
+        /// The parameter's field name (the harness prefixes its settings table, e.g. `sonar.`).
         key: &'static str,
         /// The offending value, printed.
         value: String,

@@ -45,7 +45,7 @@ impl EvidenceGrid {
         geometry.validate()?;
         if !(clamp_log_odds.is_finite() && clamp_log_odds > 0.0) {
             return Err(invalid(
-                "grid.clamp_log_odds",
+                "clamp_log_odds",
                 clamp_log_odds,
                 "a finite number > 0",
             ));

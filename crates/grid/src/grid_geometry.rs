@@ -40,14 +40,14 @@ impl GridGeometry {
     /// most [`MAX_CELLS`] cells.
     pub fn validate(&self) -> Result<(), GridError> {
         if self.rows == 0 {
-            return Err(invalid("grid.rows", self.rows, "1 or more"));
+            return Err(invalid("rows", self.rows, "1 or more"));
         }
         if self.cols == 0 {
-            return Err(invalid("grid.cols", self.cols, "1 or more"));
+            return Err(invalid("cols", self.cols, "1 or more"));
         }
         if !(self.cell_m.is_finite() && self.cell_m > 0.0) {
             return Err(invalid(
-                "grid.cell_m",
+                "cell_m",
                 self.cell_m,
                 "a finite number > 0 (metres)",
             ));

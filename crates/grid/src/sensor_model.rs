@@ -63,29 +63,25 @@ impl SensorModel {
     pub fn validate(&self) -> Result<(), GridError> {
         let open_half = |v: f64| v.is_finite() && v > 0.0 && v < 0.5;
         if !open_half(self.k_empty) {
-            return Err(invalid(
-                "sensor_model.k_empty",
-                self.k_empty,
-                "0 < k_empty < 0.5",
-            ));
+            return Err(invalid("k_empty", self.k_empty, "0 < k_empty < 0.5"));
         }
         if !open_half(self.k_occupied) {
             return Err(invalid(
-                "sensor_model.k_occupied",
+                "k_occupied",
                 self.k_occupied,
                 "0 < k_occupied < 0.5",
             ));
         }
         if !(self.range_uncertainty_m.is_finite() && self.range_uncertainty_m > 0.0) {
             return Err(invalid(
-                "sensor_model.range_uncertainty_m",
+                "range_uncertainty_m",
                 self.range_uncertainty_m,
                 "a finite number > 0 (metres)",
             ));
         }
         if !(self.min_range_m.is_finite() && self.min_range_m >= 0.0) {
             return Err(invalid(
-                "sensor_model.min_range_m",
+                "min_range_m",
                 self.min_range_m,
                 "a finite number ≥ 0 (metres)",
             ));
@@ -94,7 +90,7 @@ impl SensorModel {
             && !(range_m.is_finite() && range_m > 0.0)
         {
             return Err(invalid(
-                "sensor_model.no_echo.range_m",
+                "no_echo.range_m",
                 range_m,
                 "a finite number > 0 (metres)",
             ));

@@ -65,25 +65,25 @@ impl SensingStrategy {
     /// Checks the parameters.
     pub fn validate(&self) -> Result<(), GridError> {
         if !(1..=16).contains(&self.positions) {
-            return Err(invalid("strategy.positions", self.positions, "1 to 16"));
+            return Err(invalid("positions", self.positions, "1 to 16"));
         }
         if !(1..=3600).contains(&self.scans_per_position) {
             return Err(invalid(
-                "strategy.scans_per_position",
+                "scans_per_position",
                 self.scans_per_position,
                 "1 to 3600",
             ));
         }
         if !(self.turret_step_deg.is_finite() && self.turret_step_deg.abs() <= 360.0) {
             return Err(invalid(
-                "strategy.turret_step_deg",
+                "turret_step_deg",
                 self.turret_step_deg,
                 "-360 to 360 degrees",
             ));
         }
         if !(self.nearby_radius_m.is_finite() && self.nearby_radius_m > 0.0) {
             return Err(invalid(
-                "strategy.nearby_radius_m",
+                "nearby_radius_m",
                 self.nearby_radius_m,
                 "a finite number > 0 (metres)",
             ));

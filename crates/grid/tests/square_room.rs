@@ -167,7 +167,7 @@ fn bad_parameters_are_errors() {
         ..GridGeometry::default()
     };
     let e = build_grid(neg, 4.0, &SensorModel::default(), Point2::default(), &[]).unwrap_err();
-    assert!(e.to_string().contains("grid.cell_m"), "{e}");
+    assert!(e.to_string().contains("invalid cell_m"), "{e}");
     let model = SensorModel {
         k_empty: 0.7,
         ..SensorModel::default()

@@ -1,13 +1,12 @@
-//! Datasets: evidence grids of labelled places, simulated with the condition's robot, sonar,
-//! strategy and sensor model. Grid `g` of place `p` depends only on the seed, `p` and `g`.
+//! Datasets: evidence grids of labelled places, simulated with a condition's robot, sonar,
+//! strategy and sensor model along the [`ScanPlan`] of each grid.
 
+use crate::checked_settings::{CheckedSettings, SimulationSettings};
 use crate::error::Result;
 use crate::progress::Progress;
-use crate::seeds::{STREAM_NOISE, STREAM_POSITIONS, rng_for};
-use crate::settings::Settings;
-use placelearn_grid::{EvidenceGrid, Point2, Pose, build_grid};
-use placelearn_sim::{Environment, sample_nearby_position, sample_position};
-use rand::RngExt;
+use crate::scan_plan::{ScanPlan, simulate_grid};
+use placelearn_grid::{EvidenceGrid, Point2};
+use placelearn_sim::Environment;
 use rayon::prelude::*;
 
 /// One grid of a dataset, with its ground truth.
@@ -41,65 +40,18 @@ impl Dataset {
     }
 }
 
-/// The robot's scan positions and base heading for grid `index` of place `place_index`.
-fn scan_plan(
+/// Grid `index` of the environment's place `name`, labelled as place `label` of a dataset.
+fn labelled_grid(
     env: &Environment,
-    settings: &Settings,
+    settings: &SimulationSettings,
     seed: u64,
-    place_index: usize,
-    index: usize,
-) -> Result<(Vec<Point2>, f64)> {
-    let place = env.place(&settings.protocol.places[place_index])?;
-    let mut rng = rng_for(seed, &[STREAM_POSITIONS, place_index as u64, index as u64]);
-    let first = sample_position(env, &settings.robot, place, &mut rng)?;
-    let heading = rng.random_range(0.0..std::f64::consts::TAU);
-    let mut positions = vec![first];
-    for _ in 1..settings.strategy.positions {
-        positions.push(sample_nearby_position(
-            env,
-            &settings.robot,
-            place,
-            first,
-            settings.strategy.nearby_radius_m,
-            &mut rng,
-        )?);
-    }
-    Ok((positions, heading))
-}
-
-/// Simulates one grid of the dataset.
-pub fn simulate_grid(
-    env: &Environment,
-    settings: &Settings,
-    seed: u64,
-    place_index: usize,
+    (label, name): (usize, &str),
     index: usize,
 ) -> Result<LabelledGrid> {
-    let (positions, heading) = scan_plan(env, settings, seed, place_index, index)?;
-    let mut noise = rng_for(seed, &[STREAM_NOISE, place_index as u64, index as u64]);
-    let mut readings = Vec::new();
-    for p in &positions {
-        for h in settings.strategy.turret_headings(heading) {
-            let pose = Pose {
-                position: *p,
-                heading_rad: h,
-            };
-            readings.extend(
-                settings
-                    .sonar
-                    .scan_ring(env, &settings.robot, pose, &mut noise),
-            );
-        }
-    }
-    let grid = build_grid(
-        settings.grid.geometry(),
-        settings.grid.clamp_log_odds,
-        &settings.sensor_model,
-        positions[0],
-        &readings,
-    )?;
+    let place = env.place_index(name)?;
+    let (ScanPlan { positions, .. }, grid) = simulate_grid(env, settings, seed, place, index)?;
     Ok(LabelledGrid {
-        place: place_index,
+        place: label,
         position: positions[0],
         scan_positions: positions,
         grid,
@@ -109,39 +61,26 @@ pub fn simulate_grid(
 /// Simulates every grid of the dataset in parallel; the result is the same for any thread count.
 pub fn build_dataset(
     env: &Environment,
-    settings: &Settings,
+    settings: &CheckedSettings,
     seed: u64,
     progress: &dyn Progress,
 ) -> Result<Dataset> {
-    let per = settings.protocol.grids_per_place;
-    let n = settings.protocol.places.len() * per;
+    let protocol = settings.protocol();
+    let per = protocol.grids_per_place;
+    let n = protocol.places.len() * per;
     progress.begin("simulating grids", n as u64);
     let grids = (0..n)
         .into_par_iter()
         .map(|i| {
-            let g = simulate_grid(env, settings, seed, i / per, i % per);
+            let place = (i / per, protocol.places[i / per].as_str());
+            let g = labelled_grid(env, settings.simulation(), seed, place, i % per);
             progress.advance(1);
             g
         })
         .collect::<Result<Vec<_>>>();
     progress.end();
     Ok(Dataset {
-        places: settings.protocol.places.clone(),
+        places: protocol.places.clone(),
         grids: grids?,
     })
-}
-
-/// A key identifying a dataset: everything its grids depend on.
-pub fn dataset_key(environment: &std::path::Path, settings: &Settings, seed: u64) -> String {
-    format!(
-        "{}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{}|{seed}",
-        environment.display(),
-        settings.robot,
-        settings.sonar,
-        settings.strategy,
-        settings.grid,
-        settings.sensor_model,
-        settings.protocol.places,
-        settings.protocol.grids_per_place
-    )
 }

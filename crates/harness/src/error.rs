@@ -34,6 +34,27 @@ pub enum HarnessError {
         /// What is wrong: the key, the value, the allowed range.
         message: String,
     },
+    /// The settings of one condition of an experiment file were refused.
+    #[error("{path}: condition [{condition}]: {error}")]
+    InvalidSettings {
+        /// The experiment file.
+        path: PathBuf,
+        /// The condition's sweep values (`base` without a sweep).
+        condition: String,
+        /// What is wrong.
+        #[source]
+        error: Box<crate::settings_error::SettingsError>,
+    },
+    /// Settings outside an experiment file (a settings file of the command-line tool) were
+    /// refused.
+    #[error("{}{error}", path.as_ref().map(|p| format!("{}: ", p.display())).unwrap_or_default())]
+    Settings {
+        /// The settings file, if there is one.
+        path: Option<PathBuf>,
+        /// What is wrong.
+        #[source]
+        error: Box<crate::settings_error::SettingsError>,
+    },
     /// A CSV file of readings or results is malformed.
     #[error("{path}:{line}: {message}")]
     Csv {

@@ -1,6 +1,7 @@
 //! Experiment files (`experiments/*.toml`): base settings, sweeps over any setting, figures, and
 //! the overrides of the quick version; expanded into checked conditions before any work.
 
+use crate::checked_settings::CheckedSettings;
 use crate::error::{HarnessError, Result};
 use crate::settings::Settings;
 use crate::toml_file::{parse_toml, read_text};
@@ -42,6 +43,13 @@ pub enum Measure {
 }
 
 impl Measure {
+    /// Every measure, in CSV order.
+    pub const ALL: [Measure; 3] = [
+        Measure::Accuracy,
+        Measure::PositionErrorM,
+        Measure::AccuracyArea,
+    ];
+
     /// The name used in CSV files.
     pub fn name(self) -> &'static str {
         match self {
@@ -49,6 +57,11 @@ impl Measure {
             Measure::PositionErrorM => "position_error_m",
             Measure::AccuracyArea => "accuracy_area",
         }
+    }
+
+    /// The measure called `name` in CSV files.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.name() == name)
     }
 }
 
@@ -139,21 +152,26 @@ pub enum Scale {
 pub struct Condition {
     /// `(key, value)` of each sweep axis, in axis order.
     pub values: Vec<(String, String)>,
-    /// The settings of this condition, validated.
-    pub settings: Settings,
+    /// The settings of this condition, checked.
+    pub settings: CheckedSettings,
+}
+
+/// A label such as `sonar.error=0.15, strategy.positions=2` (`base` when there is no sweep).
+fn label(values: &[(String, String)]) -> String {
+    if values.is_empty() {
+        return "base".into();
+    }
+    values
+        .iter()
+        .map(|(k, v)| format!("{k}={v}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 impl Condition {
     /// A label such as `sonar.error=0.15, strategy.positions=2` (`base` when there is no sweep).
     pub fn label(&self) -> String {
-        if self.values.is_empty() {
-            return "base".into();
-        }
-        self.values
-            .iter()
-            .map(|(k, v)| format!("{k}={v}"))
-            .collect::<Vec<_>>()
-            .join(", ")
+        label(&self.values)
     }
 
     /// The value of sweep key `key` in this condition.
@@ -163,6 +181,25 @@ impl Condition {
             .find(|(k, _)| k == key)
             .map(|(_, v)| v.as_str())
     }
+
+    /// Whether this condition has every sweep value of `filter` (see [`values_match`]).
+    pub fn matches(&self, filter: &toml::Table) -> bool {
+        filter.iter().all(|(key, want)| {
+            self.value(key)
+                .is_some_and(|have| values_match(have, &value_label(want)))
+        })
+    }
+}
+
+/// Whether a sweep value (as its label) equals `want`: as labels, or as numbers when both are
+/// numeric, so that `1` matches `1.0`. The one comparison of sweep values, used by figure
+/// filters and by the report.
+pub fn values_match(have: &str, want: &str) -> bool {
+    have == want
+        || matches!(
+            (have.parse::<f64>(), want.parse::<f64>()),
+            (Ok(a), Ok(b)) if a == b
+        )
 }
 
 /// A loaded, checked experiment.
@@ -225,12 +262,21 @@ impl Experiment {
         let environment_path = base_dir.join(&file.environment);
         let places = known_places(&environment_path)?;
         let places: Vec<&str> = places.iter().map(String::as_str).collect();
-        let conditions = expand(&file, scale).map_err(|m| HarnessError::config(path, m))?;
-        for c in &conditions {
-            c.settings.validate(&places).map_err(|m| {
-                HarnessError::config(path, format!("condition [{}]: {m}", c.label()))
-            })?;
-        }
+        let conditions = expand(&file, scale)
+            .map_err(|m| HarnessError::config(path, m))?
+            .into_iter()
+            .map(|(values, settings)| {
+                let settings =
+                    settings
+                        .check(&places)
+                        .map_err(|error| HarnessError::InvalidSettings {
+                            path: path.to_path_buf(),
+                            condition: label(&values),
+                            error: Box::new(error),
+                        })?;
+                Ok(Condition { values, settings })
+            })
+            .collect::<Result<Vec<_>>>()?;
         for (i, f) in file.figures.iter().enumerate() {
             for key in f.series.iter().chain(f.x.iter()).chain(f.filter.keys()) {
                 if !file.sweep.iter().any(|a| &a.key == key) {
@@ -269,8 +315,16 @@ impl Experiment {
     }
 }
 
-/// The conditions of a file: base settings, then quick overrides, then each sweep combination.
-pub fn expand(file: &ExperimentFile, scale: Scale) -> std::result::Result<Vec<Condition>, String> {
+/// A condition before its settings are checked: `(key, value)` of each sweep axis and the raw
+/// settings.
+pub type RawCondition = (Vec<(String, String)>, Settings);
+
+/// The sweep values and raw settings of each condition of a file: base settings, then quick
+/// overrides, then each sweep combination (first axis slowest).
+pub fn expand(
+    file: &ExperimentFile,
+    scale: Scale,
+) -> std::result::Result<Vec<RawCondition>, String> {
     let base = toml::Table::try_from(&file.settings).map_err(|e| format!("settings: {e}"))?;
     let mut base = base;
     if scale == Scale::Quick {
@@ -317,13 +371,11 @@ pub fn expand(file: &ExperimentFile, scale: Scale) -> std::result::Result<Vec<Co
                             .join(", ");
                         format!("condition [{at}]: {}", e.message().trim())
                     })?;
-            Ok(Condition {
-                values: combo
-                    .iter()
-                    .map(|(k, v)| (k.clone(), value_label(v)))
-                    .collect(),
-                settings,
-            })
+            let values = combo
+                .iter()
+                .map(|(k, v)| (k.clone(), value_label(v)))
+                .collect();
+            Ok((values, settings))
         })
         .collect()
 }

@@ -15,6 +15,7 @@ mod curves;
 mod environment;
 mod grids;
 mod select;
+mod words;
 
 pub use csv_plot::plot_csv;
 pub use environment::{draw_office, render_environment};
@@ -24,7 +25,7 @@ use crate::atomic_file::write_atomic;
 use crate::error::Result;
 use crate::experiment::{Experiment, FigureKind, FigureSpec};
 use crate::progress::Silent;
-use crate::study::{StudyOutcome, StudyResults, Workbench};
+use crate::study_runner::{StudyOutcome, StudyResults, StudyRunner};
 use canvas::write_figure;
 use crossover::{CrossoverPlot, crossover_table};
 use curves::{CurvePlot, Line};
@@ -36,9 +37,12 @@ fn learning_curve(spec: &FigureSpec, results: &StudyResults) -> CurvePlot {
     let excluded: Vec<&str> = spec.filter.keys().map(String::as_str).collect();
     let lines = selected(&results.conditions, &spec.filter, &excluded)
         .into_iter()
-        .map(|(identity, c, rows)| Line {
-            chance: chance(c),
-            ..Line::from_rows(label(&identity), rows.iter(), spec.measure)
+        .map(|(identity, c, rows)| {
+            let scans = c.settings.strategy().scans_per_position;
+            Line {
+                chance: chance(c),
+                ..Line::from_rows(label(&identity, Some(scans)), rows.iter(), spec.measure)
+            }
         })
         .collect();
     CurvePlot {
@@ -81,17 +85,17 @@ pub fn draw_study_figures(exp: &Experiment, results: &StudyResults, out_dir: &Pa
 /// from the `fig3` study's dataset, or the first study's) into `out_dir`. Does nothing when
 /// there are no outcomes.
 pub fn draw_office_and_grids(
-    wb: &mut Workbench,
+    runner: &mut StudyRunner,
     outcomes: &[(Experiment, StudyOutcome)],
     out_dir: &Path,
 ) -> Result<()> {
     let Some((first, _)) = outcomes.first() else {
         return Ok(());
     };
-    let env = wb.environment(&first.environment_path)?;
+    let env = runner.environment(&first.environment_path)?;
     let mut studied: Vec<String> = Vec::new();
     for c in outcomes.iter().flat_map(|(e, _)| &e.conditions) {
-        for p in &c.settings.protocol.places {
+        for p in &c.settings.protocol().places {
             if !studied.contains(p) {
                 studied.push(p.clone());
             }
@@ -105,7 +109,7 @@ pub fn draw_office_and_grids(
     let Some(condition) = exp.conditions.first() else {
         return Ok(());
     };
-    let (_, dataset) = wb.dataset(exp, condition, &Silent)?;
+    let (_, dataset) = runner.dataset(exp, condition, &Silent)?;
     draw_example_grids(&dataset, out_dir)
 }
 

@@ -1,38 +1,72 @@
-//! The experiment harness of placelearn (SPEC §6): experiment files in TOML, simulated
+//! The experiment harness of placelearn: experiment files in TOML, checked settings, simulated
 //! datasets, pairwise score matrices, the paper's learning-curve protocol, statistics, tidy CSV,
-//! plots and the generated report; plus the `placelearn` command-line tool.
+//! plots and the generated report. The `placelearn` command-line tool (crate `placelearn-cli`)
+//! and `cargo xtask` are built on this API.
 //!
-//! This is the only library crate that touches files, TOML, CSV or plotters.
+//! This is the only library crate that touches files, TOML, CSV or plotters. The decisions the
+//! code relies on are in `docs/DECISIONS.md`.
 //!
 //! ```
-//! use placelearn_harness::statistics::{crossover, RunningStats};
+//! use placelearn_harness::{Settings, crossover, RunningStats};
 //! let mut s = RunningStats::default();
 //! for x in [0.5, 1.0] { s.push(x); }
 //! assert_eq!(s.mean(), 0.75);
 //! assert_eq!(crossover(&[(1.0, 0.5), (2.0, 1.0)], 0.9), Some(1.8));
+//! // Settings are checked before any work: a sonar error of 2 is refused with its key.
+//! let mut settings = Settings::default();
+//! settings.sonar.error = 2.0;
+//! let e = settings.check_simulation().unwrap_err();
+//! assert_eq!(e.to_string(), "invalid sonar.error = 2: allowed range is 0 ≤ error < 1");
 //! ```
 #![warn(missing_docs)]
 
-pub mod atomic_file;
-pub mod dataset;
-pub mod environment_file;
-pub mod error;
-pub mod experiment;
+mod atomic_file;
+mod cache_keys;
+mod checked_settings;
+mod dataset;
+mod environment_file;
+mod error;
+mod experiment;
 pub mod figures;
 pub mod progress;
-pub mod protocol;
+mod protocol;
 pub mod readings_csv;
-pub mod report;
-pub mod reproduce;
-pub mod results_table;
-pub mod score_matrix;
-pub mod seeds;
-pub mod settings;
-pub mod statistics;
-pub mod study;
-pub mod toml_file;
+mod report;
+mod reproduce;
+mod results;
+mod scan_plan;
+mod score_matrix;
+mod seeds;
+mod settings;
+mod settings_error;
+mod statistics;
+mod study_runner;
+mod toml_file;
 
+pub use atomic_file::write_atomic;
+pub use cache_keys::{DatasetKey, MatrixKey, MetricKey, condition_fingerprint};
+pub use checked_settings::{
+    CheckedProtocol, CheckedSettings, MAX_CLAMP_LOG_ODDS, MAX_DATASET_MIB, MAX_SHIFT_CELLS,
+    SimulationSettings,
+};
+pub use dataset::{Dataset, LabelledGrid, build_dataset};
+pub use environment_file::{load_environment, place_names};
 pub use error::{HarnessError, Result};
-pub use experiment::{Experiment, Scale};
+pub use experiment::{
+    Condition, Experiment, ExperimentFile, FigureKind, FigureSpec, Measure, Scale, SweepAxis,
+    expand, value_label, values_match,
+};
+pub use protocol::{
+    LearningCurve, PointStats, partition, recognition_trace, run_protocol, subsets,
+};
+pub use report::{ClaimCheck, Verdict, check_claims, write_report};
+pub use reproduce::{experiment_files, load_all, reproduce, run_experiment};
+pub use results::{ConditionRows, CurvePoint, CurveRow, StudyTable, curve, curve_rows};
+pub use scan_plan::{ScanPlan, simulate_grid};
 pub use score_matrix::ScoreMatrix;
-pub use study::{RunOptions, StudyOutcome, StudyResults, Workbench};
+pub use seeds::{derive_seed, rng_for};
+pub use settings::{GridSettings, LearnerSettings, MetricKind, ProtocolSettings, Settings};
+pub use settings_error::SettingsError;
+pub use statistics::{RunningStats, crossover, t_quantile_975};
+pub use study_runner::{RunOptions, StudyOutcome, StudyResults, StudyRunner, partial_dir};
+pub use toml_file::{load_toml, parse_toml};

@@ -1,17 +1,18 @@
 //! The paper's learning-curve protocol: random partitions into training and test grids, a random
 //! storage order, and after each stored case the test accuracy and position error.
 
+use crate::checked_settings::CheckedProtocol;
 use crate::dataset::Dataset;
 use crate::seeds::{STREAM_RUNS, rng_for};
 use crate::settings::ProtocolSettings;
 use crate::statistics::RunningStats;
-use placelearn_grid::{GridGeometry, Point2};
-use placelearn_learner::Registration;
+use placelearn_grid::GridGeometry;
+use placelearn_learner::{NearestCase, Registration, estimated_position};
 use rand::seq::SliceRandom;
 
 /// Statistics over runs at one number of training cases.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct CurvePoint {
+pub struct PointStats {
     /// Per-run test accuracy.
     pub accuracy: RunningStats,
     /// Per-run mean position error over the test cases, metres.
@@ -22,7 +23,7 @@ pub struct CurvePoint {
 #[derive(Debug, Clone, PartialEq)]
 pub struct LearningCurve {
     /// One point per number of training cases, from 1.
-    pub points: Vec<CurvePoint>,
+    pub points: Vec<PointStats>,
     /// Per-run accuracy averaged over all training counts (area under the curve).
     pub accuracy_area: RunningStats,
 }
@@ -52,7 +53,7 @@ pub fn subsets(n: usize, k: usize) -> Vec<Vec<usize>> {
 ///
 /// # Panics
 ///
-/// When the pool is smaller than `n_test + n_train`; [`crate::settings::Settings::validate`]
+/// When the pool is smaller than `n_test + n_train`; [`crate::settings::Settings::check`]
 /// rejects such settings before any work starts.
 pub fn partition(
     pool: &[usize],
@@ -77,17 +78,36 @@ pub fn partition(
     (test, train)
 }
 
+/// What the learner answers for test grid `test` after each stored case of `train` (in storage
+/// order): the winning dataset grid and its registration, by the learner's one recognition rule
+/// ([`NearestCase`]). `register(test, stored)` gives the registration of dataset grid `test`
+/// against stored grid `stored`.
+pub fn recognition_trace(
+    test: usize,
+    train: &[usize],
+    register: &dyn Fn(usize, usize) -> Registration,
+) -> Vec<(usize, Registration)> {
+    let mut nearest = NearestCase::default();
+    train
+        .iter()
+        .map(|&stored| {
+            nearest.offer(stored, register(test, stored));
+            let (winner, reg) = nearest.best().expect("a case was offered");
+            (winner, *reg)
+        })
+        .collect()
+}
+
 /// Runs the protocol. `register(test, stored)` gives the registration of dataset grid `test`
 /// against stored grid `stored` (a lookup into a [`crate::ScoreMatrix`], or a fresh computation).
 ///
-/// Recognition is nearest neighbour over the cases stored so far: the highest score wins, ties
-/// go to the case stored first. The estimated position is the winning case's position plus the
-/// registration shift. In subset mode every subset's runs are pooled (equal runs per subset, so
-/// the mean is the average of the subsets' means).
+/// After each stored case every test grid is recognised by [`recognition_trace`]; the estimated
+/// position is the learner's [`estimated_position`]. In subset mode every subset's runs are
+/// pooled (equal runs per subset, so the mean is the average of the subsets' means).
 pub fn run_protocol(
     dataset: &Dataset,
     geometry: &GridGeometry,
-    protocol: &ProtocolSettings,
+    protocol: &CheckedProtocol,
     seed: u64,
     register: &dyn Fn(usize, usize) -> Registration,
 ) -> LearningCurve {
@@ -95,7 +115,7 @@ pub fn run_protocol(
         Some(k) => subsets(dataset.places.len(), k),
         None => vec![(0..dataset.places.len()).collect()],
     };
-    let mut points = vec![CurvePoint::default(); protocol.n_train];
+    let mut points = vec![PointStats::default(); protocol.n_train];
     let mut correct = vec![0usize; protocol.n_train];
     let mut error_sum = vec![0.0f64; protocol.n_train];
     let mut accuracy_area = RunningStats::default();
@@ -107,19 +127,13 @@ pub fn run_protocol(
             error_sum.iter_mut().for_each(|e| *e = 0.0);
             for &t in &test {
                 let truth = &dataset.grids[t];
-                let mut best: Option<(Registration, usize)> = None;
-                for (k, &j) in train.iter().enumerate() {
-                    let reg = register(t, j);
-                    if best.as_ref().is_none_or(|(b, _)| reg.score > b.score) {
-                        best = Some((reg, j));
-                    }
-                    let (reg, j) = best.as_ref().expect("set above");
-                    let stored = &dataset.grids[*j];
+                for (k, (winner, reg)) in recognition_trace(t, &train, register).iter().enumerate()
+                {
+                    let stored = &dataset.grids[*winner];
                     if stored.place == truth.place {
                         correct[k] += 1;
                     }
-                    let (dx, dy) = reg.shift_m(geometry);
-                    let estimate = Point2::new(stored.position.x + dx, stored.position.y + dy);
+                    let estimate = estimated_position(stored.position, reg, geometry);
                     error_sum[k] += estimate.distance(truth.position);
                 }
             }

@@ -4,9 +4,10 @@
 
 use crate::atomic_file::write_atomic;
 use crate::error::Result;
+use crate::experiment::values_match;
 use crate::experiment::{Experiment, Measure, Scale};
 use crate::statistics::crossover;
-use crate::study::{StudyOutcome, StudyResults};
+use crate::study_runner::{StudyOutcome, StudyResults};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -54,10 +55,11 @@ pub fn curve(
     filter: &[(&str, &str)],
     measure: Measure,
 ) -> Option<Vec<Point>> {
-    let (_, rows) = results
-        .conditions
-        .iter()
-        .find(|(c, _)| filter.iter().all(|(k, v)| c.value(k) == Some(v)))?;
+    let (_, rows) = results.conditions.iter().find(|(c, _)| {
+        filter
+            .iter()
+            .all(|(k, v)| c.value(k).is_some_and(|have| values_match(have, v)))
+    })?;
     Some(
         rows.iter()
             .filter(|r| r.measure == measure)
@@ -74,10 +76,11 @@ pub fn area(curve: &[Point]) -> f64 {
 /// Mean accuracy over the whole curve with its 95% CI over runs (the `accuracy_area` row) of
 /// the first condition matching `filter`.
 pub fn area_stat(results: &StudyResults, filter: &[(&str, &str)]) -> Option<(f64, f64)> {
-    let (_, rows) = results
-        .conditions
-        .iter()
-        .find(|(c, _)| filter.iter().all(|(k, v)| c.value(k) == Some(v)))?;
+    let (_, rows) = results.conditions.iter().find(|(c, _)| {
+        filter
+            .iter()
+            .all(|(k, v)| c.value(k).is_some_and(|have| values_match(have, v)))
+    })?;
     rows.iter()
         .find(|r| r.measure == Measure::AccuracyArea)
         .map(|r| (r.mean, r.ci95))
@@ -142,7 +145,7 @@ fn figure3_claims(r: Option<&StudyResults>) -> Vec<ClaimCheck> {
     let places = r
         .conditions
         .first()
-        .map_or(6, |(c, _)| c.settings.protocol.places.len());
+        .map_or(6, |(c, _)| c.settings.protocol().places.len());
     let acc = curve(r, &[], Measure::Accuracy).unwrap_or_default();
     let err = curve(r, &[], Measure::PositionErrorM).unwrap_or_default();
     if acc.is_empty() || err.is_empty() {

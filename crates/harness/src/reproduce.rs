@@ -5,7 +5,7 @@ use crate::environment_file::place_names;
 use crate::error::{HarnessError, Result};
 use crate::experiment::{Experiment, Scale};
 use crate::progress::Progress;
-use crate::study::{RunOptions, StudyOutcome, Workbench};
+use crate::study_runner::{RunOptions, StudyOutcome, StudyRunner};
 use std::path::{Path, PathBuf};
 
 /// The experiment files of a folder, sorted by name.
@@ -29,13 +29,13 @@ pub fn load_all(dir: &Path, scale: Scale) -> Result<Vec<Experiment>> {
 
 /// Runs one experiment into `out_dir`: CSV, then its figures.
 pub fn run_experiment(
-    wb: &mut Workbench,
+    runner: &mut StudyRunner,
     exp: &Experiment,
     out_dir: &Path,
     options: RunOptions,
     progress: &dyn Progress,
 ) -> Result<Option<StudyOutcome>> {
-    let outcome = wb.run_study(exp, out_dir, options, progress)?;
+    let outcome = runner.run_study(exp, out_dir, options, progress)?;
     if let Some(o) = &outcome {
         crate::figures::draw_study_figures(exp, &o.results, out_dir)?;
     }
@@ -52,13 +52,13 @@ pub fn reproduce(
     progress: &dyn Progress,
 ) -> Result<Vec<(Experiment, StudyOutcome)>> {
     let experiments = load_all(dir, scale)?;
-    let mut wb = Workbench::new();
+    let mut runner = StudyRunner::new();
     for exp in &experiments {
-        wb.check_places(exp)?;
+        runner.check_places(exp)?;
     }
     let mut outcomes = Vec::new();
     for exp in experiments {
-        if let Some(o) = run_experiment(&mut wb, &exp, out_dir, options, progress)? {
+        if let Some(o) = run_experiment(&mut runner, &exp, out_dir, options, progress)? {
             progress.note(&format!(
                 "{}: done in {:.1} s",
                 exp.name(),
@@ -69,7 +69,7 @@ pub fn reproduce(
             return Ok(outcomes);
         }
     }
-    crate::figures::draw_office_and_grids(&mut wb, &outcomes, out_dir)?;
+    crate::figures::draw_office_and_grids(&mut runner, &outcomes, out_dir)?;
     crate::report::write_report(&outcomes, scale, out_dir)?;
     Ok(outcomes)
 }

@@ -3,8 +3,8 @@
 
 mod common;
 
-use placelearn_harness::environment_file::{load_environment, place_names};
 use placelearn_harness::{Experiment, Scale};
+use placelearn_harness::{load_environment, place_names};
 use proptest::prelude::*;
 
 fn load_err(body: &str) -> String {
@@ -219,7 +219,7 @@ proptest! {
 #[test]
 fn place_without_room_for_the_robot_is_refused_before_any_work() {
     use placelearn_harness::progress::Silent;
-    use placelearn_harness::{RunOptions, Workbench};
+    use placelearn_harness::{RunOptions, StudyRunner};
     let dir = common::scratch("full-place");
     let env = dir.join("cupboard.toml");
     std::fs::write(
@@ -239,7 +239,7 @@ fn place_without_room_for_the_robot_is_refused_before_any_work() {
     .unwrap();
     let exp = Experiment::load(&path, Scale::Full, place_names).unwrap();
     let out = dir.join("out");
-    let e = Workbench::new()
+    let e = StudyRunner::new()
         .run_study(&exp, &out, RunOptions::default(), &Silent)
         .unwrap_err()
         .to_string();

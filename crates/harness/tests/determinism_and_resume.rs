@@ -4,10 +4,10 @@
 mod common;
 
 use placelearn_grid::Pose;
-use placelearn_harness::environment_file::{load_environment, place_names};
+use placelearn_harness::partial_dir;
 use placelearn_harness::progress::Silent;
-use placelearn_harness::study::partial_dir;
-use placelearn_harness::{Experiment, RunOptions, Scale, Workbench};
+use placelearn_harness::{Experiment, RunOptions, Scale, StudyRunner};
+use placelearn_harness::{load_environment, place_names};
 use placelearn_sim::{RobotSpec, SonarParams};
 use std::path::Path;
 
@@ -17,8 +17,8 @@ fn run_csv(exp: &Experiment, out: &Path, threads: usize) -> String {
         .build()
         .unwrap();
     pool.install(|| {
-        let mut wb = Workbench::new();
-        let o = wb
+        let mut runner = StudyRunner::new();
+        let o = runner
             .run_study(exp, out, RunOptions::default(), &Silent)
             .unwrap()
             .unwrap();
@@ -56,7 +56,7 @@ fn interrupt_after_first_condition(
         force: false,
         stop_after: Some(1),
     };
-    Workbench::new()
+    StudyRunner::new()
         .run_study(exp, out, options, &Silent)
         .unwrap()
 }
@@ -85,8 +85,8 @@ fn interrupted_sweep_resumes_to_the_same_csv() {
     assert!(reference.contains(first_part.lines().nth(1).unwrap()));
 
     // A fresh process (new workbench) resumes: one condition read back, one computed.
-    let mut wb = Workbench::new();
-    let o = wb
+    let mut runner = StudyRunner::new();
+    let o = runner
         .run_study(&exp, &out, RunOptions::default(), &Silent)
         .unwrap()
         .unwrap();
@@ -102,8 +102,8 @@ fn interrupted_sweep_resumes_to_the_same_csv() {
 
     // --force ignores leftovers of an interrupted run.
     interrupt_after_first_condition(&exp, &out);
-    let mut wb = Workbench::new();
-    let o = wb
+    let mut runner = StudyRunner::new();
+    let o = runner
         .run_study(
             &exp,
             &out,
@@ -137,7 +137,7 @@ fn golden_digest_of_simulated_readings() {
     let env = load_environment(&common::office()).unwrap();
     let sonar = SonarParams::default();
     let robot = RobotSpec::nomad_200();
-    let mut rng = placelearn_harness::seeds::rng_for(1995, &[42]);
+    let mut rng = placelearn_harness::rng_for(1995, &[42]);
     let mut ranges = Vec::new();
     for i in 0..10 {
         let pose = Pose::new(2.5, 2.0, i as f64 * 0.1);

@@ -5,17 +5,36 @@
 
 mod common;
 
-use placelearn_harness::environment_file::place_names;
-use placelearn_harness::experiment::Measure;
 use placelearn_harness::progress::Silent;
-use placelearn_harness::report::{area, curve};
-use placelearn_harness::{Experiment, RunOptions, Scale, StudyResults, Workbench};
+use placelearn_harness::{
+    CheckedSettings, CurvePoint, Experiment, Measure, RunOptions, Scale, StudyResults, StudyRunner,
+    curve, place_names,
+};
 
-fn run(wb: &mut Workbench, name: &str) -> StudyResults {
+/// The `measure` curve of the first condition of `results` whose settings pass `select`.
+fn curve_of(
+    results: &StudyResults,
+    select: impl Fn(&CheckedSettings) -> bool,
+    measure: Measure,
+) -> Vec<CurvePoint> {
+    let (_, rows) = results
+        .conditions
+        .iter()
+        .find(|(c, _)| select(&c.settings))
+        .expect("a condition with these settings");
+    curve(rows, measure)
+}
+
+/// Mean of a curve over its training counts.
+fn area(curve: &[CurvePoint]) -> f64 {
+    curve.iter().map(|p| p.mean).sum::<f64>() / curve.len() as f64
+}
+
+fn run(runner: &mut StudyRunner, name: &str) -> StudyResults {
     let path = common::root().join(format!("experiments/{name}.toml"));
     let exp = Experiment::load(&path, Scale::Quick, place_names).unwrap();
     let out = common::scratch(&format!("quick-{name}"));
-    let o = wb
+    let o = runner
         .run_study(&exp, &out, RunOptions::default(), &Silent)
         .unwrap()
         .unwrap();
@@ -25,48 +44,42 @@ fn run(wb: &mut Workbench, name: &str) -> StudyResults {
 
 #[test]
 fn quick_studies_keep_the_paper_shapes() {
-    let mut wb = Workbench::new();
+    let mut runner = StudyRunner::new();
 
     // Figure 3: the curve rises and ends well above chance (1/6).
-    let fig3 = run(&mut wb, "fig3");
-    let acc = curve(&fig3, &[], Measure::Accuracy).unwrap();
+    let fig3 = run(&mut runner, "fig3");
+    let acc = curve_of(&fig3, |_| true, Measure::Accuracy);
     let (first, last) = (acc[0], *acc.last().unwrap());
     assert!(
-        last.1 > first.1 + 0.3,
+        last.mean > first.mean + 0.3,
         "fig3 does not rise: {first:?} → {last:?}"
     );
     assert!(
-        last.1 > 2.0 * (1.0 / 6.0) + 0.2,
+        last.mean > 2.0 * (1.0 / 6.0) + 0.2,
         "fig3 ends near chance: {last:?}"
     );
-    let err = curve(&fig3, &[], Measure::PositionErrorM).unwrap();
+    let err = curve_of(&fig3, |_| true, Measure::PositionErrorM);
     assert!(
-        err.last().unwrap().1 < err[0].1,
+        err.last().unwrap().mean < err[0].mean,
         "position error does not fall: {:?}",
         (err[0], err.last())
     );
 
     // Figure 4: at every noise level, two-position ≥ one-position at most training counts.
-    let fig4 = run(&mut wb, "fig4");
-    for e in ["0.0", "0.15", "0.3", "0.45"] {
-        let one = curve(
-            &fig4,
-            &[("strategy.positions", "1"), ("sonar.error", e)],
-            Measure::Accuracy,
-        );
-        let two = curve(
-            &fig4,
-            &[("strategy.positions", "2"), ("sonar.error", e)],
-            Measure::Accuracy,
-        );
-        let (one, two) = (
-            one.unwrap_or_else(|| panic!("no one-position curve at {e}")),
-            two.unwrap(),
-        );
+    let fig4 = run(&mut runner, "fig4");
+    for e in [0.0, 0.15, 0.3, 0.45] {
+        let at = |positions: usize| {
+            curve_of(
+                &fig4,
+                |s| s.strategy().positions == positions && s.sonar().error == e,
+                Measure::Accuracy,
+            )
+        };
+        let (one, two) = (at(1), at(2));
         let at_least = one
             .iter()
             .zip(&two)
-            .filter(|(a, b)| b.1 + 1e-12 >= a.1)
+            .filter(|(a, b)| b.mean + 1e-12 >= a.mean)
             .count();
         assert!(
             at_least * 2 > one.len(),
@@ -82,21 +95,15 @@ fn quick_studies_keep_the_paper_shapes() {
     }
 
     // Figure 5: more places, slower learning, for both strategies.
-    let fig5 = run(&mut wb, "fig5");
-    for pos in ["1", "2"] {
+    let fig5 = run(&mut runner, "fig5");
+    for pos in [1, 2] {
         let areas: Vec<f64> = (2..=6)
             .map(|k| {
-                area(
-                    &curve(
-                        &fig5,
-                        &[
-                            ("strategy.positions", pos),
-                            ("protocol.subset_size", &k.to_string()),
-                        ],
-                        Measure::Accuracy,
-                    )
-                    .unwrap(),
-                )
+                area(&curve_of(
+                    &fig5,
+                    |s| s.strategy().positions == pos && s.protocol().subset_size == Some(k),
+                    Measure::Accuracy,
+                ))
             })
             .collect();
         assert!(

@@ -2,11 +2,10 @@
 
 mod common;
 
-use placelearn_harness::dataset::build_dataset;
-use placelearn_harness::environment_file::{load_environment, place_names};
 use placelearn_harness::progress::Silent;
-use placelearn_harness::protocol::run_protocol;
-use placelearn_harness::{Experiment, Scale, ScoreMatrix};
+use placelearn_harness::{
+    Experiment, Scale, ScoreMatrix, build_dataset, load_environment, place_names, run_protocol,
+};
 use std::cell::Cell;
 
 #[test]
@@ -17,15 +16,15 @@ fn matrix_lookup_equals_recomputing_in_each_run() {
     let c = &exp.conditions[1];
     let env = load_environment(&exp.environment_path).unwrap();
     let dataset = build_dataset(&env, &c.settings, exp.file.seed, &Silent).unwrap();
-    let geometry = c.settings.grid.geometry();
-    let metric = c.settings.learner.metric();
-    let window = c.settings.learner.window(&geometry);
+    let geometry = c.settings.geometry();
+    let metric = c.settings.metric();
+    let window = c.settings.window();
     let matrix = ScoreMatrix::compute(&dataset, metric, window, &Silent).unwrap();
-    let from_matrix = run_protocol(&dataset, &geometry, &c.settings.protocol, 7, &|t, s| {
+    let from_matrix = run_protocol(&dataset, &geometry, c.settings.protocol(), 7, &|t, s| {
         *matrix.get(t, s)
     });
     let calls = Cell::new(0usize);
-    let fresh = run_protocol(&dataset, &geometry, &c.settings.protocol, 7, &|t, s| {
+    let fresh = run_protocol(&dataset, &geometry, c.settings.protocol(), 7, &|t, s| {
         calls.set(calls.get() + 1);
         metric
             .register_grids(&dataset.grids[t].grid, &dataset.grids[s].grid, window)
@@ -33,7 +32,7 @@ fn matrix_lookup_equals_recomputing_in_each_run() {
     });
     assert_eq!(from_matrix, fresh);
     // Each run registers every test grid against every stored case.
-    let p = &c.settings.protocol;
+    let p = c.settings.protocol();
     assert_eq!(calls.get(), p.runs * p.n_test * p.n_train);
     let _ = std::fs::remove_dir_all(dir);
 }

@@ -52,6 +52,7 @@ mod library;
 pub mod library_format;
 mod metric;
 mod moravec_blackwell;
+mod nearest_case;
 mod registration;
 mod shift_tree;
 mod ternary;
@@ -65,6 +66,7 @@ pub use library::{Case, PlaceLibrary, Recognition};
 pub use library_format::{LIBRARY_FORMAT_VERSION, LIBRARY_MAGIC};
 pub use metric::{Metric, PreparedGrid};
 pub use moravec_blackwell::{MB_MAX_CERTAINTY, MoravecBlackwellMatch, mb_certainty, mb_term};
+pub use nearest_case::{NearestCase, estimated_position};
 pub use registration::{Registration, RegistrationWindow, check_same_geometry, register_naive};
 pub use ternary::{
     DEFAULT_TAU, TernaryMatch, classify, classify_with_threshold, log_odds_threshold, validate_tau,

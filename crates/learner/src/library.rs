@@ -2,6 +2,7 @@
 
 use crate::error::{LearnerError, invalid};
 use crate::metric::{Metric, PreparedGrid};
+use crate::nearest_case::{NearestCase, estimated_position};
 use crate::registration::{Registration, RegistrationWindow, check_same_geometry};
 use placelearn_grid::{EvidenceGrid, GridGeometry, Point2};
 
@@ -140,8 +141,9 @@ impl PlaceLibrary {
         self.cases.first().map(|c| *c.grid.geometry())
     }
 
-    /// Recognises the place of a new grid: the nearest neighbour by registered score (ties go to
-    /// the lowest case index), with the position estimate of that case's registration.
+    /// Recognises the place of a new grid: the nearest neighbour by registered score
+    /// ([`NearestCase`]: ties go to the lowest case index), with the position estimate of that
+    /// case's registration ([`estimated_position`]).
     ///
     /// Errors when the library is empty or the grid's geometry differs from the cases'.
     pub fn recognize(&self, grid: &EvidenceGrid) -> Result<Recognition, LearnerError> {
@@ -153,22 +155,22 @@ impl PlaceLibrary {
         if self.cases.is_empty() {
             return Err(LearnerError::EmptyLibrary);
         }
-        let mut best: Option<(usize, Registration)> = None;
+        let mut nearest = NearestCase::default();
         for (index, stored) in self.prepared.iter().enumerate() {
-            let reg = self.metric.register(short, stored, self.window)?;
-            if best.is_none_or(|(_, b)| reg.score > b.score) {
-                best = Some((index, reg));
-            }
+            nearest.offer(index, self.metric.register(short, stored, self.window)?);
         }
-        let (case_index, registration) = best.ok_or(LearnerError::EmptyLibrary)?;
+        let (case_index, registration) = nearest.best().ok_or(LearnerError::EmptyLibrary)?;
         let case = &self.cases[case_index];
-        let (dx, dy) = registration.shift_m(case.grid.geometry());
         Ok(Recognition {
             place: case.place.clone(),
             score: registration.score,
             case_index,
-            registration,
-            estimated_position: Point2::new(case.position.x + dx, case.position.y + dy),
+            registration: *registration,
+            estimated_position: estimated_position(
+                case.position,
+                registration,
+                case.grid.geometry(),
+            ),
         })
     }
 

@@ -9,12 +9,10 @@ use crate::registration::{Registration, RegistrationWindow};
 use crate::ternary::{DEFAULT_TAU, TernaryMatch, validate_tau};
 use crate::ternary_search::register_ternary;
 use placelearn_grid::{EvidenceGrid, GridGeometry};
-use serde::{Deserialize, Serialize};
 
-/// Which cell match scores a pair of grids. In TOML: `kind = "ternary"` with `tau = 0.6667`,
-/// or `kind = "moravec-blackwell"`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case", tag = "kind", deny_unknown_fields)]
+/// Which cell match scores a pair of grids: the paper's ternary F or, for comparison, the
+/// Moravec/Blackwell match.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Metric {
     /// The paper's ternary match F with confidence threshold `tau` ∈ (0, 1).
     Ternary {
@@ -163,21 +161,6 @@ mod tests {
     use placelearn_grid::Point2;
 
     #[test]
-    fn deserializes_from_a_kind_tag() {
-        use serde::de::value::{Error, MapDeserializer};
-        let parse = |pairs: Vec<(&'static str, &'static str)>| {
-            Metric::deserialize(MapDeserializer::<_, Error>::new(pairs.into_iter()))
-        };
-        assert_eq!(
-            parse(vec![("kind", "moravec-blackwell")]).unwrap(),
-            Metric::MoravecBlackwell
-        );
-        let err = parse(vec![("kind", "ternary")]).unwrap_err().to_string();
-        assert!(err.contains("tau"), "{err}");
-        assert!(parse(vec![("kind", "fft")]).is_err());
-    }
-
-    #[test]
     fn mismatched_preparations_are_refused() {
         let g = EvidenceGrid::new(GridGeometry::default(), Point2::new(0.0, 0.0)).unwrap();
         let w = RegistrationWindow::new(1, 1);
@@ -194,7 +177,7 @@ mod tests {
         let err = bad
             .register(&bad.prepare(&g), &bad.prepare(&g), w)
             .unwrap_err();
-        assert!(err.to_string().contains("learner.tau"), "{err}");
+        assert!(err.to_string().contains("invalid tau"), "{err}");
         assert!(t.register(&t.prepare(&g), &t.prepare(&g), w).is_ok());
     }
 }

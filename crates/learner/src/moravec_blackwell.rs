@@ -1,7 +1,6 @@
 //! The Moravec/Blackwell match, the comparison metric (SPEC §5).
 
 use crate::cell_match::CellMatch;
-use serde::{Deserialize, Serialize};
 
 /// Largest certainty magnitude used by the Moravec/Blackwell term: probabilities are clamped to
 /// `[(1 − MAX)/2, (1 + MAX)/2]`, i.e. away from 0 and 1, so the logarithm stays finite whatever
@@ -38,7 +37,7 @@ pub fn mb_term(a: f64, b: f64) -> f64 {
 /// Moravec & Blackwell's match: `log2[S·L + (1−S)(1−L)] + 1` per cell, with S and L the two
 /// cells' probabilities of occupancy. Positive when the cells agree, negative when they
 /// disagree, 0 when either is at the prior.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct MoravecBlackwellMatch;
 
 impl CellMatch for MoravecBlackwellMatch {

@@ -4,7 +4,6 @@
 use crate::cell_match::CellMatch;
 use crate::error::LearnerError;
 use placelearn_grid::{EvidenceGrid, GridGeometry};
-use serde::{Deserialize, Serialize};
 use std::ops::RangeInclusive;
 
 /// The translations searched: every shift `(d_row, d_col)` with `|d_row| ≤ max_shift_rows` and
@@ -13,8 +12,7 @@ use std::ops::RangeInclusive;
 /// Shifts are further limited to those that leave at least one cell of overlap
 /// (`|d_row| ≤ rows − 1`, `|d_col| ≤ cols − 1`), so a window larger than the grid is allowed and
 /// simply means "every overlapping shift".
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct RegistrationWindow {
     /// Largest row shift searched, in cells.
     pub max_shift_rows: usize,
@@ -63,7 +61,7 @@ fn symmetric_range(max_shift: usize, len: usize) -> RangeInclusive<i32> {
 ///
 /// Shift `(shift_rows, shift_cols)` means short-term cell `(r, c)` was compared with stored
 /// cell `(r + shift_rows, c + shift_cols)`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Registration {
     /// Match score M: the sum of the cell match over the overlapping cells.
     pub score: f64,

@@ -2,7 +2,6 @@
 
 use crate::cell_match::CellMatch;
 use crate::error::{LearnerError, invalid};
-use serde::{Deserialize, Serialize};
 
 /// Default confidence threshold τ = 2/3 on the certainty `c = 2p − 1` (p > 5/6 or p < 1/6).
 pub const DEFAULT_TAU: f32 = 2.0 / 3.0;
@@ -12,7 +11,7 @@ pub fn validate_tau(tau: f32) -> Result<(), LearnerError> {
     if tau.is_finite() && tau > 0.0 && tau < 1.0 {
         Ok(())
     } else {
-        Err(invalid("learner.tau", tau, "0 < tau < 1"))
+        Err(invalid("tau", tau, "0 < tau < 1"))
     }
 }
 
@@ -47,7 +46,7 @@ pub fn classify(log_odds: f32, tau: f32) -> i8 {
 
 /// The paper's match `F(s, l) = s·l` with `s, l ∈ {−1, 0, +1}` the ternary classes of the two
 /// cells: +1 when both are confident the same way, −1 when confident opposite ways, else 0.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TernaryMatch {
     /// Confidence threshold on the certainty `c = 2p − 1`, in (0, 1).
     pub tau: f32,
@@ -130,7 +129,7 @@ mod tests {
     fn tau_is_validated() {
         for bad in [0.0f32, 1.0, -0.5, 1.5, f32::NAN, f32::INFINITY] {
             let err = TernaryMatch::new(bad).unwrap_err().to_string();
-            assert!(err.contains("learner.tau"), "{err}");
+            assert!(err.contains("invalid tau"), "{err}");
             assert!(err.contains("0 < tau < 1"), "{err}");
         }
         assert!(TernaryMatch::new(0.5).is_ok());

@@ -111,7 +111,7 @@ fn errors_instead_of_panics() {
     assert!(lib.add("x", Point2::new(f64::NAN, 0.0), grid).is_err());
     let e =
         PlaceLibrary::new(Metric::Ternary { tau: 0.0 }, RegistrationWindow::new(1, 1)).unwrap_err();
-    assert!(e.to_string().contains("learner.tau"), "{e}");
+    assert!(e.to_string().contains("invalid tau"), "{e}");
 }
 
 #[test]
@@ -233,7 +233,7 @@ fn bad_files_are_clear_errors() {
     let mut tau = good;
     tau[13..17].copy_from_slice(&2.0f32.to_le_bytes());
     assert!(
-        err(&tau).to_string().contains("learner.tau"),
+        err(&tau).to_string().contains("invalid tau"),
         "{}",
         err(&tau)
     );

@@ -112,9 +112,15 @@ impl Environment {
 
     /// The place called `name`, or an error listing the known names.
     pub fn place(&self, name: &str) -> Result<&Place, SimError> {
+        Ok(&self.places[self.place_index(name)?])
+    }
+
+    /// The position of the place called `name` in the environment's list of places, or an
+    /// error listing the known names.
+    pub fn place_index(&self, name: &str) -> Result<usize, SimError> {
         self.places
             .iter()
-            .find(|p| p.name == name)
+            .position(|p| p.name == name)
             .ok_or_else(|| SimError::UnknownPlace {
                 name: name.to_string(),
                 known: self

@@ -38,20 +38,20 @@ impl RobotSpec {
     pub fn validate(&self) -> Result<(), SimError> {
         if !(self.radius_m.is_finite() && self.radius_m > 0.0 && self.radius_m <= 5.0) {
             return Err(invalid(
-                "robot.radius_m",
+                "radius_m",
                 self.radius_m,
                 "0 < radius_m ≤ 5 (metres)",
             ));
         }
         if !(1..=360).contains(&self.sonar_count) {
-            return Err(invalid("robot.sonar_count", self.sonar_count, "1 to 360"));
+            return Err(invalid("sonar_count", self.sonar_count, "1 to 360"));
         }
         if !(self.ring_radius_m.is_finite()
             && self.ring_radius_m >= 0.0
             && self.ring_radius_m <= self.radius_m)
         {
             return Err(invalid(
-                "robot.ring_radius_m",
+                "ring_radius_m",
                 self.ring_radius_m,
                 "0 ≤ ring_radius_m ≤ radius_m (metres)",
             ));

@@ -65,7 +65,7 @@ impl SonarParams {
     pub fn validate(&self) -> Result<(), SimError> {
         if !(self.halfcone_deg.is_finite() && self.halfcone_deg > 0.0 && self.halfcone_deg < 90.0) {
             return Err(invalid(
-                "sonar.halfcone_deg",
+                "halfcone_deg",
                 self.halfcone_deg,
                 "0 < halfcone_deg < 90",
             ));
@@ -74,24 +74,20 @@ impl SonarParams {
             && (0.0..90.0).contains(&self.critical_grazing_deg))
         {
             return Err(invalid(
-                "sonar.critical_grazing_deg",
+                "critical_grazing_deg",
                 self.critical_grazing_deg,
                 "0 ≤ critical_grazing_deg < 90",
             ));
         }
         if !(self.error.is_finite() && (0.0..1.0).contains(&self.error)) {
-            return Err(invalid("sonar.error", self.error, "0 ≤ error < 1"));
+            return Err(invalid("error", self.error, "0 ≤ error < 1"));
         }
         if !(1..=1001).contains(&self.rays_per_cone) {
-            return Err(invalid(
-                "sonar.rays_per_cone",
-                self.rays_per_cone,
-                "1 to 1001",
-            ));
+            return Err(invalid("rays_per_cone", self.rays_per_cone, "1 to 1001"));
         }
         if !(self.max_range_m.is_finite() && self.max_range_m > 0.0 && self.max_range_m <= 100.0) {
             return Err(invalid(
-                "sonar.max_range_m",
+                "max_range_m",
                 self.max_range_m,
                 "0 < max_range_m ≤ 100 (metres)",
             ));
@@ -101,7 +97,7 @@ impl SonarParams {
             && self.min_range_m < self.max_range_m)
         {
             return Err(invalid(
-                "sonar.min_range_m",
+                "min_range_m",
                 self.min_range_m,
                 "0 ≤ min_range_m < max_range_m (metres)",
             ));

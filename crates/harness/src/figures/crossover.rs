@@ -6,7 +6,7 @@ use super::canvas::{FONT, Figure, draw_marked_line, frame, msg, text, title_band
 use super::select::{label, selected};
 use crate::experiment::{FigureSpec, Measure};
 use crate::statistics::crossover;
-use crate::study::StudyResults;
+use crate::study_runner::StudyResults;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -28,6 +28,8 @@ pub(crate) struct CrossoverLine {
     pub identity: Vec<(String, String)>,
     /// Points in condition order.
     pub points: Vec<CrossoverPoint>,
+    /// Ring scans per position of the line's first condition (for its legend).
+    pub scans_per_position: Option<usize>,
 }
 
 /// The crossover table of a figure: its lines, and the column names of its CSV.
@@ -52,12 +54,10 @@ pub(crate) fn crossover_table(spec: &FigureSpec, results: &StudyResults) -> Cros
     excluded.push(&x_key);
     let mut lines: Vec<CrossoverLine> = Vec::new();
     for (identity, c, rows) in selected(&results.conditions, &spec.filter, &excluded) {
-        let mut curve: Vec<(f64, f64)> = rows
+        let curve: Vec<(f64, f64)> = crate::results::curve(rows, Measure::Accuracy)
             .iter()
-            .filter(|r| r.measure == Measure::Accuracy)
-            .map(|r| (r.n_train as f64, r.mean))
+            .map(|p| (p.n_train as f64, p.mean))
             .collect();
-        curve.sort_by(|a, b| a.0.total_cmp(&b.0));
         let x_label = c.value(&x_key).unwrap_or("").to_string();
         let point = CrossoverPoint {
             x: x_label.parse().unwrap_or(f64::NAN),
@@ -69,6 +69,7 @@ pub(crate) fn crossover_table(spec: &FigureSpec, results: &StudyResults) -> Cros
             None => lines.push(CrossoverLine {
                 identity,
                 points: vec![point],
+                scans_per_position: Some(c.settings.strategy().scans_per_position),
             }),
         }
     }
@@ -117,23 +118,23 @@ impl CrossoverTable {
         out
     }
 
-    /// The points that never reach the threshold, one line per series, e.g.
-    /// `strategy.positions = 1: protocol.subset_size = 5, 6`.
+    /// The points that never reach the threshold, one line per series, in words, e.g.
+    /// `one position (45 scans): 5 places, 6 places`.
     pub fn not_reached(&self) -> Vec<String> {
         self.lines
             .iter()
             .filter_map(|l| {
-                let xs: Vec<&str> = l
+                let xs: Vec<String> = l
                     .points
                     .iter()
                     .filter(|p| p.cases.is_none())
-                    .map(|p| p.x_label.as_str())
+                    .map(|p| super::words::describe(&self.x_key, &p.x_label, None))
                     .collect();
                 if xs.is_empty() {
                     return None;
                 }
-                let at = format!("{} = {}", self.x_key, xs.join(", "));
-                Some(match label(&l.identity) {
+                let at = xs.join(", ");
+                Some(match label(&l.identity, l.scans_per_position) {
                     Some(who) => format!("{who}: {at}"),
                     None => at,
                 })
@@ -149,15 +150,6 @@ pub(crate) struct CrossoverPlot {
     pub title: String,
     /// The numbers.
     pub table: CrossoverTable,
-}
-
-/// The x-axis description of a sweep key.
-fn x_description(key: &str) -> String {
-    match key {
-        "protocol.subset_size" => "Number of places".into(),
-        "sonar.error" => "Sonar error parameter".into(),
-        other => other.into(),
-    }
 }
 
 impl Figure for CrossoverPlot {
@@ -209,7 +201,7 @@ impl Figure for CrossoverPlot {
             .y_label_formatter(&whole)
             .label_style(text(14.0))
             .axis_desc_style(text(16.0))
-            .x_desc(x_description(&t.x_key))
+            .x_desc(super::words::axis_title(&t.x_key))
             .y_desc(y_desc)
             .draw()
             .map_err(msg)?;
@@ -221,7 +213,12 @@ impl Figure for CrossoverPlot {
                 .filter_map(|p| p.cases.map(|y| (p.x, y)))
                 .filter(|(x, _)| x.is_finite())
                 .collect();
-            draw_marked_line(&mut chart, &pts, i, label(&line.identity))?;
+            draw_marked_line(
+                &mut chart,
+                &pts,
+                i,
+                label(&line.identity, line.scans_per_position),
+            )?;
         }
         if t.lines.iter().any(|l| !l.identity.is_empty()) {
             chart

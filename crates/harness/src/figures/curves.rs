@@ -4,23 +4,12 @@
 
 use super::canvas::{FONT, Figure, colour, draw_marked_line, frame, msg, text, title_band};
 use crate::experiment::Measure;
-use crate::results_table::CurveRow;
+use crate::results::{CurvePoint, CurveRow, curve};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 /// Image size of a learning-curve figure.
 pub(crate) const CURVE_SIZE: (u32, u32) = (800, 560);
-
-/// One point of a curve: training count, mean and 95% CI half-width.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct CurvePoint {
-    /// Number of stored training cases.
-    pub n: f64,
-    /// Mean over runs.
-    pub mean: f64,
-    /// Half-width of the 95% confidence interval.
-    pub ci: f64,
-}
 
 /// One line of a figure.
 #[derive(Debug, Clone, PartialEq)]
@@ -40,19 +29,9 @@ impl Line {
         rows: impl IntoIterator<Item = &'a CurveRow>,
         measure: Measure,
     ) -> Self {
-        let mut points: Vec<CurvePoint> = rows
-            .into_iter()
-            .filter(|r| r.measure == measure)
-            .map(|r| CurvePoint {
-                n: r.n_train as f64,
-                mean: r.mean,
-                ci: r.ci95,
-            })
-            .collect();
-        points.sort_by(|a, b| a.n.total_cmp(&b.n));
         Self {
             label,
-            points,
+            points: curve(rows, measure),
             chance: None,
         }
     }
@@ -108,7 +87,7 @@ impl Figure for CurvePlot {
         let x_max = self
             .lines
             .iter()
-            .flat_map(|l| l.points.iter().map(|p| p.n))
+            .flat_map(|l| l.points.iter().map(|p| p.n_train as f64))
             .fold(1.0, f64::max);
         let y_max = match self.measure {
             Measure::Accuracy | Measure::AccuracyArea => 1.0,
@@ -117,7 +96,7 @@ impl Figure for CurvePlot {
                     .lines
                     .iter()
                     .flat_map(|l| l.points.iter())
-                    .map(|p| p.mean + if self.error_bars { p.ci } else { 0.0 })
+                    .map(|p| p.mean + if self.error_bars { p.ci95 } else { 0.0 })
                     .filter(|v| v.is_finite())
                     .fold(0.0, f64::max);
                 (top * 1.08).max(0.1)
@@ -193,14 +172,18 @@ impl Figure for CurvePlot {
             } else {
                 0.0
             };
-            let pts: Vec<(f64, f64)> = line.points.iter().map(|p| (p.n + dodge, p.mean)).collect();
+            let pts: Vec<(f64, f64)> = line
+                .points
+                .iter()
+                .map(|p| (p.n_train as f64 + dodge, p.mean))
+                .collect();
             if self.error_bars {
                 chart
                     .draw_series(line.points.iter().map(|p| {
-                        let lo = (p.mean - p.ci).max(0.0);
-                        let hi = (p.mean + p.ci).min(y_max);
+                        let lo = (p.mean - p.ci95).max(0.0);
+                        let hi = (p.mean + p.ci95).min(y_max);
                         ErrorBar::new_vertical(
-                            p.n + dodge,
+                            p.n_train as f64 + dodge,
                             lo,
                             p.mean,
                             hi,

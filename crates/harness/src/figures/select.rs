@@ -1,23 +1,10 @@
-//! Choosing and naming the conditions a figure plots: the figure's `filter`, the sweep values
-//! that tell its lines apart, legend labels and chance levels.
+//! Choosing and naming the conditions a figure plots: the figure's `filter` (by
+//! [`Condition::matches`]), the sweep values that tell its lines apart, legend labels and chance
+//! levels.
 
-use crate::experiment::{Condition, value_label};
-use crate::results_table::CurveRow;
-
-/// Whether condition `c` has every value of `filter` (compared as labels, or as numbers when
-/// both sides are numeric, so that `1` matches `1.0`).
-pub(crate) fn matches_filter(c: &Condition, filter: &toml::Table) -> bool {
-    filter.iter().all(|(key, want)| {
-        let want = value_label(want);
-        c.value(key).is_some_and(|have| {
-            have == want
-                || matches!(
-                    (have.parse::<f64>(), want.parse::<f64>()),
-                    (Ok(a), Ok(b)) if a == b
-                )
-        })
-    })
-}
+use super::words::describe;
+use crate::experiment::Condition;
+use crate::results::CurveRow;
 
 /// The sweep values of `c` except those of the `excluded` keys: what tells a line apart.
 pub(crate) fn identity(c: &Condition, excluded: &[&str]) -> Vec<(String, String)> {
@@ -28,15 +15,20 @@ pub(crate) fn identity(c: &Condition, excluded: &[&str]) -> Vec<(String, String)
         .collect()
 }
 
-/// A legend label such as `sonar.error = 0.15`; `None` when there is nothing to tell apart.
-pub(crate) fn label(identity: &[(String, String)]) -> Option<String> {
+/// A legend label in words (see [`describe`]), such as `one position (45 scans), sonar error
+/// 0.15`; `None` when there is nothing to tell apart. `scans_per_position` comes from the
+/// condition's settings when they are known.
+pub(crate) fn label(
+    identity: &[(String, String)],
+    scans_per_position: Option<usize>,
+) -> Option<String> {
     if identity.is_empty() {
         return None;
     }
     Some(
         identity
             .iter()
-            .map(|(k, v)| format!("{k} = {v}"))
+            .map(|(k, v)| describe(k, v, scans_per_position))
             .collect::<Vec<_>>()
             .join(", "),
     )
@@ -44,11 +36,7 @@ pub(crate) fn label(identity: &[(String, String)]) -> Option<String> {
 
 /// The chance level of a condition: one over the number of places it discriminates.
 pub(crate) fn chance(c: &Condition) -> Option<f64> {
-    let k = c
-        .settings
-        .protocol
-        .subset_size
-        .unwrap_or(c.settings.protocol.places.len());
+    let k = c.settings.protocol().places_per_run();
     (k > 0).then(|| 1.0 / k as f64)
 }
 
@@ -75,7 +63,7 @@ pub(crate) fn selected<'a>(
 ) -> Vec<Selected<'a>> {
     conditions
         .iter()
-        .filter(|(c, _)| matches_filter(c, filter))
+        .filter(|(c, _)| c.matches(filter))
         .map(|(c, rows)| (identity(c, excluded), c, rows.as_slice()))
         .collect()
 }

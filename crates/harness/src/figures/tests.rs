@@ -3,7 +3,7 @@
 use super::*;
 use crate::dataset::{Dataset, LabelledGrid};
 use crate::experiment::{Condition, ExperimentFile, Measure};
-use crate::results_table::CurveRow;
+use crate::results::CurveRow;
 use crate::settings::Settings;
 use placelearn_grid::{EvidenceGrid, GridGeometry, Point2};
 use std::path::PathBuf;
@@ -47,14 +47,28 @@ fn rows(acc: &[f64]) -> Vec<CurveRow> {
     out
 }
 
-fn condition(values: &[(&str, &str)]) -> Condition {
+/// A condition with the given sweep values and the default settings (with `subset_size`).
+fn condition_with(values: &[(&str, &str)], subset_size: Option<usize>) -> Condition {
+    let mut settings = Settings::default();
+    settings.protocol.subset_size = subset_size;
+    (settings.protocol.n_train, settings.protocol.n_test) = (4, 1);
+    let places: Vec<&str> = settings
+        .protocol
+        .places
+        .iter()
+        .map(String::as_str)
+        .collect();
     Condition {
         values: values
             .iter()
             .map(|(k, v)| (k.to_string(), v.to_string()))
             .collect(),
-        settings: Settings::default(),
+        settings: settings.check(&places).unwrap(),
     }
+}
+
+fn condition(values: &[(&str, &str)]) -> Condition {
+    condition_with(values, None)
 }
 
 /// A two-axis study (`strategy.positions` × `protocol.subset_size`) with its figures.
@@ -74,8 +88,10 @@ fn study(figures: &str) -> (Experiment, StudyResults) {
     let conditions: Vec<(Condition, Vec<CurveRow>)> = curves
         .iter()
         .map(|(p, k, acc)| {
-            let mut c = condition(&[("strategy.positions", p), ("protocol.subset_size", k)]);
-            c.settings.protocol.subset_size = k.parse().ok();
+            let c = condition_with(
+                &[("strategy.positions", p), ("protocol.subset_size", k)],
+                k.parse().ok(),
+            );
             (c, rows(acc))
         })
         .collect();
@@ -114,12 +130,13 @@ fn study_figures_are_pngs_and_svgs_of_the_expected_size() {
     let a = std::fs::read_to_string(dir.join("a.svg")).unwrap();
     assert!(a.contains("Number of training cases"));
     assert!(a.contains("Recognition accuracy"));
-    assert!(a.contains("protocol.subset_size = 3"));
+    assert!(a.contains("3 places"), "legends in words");
     assert!(a.contains("chance level 1/k"));
     let b = std::fs::read_to_string(dir.join("b.svg")).unwrap();
     assert!(b.contains("Error in estimated position (m)"));
     let c = std::fs::read_to_string(dir.join("c.svg")).unwrap();
-    assert!(c.contains("Not reached") && c.contains("protocol.subset_size = 3"));
+    assert!(c.contains("Not reached") && c.contains("3 places"));
+    assert!(c.contains("one position (45 scans)"), "legend in words");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -142,9 +159,9 @@ fn filter_values_match_numerically() {
     let c = condition(&[("sonar.error", "0.3")]);
     let mut f = toml::Table::new();
     f.insert("sonar.error".into(), toml::Value::Float(0.30));
-    assert!(select::matches_filter(&c, &f));
+    assert!(c.matches(&f));
     f.insert("sonar.error".into(), toml::Value::Float(0.45));
-    assert!(!select::matches_filter(&c, &f));
+    assert!(!c.matches(&f));
 }
 
 #[test]
@@ -219,12 +236,13 @@ fn a_study_csv_plots_as_learning_curves() {
     let (_, results) = study("");
     let csv = dir.join("syn.csv");
     std::fs::write(&csv, results.to_csv()).unwrap();
-    let plot = csv_plot::curves_from_csv(&csv, &results.to_csv(), Measure::Accuracy).unwrap();
+    let table = crate::results::StudyTable::parse(&csv, &results.to_csv()).unwrap();
+    let plot = csv_plot::curves_from_table(&csv, &table, Measure::Accuracy);
     assert_eq!(plot.lines.len(), 4);
     assert_eq!(plot.lines[0].points.len(), 4);
     assert_eq!(
         plot.lines[3].label.as_deref(),
-        Some("strategy.positions = 2, protocol.subset_size = 3")
+        Some("two positions, 3 places")
     );
     plot_csv(&csv, &dir.join("syn.png"), Measure::PositionErrorM).unwrap();
     assert_eq!(png_size(&dir.join("syn.png")), curves::CURVE_SIZE);

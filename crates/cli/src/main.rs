@@ -1,24 +1,15 @@
 //! `placelearn`: the command-line tool of the reproduction of Langley & Pfleger (1995) — draw an
 //! environment, simulate scans and grids, train and use a place library, run and plot studies.
+//! `main` only parses and dispatches; each subcommand is a module of `commands`.
 
-#[path = "placelearn/common.rs"]
-mod common;
-#[path = "placelearn/grid.rs"]
-mod grid;
-#[path = "placelearn/plot.rs"]
-mod plot;
-#[path = "placelearn/recognize.rs"]
-mod recognize;
-#[path = "placelearn/render.rs"]
-mod render;
-#[path = "placelearn/run.rs"]
-mod run;
-#[path = "placelearn/scan.rs"]
-mod scan;
-#[path = "placelearn/train.rs"]
-mod train;
+mod commands;
+mod error_line;
+mod sim_args;
+mod site;
 
 use clap::{Parser, Subcommand};
+use commands::{grid, plot, recognize, render, run, scan, train};
+use error_line::{clap_line, error_line};
 use std::process::ExitCode;
 
 /// Case-based acquisition of place knowledge: a simulated Nomad 200 with a 16-sonar ring builds
@@ -51,47 +42,6 @@ enum Command {
     Run(run::RunArgs),
     /// Plot a results CSV
     Plot(plot::PlotArgs),
-}
-
-/// A message on one line: newlines folded into spaces.
-fn one_line(message: &str) -> String {
-    message
-        .lines()
-        .map(str::trim)
-        .filter(|l| !l.is_empty())
-        .collect::<Vec<_>>()
-        .join(" ")
-}
-
-/// The error and its causes on one line, leaving out a cause whose text is already shown (the
-/// harness's I/O errors print their source themselves).
-fn error_line(e: &anyhow::Error) -> String {
-    let mut out = String::new();
-    for cause in e.chain() {
-        let text = one_line(&cause.to_string());
-        if !out.contains(&text) {
-            if !out.is_empty() {
-                out.push_str(": ");
-            }
-            out.push_str(&text);
-        }
-    }
-    out
-}
-
-/// A clap error on one line: its first paragraph and any tip.
-fn clap_line(e: &clap::Error) -> String {
-    let text = e.render().to_string();
-    let mut paragraphs = text.split("\n\n");
-    let mut out = one_line(paragraphs.next().unwrap_or("invalid arguments"));
-    for tip in paragraphs.flat_map(str::lines).map(str::trim) {
-        if tip.starts_with("tip:") {
-            out.push_str("; ");
-            out.push_str(tip);
-        }
-    }
-    let out = out.strip_prefix("error: ").unwrap_or(&out).to_string();
-    format!("{out}; see --help")
 }
 
 fn main() -> ExitCode {

@@ -37,7 +37,8 @@ fn finished_conditions(out: &Path) -> Vec<std::path::PathBuf> {
 
 #[test]
 fn killed_run_resumes_to_the_uninterrupted_csv() {
-    let dir = common::scratch("kill");
+    let scratch = common::TempDir::new("kill");
+    let dir = scratch.0.clone();
     let exp = common::write_experiment(&dir, "killed", STUDY);
 
     let reference_out = dir.join("reference");
@@ -127,5 +128,4 @@ fn killed_run_resumes_to_the_uninterrupted_csv() {
         finished_conditions(&out).is_empty(),
         "partial results are cleaned up"
     );
-    let _ = std::fs::remove_dir_all(dir);
 }

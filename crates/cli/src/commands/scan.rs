@@ -1,10 +1,11 @@
 //! `placelearn scan`: simulate ring scans at a pose and print or record them as readings CSV.
 
-use crate::common::{SimArgs, Site, SiteArgs, first_pose, ring_scans, with_env_places};
+use crate::sim_args::SimArgs;
+use crate::site::{Site, SiteArgs};
 use anyhow::{Result, bail};
 use clap::Args;
-use placelearn_harness::environment_file::load_environment;
 use placelearn_harness::readings_csv::{ReadingRow, read_rows, readings_csv, write_readings};
+use placelearn_harness::{HarnessError, load_environment};
 use std::path::PathBuf;
 
 /// Options of `scan`.
@@ -38,15 +39,23 @@ pub struct ScanArgs {
 
 /// Runs `scan`.
 pub fn run(args: &ScanArgs) -> Result<()> {
-    let settings = args.sim.settings(None)?;
     if !(1..=3600).contains(&args.scans) {
         bail!("invalid --scans {}: allowed range is 1 to 3600", args.scans);
     }
+    // The scans of one position: the first position and heading of the site's plan.
+    let mut raw = args.sim.raw_settings(None)?;
+    raw.strategy.positions = 1;
+    raw.strategy.scans_per_position = args.scans;
+    let settings = raw
+        .check_simulation()
+        .map_err(|error| HarnessError::Settings {
+            path: args.sim.settings.clone(),
+            error: Box::new(error),
+        })?;
     let env = load_environment(&args.environment)?;
-    let settings = with_env_places(&env, &settings);
     let site = args.site.resolve(&env, &settings)?;
     let mut rows = match (&args.csv, args.append) {
-        (Some(path), true) if path.exists() => read_rows(path, &settings.robot, &settings.sonar)?,
+        (Some(path), true) if path.exists() => read_rows(path, settings.robot(), settings.sonar())?,
         _ => Vec::new(),
     };
     let case_id = args
@@ -61,20 +70,19 @@ pub fn run(args: &ScanArgs) -> Result<()> {
     if label.as_deref().is_some_and(|l| l.trim().is_empty()) {
         bail!("invalid --label: a place label must not be empty");
     }
-    let (pose, mut noise) = first_pose(&env, &settings, args.sim.seed, &site)?;
-    let step = settings.strategy.turret_step_deg.to_radians();
-    for (i, scan) in ring_scans(&env, &settings, pose, args.scans, &mut noise)
-        .iter()
+    let (plan, mut noise) = site.plan(&env, &settings, args.sim.seed)?;
+    let readings = plan.readings(&env, &settings, &mut noise);
+    let sonars = settings.robot().sonar_count;
+    for (i, (pose, scan)) in plan
+        .poses(&settings)
+        .into_iter()
+        .zip(readings.chunks(sonars))
         .enumerate()
     {
-        let scan_pose = placelearn_grid::Pose {
-            heading_rad: pose.heading_rad + i as f64 * step,
-            ..pose
-        };
         rows.extend(scan.iter().enumerate().map(|(sensor, r)| ReadingRow {
             case_id,
             scan_id: first_scan + i as u64,
-            pose: scan_pose,
+            pose,
             sensor,
             range_m: r.range_m,
             place: label.clone(),
@@ -83,13 +91,14 @@ pub fn run(args: &ScanArgs) -> Result<()> {
     match &args.csv {
         Some(path) => {
             write_readings(path, &rows)?;
+            let first = plan.positions[0];
             println!(
                 "wrote {} readings ({} scans of case {case_id}) at ({:.3}, {:.3}) m, heading {:.1}° to {}",
-                args.scans * settings.robot.sonar_count,
+                args.scans * sonars,
                 args.scans,
-                pose.position.x,
-                pose.position.y,
-                pose.heading_rad.to_degrees(),
+                first.x,
+                first.y,
+                plan.heading_rad.to_degrees(),
                 path.display()
             );
         }

@@ -1,12 +1,12 @@
 //! `placelearn grid`: build an evidence grid at a pose and export it as PGM + YAML and PNG.
 
-use crate::common::{SimArgs, SiteArgs, StrategyArg, simulate_site};
+use crate::sim_args::{SimArgs, StrategyArg};
+use crate::site::{SiteArgs, simulate_site};
 use anyhow::{Result, bail};
 use clap::Args;
 use placelearn_grid::export::{map_server_yaml, to_pgm};
-use placelearn_harness::atomic_file::write_atomic;
-use placelearn_harness::environment_file::load_environment;
 use placelearn_harness::figures::render_grid_png;
+use placelearn_harness::{load_environment, write_atomic};
 use std::path::PathBuf;
 
 /// Options of `grid`.

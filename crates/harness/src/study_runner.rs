@@ -1,15 +1,17 @@
-//! Running a study: for each condition, the dataset and its score matrix (cached and shared
-//! between conditions and studies), the protocol, and the condition's rows, saved atomically as
-//! soon as it is finished so that an interrupted sweep resumes where it stopped.
+//! Running a study: for each condition, the dataset and its score matrix (computed once and
+//! shared between the conditions and studies that need them), the protocol, and the condition's
+//! rows, saved atomically as soon as it is finished so that an interrupted sweep resumes where it
+//! stopped.
 
 use crate::atomic_file::write_atomic;
-use crate::dataset::{Dataset, build_dataset, dataset_key};
+use crate::cache_keys::{DatasetKey, MatrixKey, condition_fingerprint};
+use crate::dataset::{Dataset, build_dataset};
 use crate::environment_file::load_environment;
 use crate::error::{HarnessError, Result};
 use crate::experiment::{Condition, Experiment};
 use crate::progress::Progress;
 use crate::protocol::run_protocol;
-use crate::results_table::{CurveRow, condition_lines, curve_rows, header, parse_rows};
+use crate::results::{ConditionRows, CurveRow, StudyTable, curve_rows};
 use crate::score_matrix::ScoreMatrix;
 use placelearn_sim::Environment;
 use std::collections::HashMap;
@@ -31,14 +33,26 @@ pub struct StudyResults {
 }
 
 impl StudyResults {
+    /// The study as a CSV table.
+    pub fn table(&self) -> StudyTable {
+        StudyTable {
+            study: self.name.clone(),
+            keys: self.keys.clone(),
+            seed: self.seed,
+            conditions: self
+                .conditions
+                .iter()
+                .map(|(c, rows)| ConditionRows {
+                    values: c.values.iter().map(|(_, v)| v.clone()).collect(),
+                    rows: rows.clone(),
+                })
+                .collect(),
+        }
+    }
+
     /// The whole CSV text.
     pub fn to_csv(&self) -> String {
-        let mut out = header(&self.keys);
-        out.push('\n');
-        for (c, rows) in &self.conditions {
-            out.push_str(&condition_lines(&self.name, &c.values, self.seed, rows));
-        }
-        out
+        self.table().to_csv()
     }
 }
 
@@ -62,17 +76,18 @@ pub struct RunOptions {
     pub stop_after: Option<usize>,
 }
 
-/// Caches environments, datasets and score matrices across conditions and studies.
+/// Runs studies, keeping the environments, datasets and score matrices it computed so that
+/// conditions and studies that need the same ones share them.
 #[derive(Default)]
-pub struct Workbench {
+pub struct StudyRunner {
     environments: HashMap<PathBuf, Arc<Environment>>,
-    datasets: HashMap<String, Arc<Dataset>>,
-    matrices: HashMap<String, Arc<ScoreMatrix>>,
+    datasets: HashMap<DatasetKey, Arc<Dataset>>,
+    matrices: HashMap<MatrixKey, Arc<ScoreMatrix>>,
 }
 
-impl std::fmt::Debug for Workbench {
+impl std::fmt::Debug for StudyRunner {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Workbench")
+        f.debug_struct("StudyRunner")
             .field("environments", &self.environments.len())
             .field("datasets", &self.datasets.len())
             .field("matrices", &self.matrices.len())
@@ -80,25 +95,13 @@ impl std::fmt::Debug for Workbench {
     }
 }
 
-/// FNV-1a hash of bytes, for file names of partial results.
-fn fnv_bytes(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
-        (h ^ b as u64).wrapping_mul(0x100_0000_01b3)
-    })
-}
-
-/// FNV-1a hash of a string.
-fn fnv(s: &str) -> u64 {
-    fnv_bytes(s.as_bytes())
-}
-
 /// Folder of the finished conditions of an unfinished study.
 pub fn partial_dir(out_dir: &Path, study: &str) -> PathBuf {
     out_dir.join(".partial").join(study)
 }
 
-impl Workbench {
-    /// A new, empty workbench.
+impl StudyRunner {
+    /// A runner with empty caches.
     pub fn new() -> Self {
         Self::default()
     }
@@ -120,8 +123,8 @@ impl Workbench {
         let env = self.environment(&exp.environment_path)?;
         let mut checked: Vec<(String, u64)> = Vec::new();
         for c in &exp.conditions {
-            let robot = c.settings.robot;
-            for name in &c.settings.protocol.places {
+            let robot = *c.settings.robot();
+            for name in &c.settings.protocol().places {
                 let key = (name.clone(), robot.radius_m.to_bits());
                 if checked.contains(&key) {
                     continue;
@@ -150,8 +153,8 @@ impl Workbench {
         exp: &Experiment,
         c: &Condition,
         progress: &dyn Progress,
-    ) -> Result<(String, Arc<Dataset>)> {
-        let key = dataset_key(&exp.environment_path, &c.settings, exp.file.seed);
+    ) -> Result<(DatasetKey, Arc<Dataset>)> {
+        let key = DatasetKey::new(&exp.environment_path, &c.settings, exp.file.seed);
         if let Some(d) = self.datasets.get(&key) {
             return Ok((key, d.clone()));
         }
@@ -168,15 +171,17 @@ impl Workbench {
         c: &Condition,
         progress: &dyn Progress,
     ) -> Result<(Arc<Dataset>, Arc<ScoreMatrix>)> {
-        let (dkey, dataset) = self.dataset(exp, c, progress)?;
-        let geometry = c.settings.grid.geometry();
-        let metric = c.settings.learner.metric();
-        let window = c.settings.learner.window(&geometry);
-        let key = format!("{dkey}|{metric:?}|{window:?}");
+        let (dataset_key, dataset) = self.dataset(exp, c, progress)?;
+        let key = MatrixKey::new(dataset_key, &c.settings);
         if let Some(m) = self.matrices.get(&key) {
             return Ok((dataset, m.clone()));
         }
-        let m = Arc::new(ScoreMatrix::compute(&dataset, metric, window, progress)?);
+        let m = Arc::new(ScoreMatrix::compute(
+            &dataset,
+            c.settings.metric(),
+            c.settings.window(),
+            progress,
+        )?);
         self.matrices.insert(key, m.clone());
         Ok((dataset, m))
     }
@@ -191,8 +196,8 @@ impl Workbench {
         let (dataset, matrix) = self.matrix(exp, c, progress)?;
         let curve = run_protocol(
             &dataset,
-            &c.settings.grid.geometry(),
-            &c.settings.protocol,
+            &c.settings.geometry(),
+            c.settings.protocol(),
             exp.file.seed,
             &|t, s| *matrix.get(t, s),
         );
@@ -217,27 +222,27 @@ impl Workbench {
         if options.force && partial.exists() {
             std::fs::remove_dir_all(&partial).map_err(|e| HarnessError::io(&partial, e))?;
         }
+        let env_bytes = std::fs::read(&exp.environment_path)
+            .map_err(|e| HarnessError::io(&exp.environment_path, e))?;
         let mut conditions = Vec::with_capacity(exp.conditions.len());
         let (mut resumed, mut computed) = (0, 0);
         for (i, c) in exp.conditions.iter().enumerate() {
-            // Everything the condition's rows depend on: settings, seed, the environment file's
-            // bytes and this build's version, so a rerun after an edit does not reuse stale rows.
-            let env_bytes = std::fs::read(&exp.environment_path)
-                .map_err(|e| HarnessError::io(&exp.environment_path, e))?;
-            let fingerprint = format!(
-                "{}|{:?}|{}|{:016x}|{}",
-                exp.environment_path.display(),
-                c.settings,
+            let fingerprint = condition_fingerprint(
+                &exp.environment_path,
+                &env_bytes,
+                &c.settings,
                 exp.file.seed,
-                fnv_bytes(&env_bytes),
-                env!("CARGO_PKG_VERSION")
             );
-            let file = partial.join(format!("{i:03}-{:016x}.csv", fnv(&fingerprint)));
+            let file = partial.join(format!("{i:03}-{fingerprint}.csv"));
             let rows = if file.exists() {
-                let text =
-                    std::fs::read_to_string(&file).map_err(|e| HarnessError::io(&file, e))?;
                 resumed += 1;
-                parse_rows(&file, &text, keys.len())?
+                let table = StudyTable::read(&file)?;
+                table
+                    .conditions
+                    .into_iter()
+                    .next()
+                    .map(|c| c.rows)
+                    .unwrap_or_default()
             } else {
                 if options.stop_after == Some(computed) {
                     return Ok(None);
@@ -250,12 +255,13 @@ impl Workbench {
                     c.label()
                 ));
                 let rows = self.run_condition(exp, c, progress)?;
-                let text = format!(
-                    "{}\n{}",
-                    header(&keys),
-                    condition_lines(exp.name(), &c.values, exp.file.seed, &rows)
-                );
-                write_atomic(&file, text.as_bytes())?;
+                let one = StudyResults {
+                    name: exp.name().to_string(),
+                    keys: keys.clone(),
+                    seed: exp.file.seed,
+                    conditions: vec![(c.clone(), rows.clone())],
+                };
+                write_atomic(&file, one.to_csv().as_bytes())?;
                 computed += 1;
                 rows
             };

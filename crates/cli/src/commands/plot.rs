@@ -2,7 +2,7 @@
 
 use anyhow::Result;
 use clap::{Args, ValueEnum};
-use placelearn_harness::experiment::Measure;
+use placelearn_harness::Measure;
 use placelearn_harness::figures::plot_csv;
 use std::path::PathBuf;
 

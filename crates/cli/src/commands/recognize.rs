@@ -1,16 +1,15 @@
 //! `placelearn recognize`: recognise the place of a grid, of recorded readings or of a simulated
 //! grid with a saved library.
 
-use crate::common::{SimArgs, Site, SiteArgs, StrategyArg, simulate_site};
-use crate::train::recorded_grid;
+use crate::commands::train::recorded_grid;
+use crate::sim_args::{SimArgs, StrategyArg};
+use crate::site::{SiteArgs, simulate_site};
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use placelearn_grid::export::parse_pgm;
 use placelearn_grid::{EvidenceGrid, Point2, log_odds_from_probability};
-use placelearn_harness::HarnessError;
-use placelearn_harness::environment_file::load_environment;
 use placelearn_harness::readings_csv::read_readings;
-use placelearn_harness::settings::Settings;
+use placelearn_harness::{HarnessError, Settings, SimulationSettings, load_environment};
 use placelearn_learner::{PlaceLibrary, Recognition};
 use std::path::{Path, PathBuf};
 
@@ -92,14 +91,20 @@ fn pgm_grid(path: &Path, library: &PlaceLibrary, clamp: f32) -> Result<EvidenceG
     Ok(EvidenceGrid::from_log_odds(geometry, centre, clamp, cells).map_err(HarnessError::from)?)
 }
 
-/// The settings with the library's grid geometry and clamp.
-fn settings_for(library: &PlaceLibrary, mut s: Settings) -> Settings {
+/// The settings with the library's grid geometry and clamp, checked.
+fn settings_for(library: &PlaceLibrary, mut s: Settings) -> Result<SimulationSettings> {
     if let Some(first) = library.cases().first() {
         let g = first.grid.geometry();
         (s.grid.rows, s.grid.cols, s.grid.cell_m) = (g.rows, g.cols, g.cell_m);
         s.grid.clamp_log_odds = first.grid.clamp_log_odds();
     }
-    s
+    s.check_simulation().map_err(|error| {
+        HarnessError::Settings {
+            path: None,
+            error: Box::new(error),
+        }
+        .into()
+    })
 }
 
 /// Runs `recognize`.
@@ -108,14 +113,16 @@ pub fn run(args: &RecognizeArgs) -> Result<()> {
     if site_given && args.environment.is_none() {
         bail!("--x/--y and --place simulate a grid: they need --environment FILE");
     }
-    let settings = args.sim.settings(args.strategy)?;
+    // Checked here for the flags' errors, then again with the library's grid.
+    args.sim.settings(args.strategy)?;
+    let raw = args.sim.raw_settings(args.strategy)?;
     let bytes = std::fs::read(&args.library).map_err(|e| HarnessError::io(&args.library, e))?;
     let name = args.library.display().to_string();
     let library = PlaceLibrary::from_bytes(&bytes).context(name.clone())?;
-    let settings = settings_for(&library, settings);
+    let settings = settings_for(&library, raw)?;
     let recognise = |g: &EvidenceGrid| library.recognize(g).context(name.clone());
     if let Some(csv) = &args.readings {
-        let cases = read_readings(csv, &settings.robot, &settings.sonar)?;
+        let cases = read_readings(csv, settings.robot(), settings.sonar())?;
         let (mut right, mut labelled) = (0, 0);
         for case in &cases {
             let r = recognise(&recorded_grid(csv, &settings, case)?)?;
@@ -135,7 +142,7 @@ pub fn run(args: &RecognizeArgs) -> Result<()> {
         return Ok(());
     }
     if let Some(pgm) = &args.pgm {
-        let clamp = settings.grid.clamp_log_odds;
+        let clamp = settings.clamp_log_odds();
         println!("{}", line(&recognise(&pgm_grid(pgm, &library, clamp)?)?));
         return Ok(());
     }
@@ -147,14 +154,7 @@ pub fn run(args: &RecognizeArgs) -> Result<()> {
     let (grid, positions) = simulate_site(&env, &settings, args.sim.seed, &site)?;
     let r = recognise(&grid)?;
     println!("{}", line(&r));
-    let truth = match site {
-        Site::Place { place, .. } => env.places()[place].name.clone(),
-        Site::Pose(_) => env
-            .places()
-            .iter()
-            .find(|p| p.region.contains(positions[0]))
-            .map_or("(no place)".into(), |p| p.name.clone()),
-    };
+    let truth = site.truth(&env, positions[0]);
     println!(
         "truth {truth}  position ({:.3}, {:.3}) m  error {:.3} m",
         positions[0].x,

@@ -2,10 +2,8 @@
 
 use anyhow::Result;
 use clap::Args;
-use placelearn_harness::environment_file::place_names;
 use placelearn_harness::progress::TerminalProgress;
-use placelearn_harness::reproduce::run_experiment;
-use placelearn_harness::{Experiment, RunOptions, Scale, Workbench};
+use placelearn_harness::{Experiment, RunOptions, Scale, StudyRunner, place_names, run_experiment};
 use std::path::PathBuf;
 
 /// Options of `run`.
@@ -32,13 +30,13 @@ pub fn run(args: &RunArgs) -> Result<()> {
         Scale::Full
     };
     let exp = Experiment::load(&args.experiment, scale, place_names)?;
-    let mut wb = Workbench::new();
+    let mut runner = StudyRunner::new();
     let options = RunOptions {
         force: args.force,
         stop_after: None,
     };
     let progress = TerminalProgress::default();
-    if let Some(o) = run_experiment(&mut wb, &exp, &args.output, options, &progress)? {
+    if let Some(o) = run_experiment(&mut runner, &exp, &args.output, options, &progress)? {
         let mut files = vec![format!("{}.csv", exp.name())];
         files.extend(
             exp.file

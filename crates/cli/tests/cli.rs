@@ -1,7 +1,9 @@
 //! Runs the built `placelearn` binary on real files: every subcommand's outputs exist and make
 //! sense, and bad input gives a one-line error and a non-zero exit code, never a panic.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::{TempDir, office, workspace};
 use std::process::Command;
 
 /// Command-line arguments from a template: whitespace-separated words, each `{}` replaced by the
@@ -26,41 +28,6 @@ const OFFICE_PLACES: [&str; 8] = [
     "middle-left-room",
     "upper-right-room",
 ];
-
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn office() -> String {
-    workspace()
-        .join("configs/office.toml")
-        .display()
-        .to_string()
-}
-
-/// A fresh, empty folder for one test, removed when dropped.
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(name: &str) -> Self {
-        let dir =
-            std::env::temp_dir().join(format!("placelearn-cli-{}-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        TempDir(dir)
-    }
-
-    /// The path of `name` inside, as an argument.
-    fn file(&self, name: &str) -> String {
-        self.0.join(name).display().to_string()
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
 
 /// Exit code, standard output and standard error of one run.
 fn placelearn(args: &[String]) -> (i32, String, String) {

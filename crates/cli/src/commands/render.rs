@@ -1,12 +1,11 @@
 //! `placelearn render`: draw an environment with its places, robot poses and sonar cones.
 
-use crate::common::SimArgs;
+use crate::sim_args::SimArgs;
 use anyhow::{Result, bail};
 use clap::Args;
 use placelearn_grid::Point2;
-use placelearn_harness::environment_file::load_environment;
 use placelearn_harness::figures::render_environment;
-use placelearn_harness::seeds::rng_for;
+use placelearn_harness::{load_environment, rng_for};
 use placelearn_sim::sample_position;
 use rand::RngExt;
 use std::path::PathBuf;
@@ -70,15 +69,15 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         let place = env.place(name)?;
         let mut rng = rng_for(args.sim.seed, &[STREAM_RENDER, k as u64]);
         for _ in 0..args.samples {
-            let p = sample_position(&env, &settings.robot, place, &mut rng)?;
+            let p = sample_position(&env, settings.robot(), place, &mut rng)?;
             poses.push((p, rng.random_range(0.0..std::f64::consts::TAU)));
         }
     }
     let cones = args.cones.then(|| {
         (
-            settings.sonar.halfcone_deg.to_radians(),
-            settings.sonar.max_range_m,
-            settings.robot.sonar_count,
+            settings.sonar().halfcone_deg.to_radians(),
+            settings.sonar().max_range_m,
+            settings.robot().sonar_count,
         )
     });
     render_environment(&env, &poses, cones, &args.output)?;

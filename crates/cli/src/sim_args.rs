@@ -1,0 +1,66 @@
+//! The simulation options every subcommand shares: a settings file, the most used settings as
+//! flags, and the seed; checked into the harness's [`SimulationSettings`].
+
+use anyhow::Result;
+use clap::{Args, ValueEnum};
+use placelearn_grid::SensingStrategy;
+use placelearn_harness::{HarnessError, Settings, SimulationSettings, load_toml};
+use std::path::PathBuf;
+
+/// Simulation settings: a settings file and the most used settings as flags.
+#[derive(Debug, Clone, Args)]
+pub struct SimArgs {
+    /// Settings file: TOML with the [robot] [sonar] [strategy] [grid] [sensor_model] [learner]
+    /// tables of an experiment file's `settings` (every key optional) [default: the paper's
+    /// settings: Nomad 200, 16 sonars, halfcone 12.5°, error 0.15, 64 × 64 cells of 0.15 m]
+    #[arg(long, value_name = "FILE")]
+    pub settings: Option<PathBuf>,
+    /// Relative sonar range error, 0 ≤ ERROR < 1 (overrides sonar.error) [default: 0.15]
+    #[arg(long, value_name = "ERROR", allow_negative_numbers = true)]
+    pub error: Option<f64>,
+    /// Seed of every random choice: positions, headings and sonar noise
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
+
+/// The sensing strategy as a flag.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum StrategyArg {
+    /// 45 ring scans 1° apart from one position
+    One,
+    /// 45 ring scans at each of two positions at most 1 m apart, in the same place
+    Two,
+}
+
+impl SimArgs {
+    /// The raw settings: the settings file (or the defaults) with the flags applied.
+    pub fn raw_settings(&self, strategy: Option<StrategyArg>) -> Result<Settings> {
+        let mut s: Settings = match &self.settings {
+            Some(path) => load_toml(path)?,
+            None => Settings::default(),
+        };
+        if let Some(e) = self.error {
+            s.sonar.error = e;
+        }
+        s.strategy.positions = match strategy {
+            Some(StrategyArg::One) => SensingStrategy::one_position().positions,
+            Some(StrategyArg::Two) => SensingStrategy::two_position().positions,
+            None => s.strategy.positions,
+        };
+        Ok(s)
+    }
+
+    /// The settings file (or the defaults) with the flags applied, checked (every table but the
+    /// protocol, which only experiment files use).
+    pub fn settings(&self, strategy: Option<StrategyArg>) -> Result<SimulationSettings> {
+        self.raw_settings(strategy)?
+            .check_simulation()
+            .map_err(|error| {
+                HarnessError::Settings {
+                    path: self.settings.clone(),
+                    error: Box::new(error),
+                }
+                .into()
+            })
+    }
+}

@@ -1,0 +1,191 @@
+//! What a dataset and a score matrix depend on, as typed keys for the caches of the study runner,
+//! and the fingerprint that names a condition's partial results. Keys and fingerprints are built
+//! from one canonical serialisation (TOML of the checked settings), never from `Debug` strings.
+
+use crate::checked_settings::{CheckedSettings, SimulationSettings};
+use placelearn_learner::{Metric, RegistrationWindow};
+use serde::Serialize;
+use sha2::{Digest, Sha256};
+use std::path::{Path, PathBuf};
+
+/// The settings that decide what a grid looks like (everything but the learner), serialised.
+#[derive(Serialize)]
+struct GridMaking<'a> {
+    robot: &'a placelearn_sim::RobotSpec,
+    sonar: &'a placelearn_sim::SonarParams,
+    strategy: &'a placelearn_grid::SensingStrategy,
+    geometry: placelearn_grid::GridGeometry,
+    clamp_log_odds: f32,
+    sensor_model: &'a placelearn_grid::SensorModel,
+}
+
+/// Canonical text of a serialisable value: TOML, fields in declaration order, floats in their
+/// shortest exact form.
+pub(crate) fn canonical<T: Serialize>(value: &T) -> String {
+    toml::to_string(value).expect("checked settings serialise to TOML")
+}
+
+/// Everything the grids of a dataset depend on.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct DatasetKey {
+    /// The environment file.
+    pub environment: PathBuf,
+    /// Canonical text of the grid-making settings.
+    pub grid_making: String,
+    /// The places, in protocol order.
+    pub places: Vec<String>,
+    /// Grids per place.
+    pub grids_per_place: usize,
+    /// The study seed.
+    pub seed: u64,
+}
+
+impl DatasetKey {
+    /// The key of the dataset of `settings` in `environment` under `seed`.
+    pub fn new(environment: &Path, settings: &CheckedSettings, seed: u64) -> Self {
+        let s: &SimulationSettings = settings.simulation();
+        Self {
+            environment: environment.to_path_buf(),
+            grid_making: canonical(&GridMaking {
+                robot: s.robot(),
+                sonar: s.sonar(),
+                strategy: s.strategy(),
+                geometry: s.geometry(),
+                clamp_log_odds: s.clamp_log_odds(),
+                sensor_model: s.sensor_model(),
+            }),
+            places: settings.protocol().places.clone(),
+            grids_per_place: settings.protocol().grids_per_place,
+            seed,
+        }
+    }
+}
+
+/// The cell match of a score matrix, exactly (the threshold by its bits).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum MetricKey {
+    /// Ternary F with threshold `tau` (its `f32` bits).
+    Ternary {
+        /// `tau.to_bits()`.
+        tau_bits: u32,
+    },
+    /// Moravec/Blackwell.
+    MoravecBlackwell,
+}
+
+impl From<Metric> for MetricKey {
+    fn from(m: Metric) -> Self {
+        match m {
+            Metric::Ternary { tau } => MetricKey::Ternary {
+                tau_bits: tau.to_bits(),
+            },
+            Metric::MoravecBlackwell => MetricKey::MoravecBlackwell,
+        }
+    }
+}
+
+/// Everything a score matrix depends on.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct MatrixKey {
+    /// Its dataset.
+    pub dataset: DatasetKey,
+    /// The cell match.
+    pub metric: MetricKey,
+    /// The registration window.
+    pub window: RegistrationWindow,
+}
+
+impl MatrixKey {
+    /// The key of the score matrix of `settings`' dataset, metric and window.
+    pub fn new(dataset: DatasetKey, settings: &CheckedSettings) -> Self {
+        Self {
+            dataset,
+            metric: settings.metric().into(),
+            window: settings.window(),
+        }
+    }
+}
+
+/// Everything a condition's rows depend on, hashed (SHA-256, first 16 hex digits): the
+/// environment file's path and bytes, the checked settings, the seed and this build's version.
+/// A rerun after any edit gets another fingerprint, so stale partial results are never reused.
+pub fn condition_fingerprint(
+    environment: &Path,
+    environment_bytes: &[u8],
+    settings: &CheckedSettings,
+    seed: u64,
+) -> String {
+    let mut h = Sha256::new();
+    for part in [
+        environment.display().to_string().as_bytes(),
+        environment_bytes,
+        canonical(settings).as_bytes(),
+        seed.to_string().as_bytes(),
+        env!("CARGO_PKG_VERSION").as_bytes(),
+    ] {
+        h.update((part.len() as u64).to_le_bytes());
+        h.update(part);
+    }
+    h.finalize()[..8]
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::settings::Settings;
+
+    fn checked(s: &Settings) -> CheckedSettings {
+        let places: Vec<&str> = s.protocol.places.iter().map(String::as_str).collect();
+        s.check(&places).unwrap()
+    }
+
+    #[test]
+    fn the_learner_does_not_change_the_dataset_but_changes_the_matrix() {
+        let a = Settings::default();
+        let mut b = a.clone();
+        b.learner.tau = 0.5;
+        let (ka, kb) = (
+            DatasetKey::new(Path::new("e.toml"), &checked(&a), 1),
+            DatasetKey::new(Path::new("e.toml"), &checked(&b), 1),
+        );
+        assert_eq!(ka, kb);
+        assert_ne!(
+            MatrixKey::new(ka, &checked(&a)),
+            MatrixKey::new(kb, &checked(&b))
+        );
+        let mut c = a.clone();
+        c.sonar.error = 0.3;
+        assert_ne!(
+            DatasetKey::new(Path::new("e.toml"), &checked(&a), 1),
+            DatasetKey::new(Path::new("e.toml"), &checked(&c), 1)
+        );
+    }
+
+    #[test]
+    fn fingerprints_change_with_any_input_and_are_stable() {
+        let s = checked(&Settings::default());
+        let f = condition_fingerprint(Path::new("e.toml"), b"walls", &s, 1);
+        assert_eq!(f.len(), 16);
+        assert_eq!(
+            f,
+            condition_fingerprint(Path::new("e.toml"), b"walls", &s, 1)
+        );
+        assert_ne!(
+            f,
+            condition_fingerprint(Path::new("e.toml"), b"wall", &s, 1)
+        );
+        assert_ne!(
+            f,
+            condition_fingerprint(Path::new("e.toml"), b"walls", &s, 2)
+        );
+        let mut other = Settings::default();
+        other.protocol.runs = 399;
+        assert_ne!(
+            f,
+            condition_fingerprint(Path::new("e.toml"), b"walls", &checked(&other), 1)
+        );
+    }
+}

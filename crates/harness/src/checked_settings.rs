@@ -1,0 +1,280 @@
+//! Settings that passed every check (the linfa pattern: raw settings → `check` → a type only the
+//! check can make). Datasets, score matrices, studies and the protocol take these types, so no
+//! unchecked value reaches the work.
+
+use crate::settings::{LearnerSettings, MetricKind, ProtocolSettings, Settings};
+use crate::settings_error::{InTable, SettingsError};
+use placelearn_grid::{GridGeometry, SensingStrategy, SensorModel};
+use placelearn_learner::{Metric, RegistrationWindow};
+use placelearn_sim::{RobotSpec, SonarParams};
+use serde::Serialize;
+
+/// Largest clamp on a cell's log-odds (p within 2·10⁻⁹ of 0 or 1).
+pub const MAX_CLAMP_LOG_ODDS: f32 = 20.0;
+/// Largest registration shift, cells.
+pub const MAX_SHIFT_CELLS: usize = 4096;
+/// Memory a dataset and its score matrix may need, MiB.
+pub const MAX_DATASET_MIB: u128 = 8192;
+
+/// Checked settings of everything that makes and compares grids: robot, sonar, sensing
+/// strategy, grid, sensor model and learner (no protocol). The command-line tool uses this alone.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SimulationSettings {
+    robot: RobotSpec,
+    sonar: SonarParams,
+    strategy: SensingStrategy,
+    geometry: GridGeometry,
+    clamp_log_odds: f32,
+    sensor_model: SensorModel,
+    learner: LearnerSettings,
+}
+
+impl SimulationSettings {
+    /// The robot.
+    pub fn robot(&self) -> &RobotSpec {
+        &self.robot
+    }
+    /// The sonar physics.
+    pub fn sonar(&self) -> &SonarParams {
+        &self.sonar
+    }
+    /// The sensing strategy.
+    pub fn strategy(&self) -> &SensingStrategy {
+        &self.strategy
+    }
+    /// The grid geometry.
+    pub fn geometry(&self) -> GridGeometry {
+        self.geometry
+    }
+    /// The clamp on a cell's log-odds.
+    pub fn clamp_log_odds(&self) -> f32 {
+        self.clamp_log_odds
+    }
+    /// The sensor model.
+    pub fn sensor_model(&self) -> &SensorModel {
+        &self.sensor_model
+    }
+    /// The learner's settings as written.
+    pub fn learner(&self) -> &LearnerSettings {
+        &self.learner
+    }
+    /// The cell match.
+    pub fn metric(&self) -> Metric {
+        match self.learner.metric {
+            MetricKind::Ternary => Metric::Ternary {
+                tau: self.learner.tau,
+            },
+            MetricKind::MoravecBlackwell => Metric::MoravecBlackwell,
+        }
+    }
+    /// The registration window.
+    pub fn window(&self) -> RegistrationWindow {
+        match self.learner.max_shift_cells {
+            Some(s) => RegistrationWindow::new(s, s),
+            None => RegistrationWindow::half_grid(&self.geometry),
+        }
+    }
+}
+
+/// A checked protocol: its places exist in the environment and its pool is large enough.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CheckedProtocol(ProtocolSettings);
+
+impl std::ops::Deref for CheckedProtocol {
+    type Target = ProtocolSettings;
+    fn deref(&self) -> &ProtocolSettings {
+        &self.0
+    }
+}
+
+impl CheckedProtocol {
+    /// Number of places one run discriminates: the subset size, or every place.
+    pub fn places_per_run(&self) -> usize {
+        self.subset_size.unwrap_or(self.places.len())
+    }
+}
+
+/// Every setting of one condition, checked.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CheckedSettings {
+    simulation: SimulationSettings,
+    protocol: CheckedProtocol,
+}
+
+impl CheckedSettings {
+    /// The settings that make and compare grids.
+    pub fn simulation(&self) -> &SimulationSettings {
+        &self.simulation
+    }
+    /// The protocol.
+    pub fn protocol(&self) -> &CheckedProtocol {
+        &self.protocol
+    }
+}
+
+impl std::ops::Deref for CheckedSettings {
+    type Target = SimulationSettings;
+    fn deref(&self) -> &SimulationSettings {
+        &self.simulation
+    }
+}
+
+impl Settings {
+    /// Checks everything but the protocol: each value against its allowed range.
+    pub fn check_simulation(&self) -> Result<SimulationSettings, SettingsError> {
+        self.robot.validate().map_err(|e| e.in_table("robot"))?;
+        self.sonar.validate().map_err(|e| e.in_table("sonar"))?;
+        self.strategy
+            .validate()
+            .map_err(|e| e.in_table("strategy"))?;
+        let geometry = self.grid.geometry();
+        geometry.validate().map_err(|e| e.in_table("grid"))?;
+        let clamp = self.grid.clamp_log_odds;
+        if !(clamp.is_finite() && clamp > 0.0 && clamp <= MAX_CLAMP_LOG_ODDS) {
+            return Err(SettingsError::invalid(
+                "grid.clamp_log_odds",
+                clamp,
+                format!("0 < clamp_log_odds ≤ {MAX_CLAMP_LOG_ODDS}"),
+            ));
+        }
+        self.sensor_model
+            .validate()
+            .map_err(|e| e.in_table("sensor_model"))?;
+        if let Some(s) = self.learner.max_shift_cells
+            && s > MAX_SHIFT_CELLS
+        {
+            return Err(SettingsError::invalid(
+                "learner.max_shift_cells",
+                s,
+                format!("0 to {MAX_SHIFT_CELLS}"),
+            ));
+        }
+        let simulation = SimulationSettings {
+            robot: self.robot,
+            sonar: self.sonar,
+            strategy: self.strategy,
+            geometry,
+            clamp_log_odds: clamp,
+            sensor_model: self.sensor_model,
+            learner: self.learner,
+        };
+        simulation
+            .metric()
+            .validate()
+            .map_err(|e| e.in_table("learner"))?;
+        Ok(simulation)
+    }
+
+    /// Checks every value and the consistency of the protocol against the environment's place
+    /// names `known_places`.
+    pub fn check(&self, known_places: &[&str]) -> Result<CheckedSettings, SettingsError> {
+        let simulation = self.check_simulation()?;
+        let p = &self.protocol;
+        if p.places.is_empty() {
+            return Err(SettingsError::NoPlaces);
+        }
+        for (index, name) in p.places.iter().enumerate() {
+            if !known_places.contains(&name.as_str()) {
+                return Err(SettingsError::UnknownPlace {
+                    index,
+                    name: name.clone(),
+                    known: known_places.join(", "),
+                });
+            }
+            if p.places[..index].contains(name) {
+                return Err(SettingsError::DuplicatePlace {
+                    index,
+                    name: name.clone(),
+                });
+            }
+        }
+        let range = |key: &str, value: usize, lo: usize, hi: usize| {
+            if (lo..=hi).contains(&value) {
+                Ok(())
+            } else {
+                Err(SettingsError::invalid(
+                    format!("protocol.{key}"),
+                    value,
+                    format!("{lo} to {hi}"),
+                ))
+            }
+        };
+        range("grids_per_place", p.grids_per_place, 1, 10_000)?;
+        range("runs", p.runs, 1, 1_000_000)?;
+        range("n_train", p.n_train, 1, 1_000_000)?;
+        range("n_test", p.n_test, 1, 1_000_000)?;
+        let places_in_pool = match p.subset_size {
+            Some(k) => {
+                range("subset_size", k, 1, p.places.len())?;
+                k
+            }
+            None => p.places.len(),
+        };
+        let pool = places_in_pool * p.grids_per_place;
+        if p.n_train + p.n_test > pool {
+            return Err(SettingsError::PoolTooSmall {
+                needed: p.n_train + p.n_test,
+                pool,
+                places: places_in_pool,
+                grids_per_place: p.grids_per_place,
+            });
+        }
+        let cells = simulation.geometry.cells() as u128;
+        let grids = (p.places.len() * p.grids_per_place) as u128;
+        let bytes = grids * cells * 4 + grids * grids * 32;
+        if bytes > MAX_DATASET_MIB << 20 {
+            return Err(SettingsError::TooLarge {
+                mib: bytes >> 20,
+                grids,
+                cells,
+                limit_mib: MAX_DATASET_MIB,
+            });
+        }
+        Ok(CheckedSettings {
+            simulation,
+            protocol: CheckedProtocol(p.clone()),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn library_errors_get_their_table_prefix() {
+        let mut s = Settings::default();
+        s.sonar.error = 2.0;
+        let e = s.check_simulation().unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "invalid sonar.error = 2: allowed range is 0 ≤ error < 1"
+        );
+        let mut s = Settings::default();
+        s.learner.tau = 1.5;
+        assert!(
+            s.check_simulation()
+                .unwrap_err()
+                .to_string()
+                .starts_with("invalid learner.tau = 1.5")
+        );
+    }
+
+    #[test]
+    fn the_protocol_is_checked_against_the_places() {
+        let s = Settings::default();
+        let places: Vec<&str> = s.protocol.places.iter().map(String::as_str).collect();
+        let checked = s.check(&places).unwrap();
+        assert_eq!(checked.protocol().places_per_run(), 6);
+        assert!(matches!(
+            s.check(&places[..5]).unwrap_err(),
+            SettingsError::UnknownPlace { index: 5, .. }
+        ));
+        let mut small = s.clone();
+        small.protocol.grids_per_place = 2;
+        assert!(matches!(
+            small.check(&places).unwrap_err(),
+            SettingsError::PoolTooSmall { pool: 12, .. }
+        ));
+    }
+}

@@ -1,0 +1,147 @@
+//! The scan plan of a grid: where the robot scans from and in which direction its turret starts,
+//! and the readings it takes there. Grid `index` of a place is a pure function of the seed, the
+//! place's position in the environment file and `index`, so a dataset, the command-line tool
+//! (`placelearn grid --place P --index I`), the benchmarks and the tests all make the same grid.
+
+use crate::checked_settings::SimulationSettings;
+use crate::error::Result;
+use crate::seeds::{STREAM_NOISE, STREAM_POSITIONS, rng_for};
+use placelearn_grid::{EvidenceGrid, Point2, Pose, SonarReading, build_grid};
+use placelearn_sim::{Environment, Place, sample_nearby_position, sample_position};
+use rand::RngExt;
+use rand_chacha::ChaCha8Rng;
+
+/// Where one grid's readings are taken: one position per position of the sensing strategy (the
+/// first is the grid's centre) and the turret heading of the first scan at each.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScanPlan {
+    /// Scan positions; the grid is centred on the first.
+    pub positions: Vec<Point2>,
+    /// Turret heading of the first scan, radians counter-clockwise from +x; each further scan
+    /// turns it by the strategy's step.
+    pub heading_rad: f64,
+}
+
+impl ScanPlan {
+    /// The plan of grid `index` of place number `place` of `env` (its position in the
+    /// environment file) under `seed`: a uniform collision-free position in the place, a uniform
+    /// heading, and for multi-position strategies further positions nearby in the same place.
+    pub fn for_grid(
+        env: &Environment,
+        settings: &SimulationSettings,
+        seed: u64,
+        place: usize,
+        index: usize,
+    ) -> Result<Self> {
+        let region = place_at(env, place)?;
+        let mut rng = rng_for(seed, &[STREAM_POSITIONS, place as u64, index as u64]);
+        let first = sample_position(env, settings.robot(), region, &mut rng)?;
+        let heading_rad = rng.random_range(0.0..std::f64::consts::TAU);
+        Self::starting_at(env, settings, region, first, heading_rad, &mut rng)
+    }
+
+    /// A plan whose first position and heading are given; further positions (multi-position
+    /// strategies) are drawn near `first` inside `place` from `rng`.
+    pub fn starting_at(
+        env: &Environment,
+        settings: &SimulationSettings,
+        place: &Place,
+        first: Point2,
+        heading_rad: f64,
+        rng: &mut ChaCha8Rng,
+    ) -> Result<Self> {
+        let strategy = settings.strategy();
+        let mut positions = vec![first];
+        for _ in 1..strategy.positions {
+            positions.push(sample_nearby_position(
+                env,
+                settings.robot(),
+                place,
+                first,
+                strategy.nearby_radius_m,
+                rng,
+            )?);
+        }
+        Ok(Self {
+            positions,
+            heading_rad,
+        })
+    }
+
+    /// The noise generator of grid `index` of place number `place` under `seed`.
+    pub fn noise_for_grid(seed: u64, place: usize, index: usize) -> ChaCha8Rng {
+        rng_for(seed, &[STREAM_NOISE, place as u64, index as u64])
+    }
+
+    /// The poses of every ring scan, in scan order: at each position, the strategy's scans with
+    /// the turret turned by its step between them.
+    pub fn poses(&self, settings: &SimulationSettings) -> Vec<Pose> {
+        let headings = settings.strategy().turret_headings(self.heading_rad);
+        self.positions
+            .iter()
+            .flat_map(|&position| {
+                headings.iter().map(move |&heading_rad| Pose {
+                    position,
+                    heading_rad,
+                })
+            })
+            .collect()
+    }
+
+    /// The readings of every scan of the plan, in scan order, noise drawn from `noise`.
+    pub fn readings(
+        &self,
+        env: &Environment,
+        settings: &SimulationSettings,
+        noise: &mut ChaCha8Rng,
+    ) -> Vec<SonarReading> {
+        self.poses(settings)
+            .into_iter()
+            .flat_map(|pose| {
+                settings
+                    .sonar()
+                    .scan_ring(env, settings.robot(), pose, noise)
+            })
+            .collect()
+    }
+
+    /// The evidence grid of `readings` taken along this plan, centred on its first position.
+    pub fn grid(
+        &self,
+        settings: &SimulationSettings,
+        readings: &[SonarReading],
+    ) -> Result<EvidenceGrid> {
+        Ok(build_grid(
+            settings.geometry(),
+            settings.clamp_log_odds(),
+            settings.sensor_model(),
+            self.positions[0],
+            readings,
+        )?)
+    }
+}
+
+/// Place number `place` of `env`.
+fn place_at(env: &Environment, place: usize) -> Result<&Place> {
+    env.places().get(place).ok_or_else(|| {
+        crate::HarnessError::Sim(placelearn_sim::SimError::UnknownPlace {
+            name: format!("number {place}"),
+            known: format!("{} places", env.places().len()),
+        })
+    })
+}
+
+/// Grid `index` of place number `place` of `env` under `seed`: its plan and its grid.
+pub fn simulate_grid(
+    env: &Environment,
+    settings: &SimulationSettings,
+    seed: u64,
+    place: usize,
+    index: usize,
+) -> Result<(ScanPlan, EvidenceGrid)> {
+    let plan = ScanPlan::for_grid(env, settings, seed, place, index)?;
+    let mut noise = ScanPlan::noise_for_grid(seed, place, index);
+    let readings = plan.readings(env, settings, &mut noise);
+    let grid = plan.grid(settings, &readings)?;
+    Ok((plan, grid))
+}
