@@ -1,6 +1,7 @@
-//! The crate layering of SPEC §2, read from the manifests: `harness → learner → grid`,
-//! `harness → sim → grid`; `sim` and `learner` never depend on each other; `grid` and `learner`
-//! know no parry2d geometry; only `harness` and `xtask` use toml, csv or plotters.
+//! The crate layering (ARCHITECTURE.md, "Invariants"), read from the manifests:
+//! `cli → harness → learner → grid`, `harness → sim → grid`; `sim` and `learner` never depend on
+//! each other; `grid` and `learner` know no parry2d geometry; only `harness` (and the binaries)
+//! use toml, csv or plotters; only the binaries (`cli`, `xtask`) use anyhow and clap.
 
 use std::path::Path;
 
@@ -62,6 +63,31 @@ fn only_harness_and_xtask_touch_files_formats() {
             "harness should depend on {needed}"
         );
     }
+}
+
+const LIBRARIES: [&str; 4] = [
+    "crates/grid",
+    "crates/sim",
+    "crates/learner",
+    "crates/harness",
+];
+
+#[test]
+fn only_binaries_use_anyhow_and_clap() {
+    for c in LIBRARIES {
+        assert_none(c, &["anyhow", "clap"]);
+    }
+    for binary in ["crates/cli", "xtask"] {
+        let deps = dependencies(binary);
+        assert!(deps.iter().any(|d| d == "clap"), "{binary}: {deps:?}");
+    }
+    assert!(
+        dependencies("crates/cli")
+            .iter()
+            .any(|d| d == "placelearn-harness"),
+        "the CLI is built on the harness"
+    );
+    assert_none("crates/harness", &["placelearn-cli"]);
 }
 
 #[test]

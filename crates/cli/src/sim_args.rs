@@ -10,9 +10,10 @@ use std::path::PathBuf;
 /// Simulation settings: a settings file and the most used settings as flags.
 #[derive(Debug, Clone, Args)]
 pub struct SimArgs {
-    /// Settings file: TOML with the [robot] [sonar] [strategy] [grid] [sensor_model] [learner]
-    /// tables of an experiment file's `settings` (every key optional) [default: the paper's
-    /// settings: Nomad 200, 16 sonars, halfcone 12.5°, error 0.15, 64 × 64 cells of 0.15 m]
+    /// Settings file: TOML with the tables `[robot]`, `[sonar]`, `[strategy]`, `[grid]`,
+    /// `[sensor_model]` and `[learner]` of an experiment file's settings (every key optional)
+    /// [default: the paper's settings: Nomad 200, 16 sonars, halfcone 12.5°, error 0.15, 64 × 64
+    /// cells of 0.15 m]
     #[arg(long, value_name = "FILE")]
     pub settings: Option<PathBuf>,
     /// Relative sonar range error, 0 ≤ ERROR < 1 (overrides sonar.error) [default: 0.15]

@@ -1,4 +1,4 @@
-//! Evidence grids built from sonar readings (SPEC §4).
+//! Evidence grids built from sonar readings (docs/DECISIONS.md §3).
 //!
 //! An [`EvidenceGrid`] holds per-cell log-odds of occupancy, centred on the robot's first
 //! position and aligned with the world axes. A [`SensorModel`] of the Moravec & Elfes lineage

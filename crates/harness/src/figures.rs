@@ -1,4 +1,4 @@
-//! Figures of the studies, styled like the paper's (SPEC §6): learning curves with 95%
+//! Figures of the studies, styled like the paper's (docs/DECISIONS.md §5): learning curves with 95%
 //! confidence intervals (Figures 3–5a), the crossover scaling curve (Figure 5b) with its CSV,
 //! the office map (Figure 1) and example evidence grids (Figure 2), as PNG and SVG.
 //!

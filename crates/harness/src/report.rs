@@ -1,4 +1,4 @@
-//! The generated `REPORT.md`: each claim of the paper (SPEC §6) beside the measured numbers and
+//! The generated `REPORT.md`: each claim of the paper (docs/DECISIONS.md §5) beside the measured numbers and
 //! a verdict that follows from stated rules, never from tuning. Studies missing from a run make
 //! their claims "not run".
 

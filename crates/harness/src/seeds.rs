@@ -36,9 +36,17 @@ mod tests {
     use super::*;
 
     #[test]
-    fn seeds_differ_by_path_and_are_stable() {
+    fn seeds_differ_by_path() {
         assert_ne!(derive_seed(1, &[1, 2]), derive_seed(1, &[2, 1]));
         assert_ne!(derive_seed(1, &[1]), derive_seed(2, &[1]));
-        assert_eq!(derive_seed(1995, &[3, 7]), derive_seed(1995, &[3, 7]));
+        assert_ne!(derive_seed(1, &[]), derive_seed(1, &[0]));
+    }
+
+    /// Golden values (computed independently from the SplitMix64 definition): a change to the
+    /// derivation would silently change every dataset, so it must fail here first.
+    #[test]
+    fn seeds_are_stable_across_versions() {
+        assert_eq!(derive_seed(0, &[]), 0xe220_a839_7b1d_cdaf);
+        assert_eq!(derive_seed(1995, &[3, 7]), 0x54bf_761a_fb38_6911);
     }
 }

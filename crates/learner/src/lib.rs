@@ -1,4 +1,4 @@
-//! Case-based place learning (SPEC §5): cell matches, registration by exhaustive translation
+//! Case-based place learning (docs/DECISIONS.md §4): cell matches, registration by exhaustive translation
 //! search, and a library of labelled evidence grids recognised by nearest neighbour.
 //!
 //! - [`CellMatch`] is the per-cell match `F`: the paper's ternary [`TernaryMatch`] and the

@@ -1,4 +1,4 @@
-//! The Moravec/Blackwell match, the comparison metric (SPEC §5).
+//! The Moravec/Blackwell match, the comparison metric (docs/DECISIONS.md §4).
 
 use crate::cell_match::CellMatch;
 

@@ -1,5 +1,5 @@
 //! Registration by exhaustive translation search: the window, the result, the tie-break rule and
-//! the naive reference loop (SPEC §5).
+//! the naive reference loop (docs/DECISIONS.md §4).
 
 use crate::cell_match::CellMatch;
 use crate::error::LearnerError;

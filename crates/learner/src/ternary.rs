@@ -1,4 +1,4 @@
-//! The paper's ternary cell match `F` (SPEC §5).
+//! The paper's ternary cell match `F` (docs/DECISIONS.md §4).
 
 use crate::cell_match::CellMatch;
 use crate::error::{LearnerError, invalid};

@@ -1,4 +1,4 @@
-//! The simulated world of the paper (SPEC §3): an office of walls, doors, furniture and an
+//! The simulated world of the paper (docs/DECISIONS.md §2): an office of walls, doors, furniture and an
 //! octagonal table in parry2d geometry, named place regions, and a Nomad 200 with a ring of 16
 //! sonars whose physics follow the paper's `halfcone`, `critical` and `error` parameters.
 //!

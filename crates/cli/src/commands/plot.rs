@@ -20,7 +20,7 @@ pub enum MeasureArg {
 /// Options of `plot`.
 #[derive(Debug, Args)]
 pub struct PlotArgs {
-    /// Results CSV written by `placelearn run` (study,<sweep keys>,n_train,measure,runs,mean,ci95,seed)
+    /// Results CSV written by `placelearn run` (`study,<sweep keys>,n_train,measure,runs,mean,ci95,seed`)
     pub csv: PathBuf,
     /// Output image; PNG or SVG by its extension
     #[arg(short, long, value_name = "FILE")]

@@ -32,7 +32,7 @@ pub struct RenderArgs {
     #[arg(long, default_value_t = 1, value_name = "N")]
     pub samples: usize,
     /// Draw the sonar cones of one ring scan from each pose (halfcone and maximum range from
-    /// the settings' [sonar], ring from [robot])
+    /// the settings' `[sonar]`, ring from `[robot]`)
     #[arg(long)]
     pub cones: bool,
     #[command(flatten)]

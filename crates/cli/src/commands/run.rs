@@ -11,10 +11,10 @@ use std::path::PathBuf;
 pub struct RunArgs {
     /// Experiment file (TOML), e.g. experiments/fig3.toml
     pub experiment: PathBuf,
-    /// Output folder for <name>.csv and the figures
+    /// Output folder for `<name>.csv` and the figures
     #[arg(short, long, value_name = "DIR", default_value = "results")]
     pub output: PathBuf,
-    /// Run the small, fast version (the file's [quick] overrides)
+    /// Run the small, fast version (the file's `[quick]` overrides)
     #[arg(long)]
     pub quick: bool,
     /// Recompute every condition, ignoring those an interrupted run already finished
