@@ -214,7 +214,7 @@ fn run_a_tiny_experiment_then_plot_it() {
     let text = format!(
         "name = \"tiny\"\ntitle = \"Tiny\"\nenvironment = \"{env}\"\nseed = 7\n\
          [settings.protocol]\nplaces = [\"lower-left-room\", \"right-of-table\"]\n\
-         grids_per_place = 3\nruns = 5\nn_train = 4\nn_test = 1\n\
+         datasets = 2\ngrids_per_place = 3\nruns = 5\nn_train = 4\nn_test = 1\n\
          [[figures]]\nfile = \"tiny-accuracy\"\ntitle = \"Tiny accuracy\"\n"
     );
     std::fs::write(&exp, text).unwrap();
@@ -222,11 +222,18 @@ fn run_a_tiny_experiment_then_plot_it() {
     ok(args!("run {} -o {}", exp, results));
     let csv = std::fs::read_to_string(dir.file("results/tiny.csv")).unwrap();
     assert!(
-        csv.starts_with("study,n_train,measure,runs,mean,ci95,seed\n"),
+        csv.starts_with("study,dataset,n_train,measure,n,mean,ci95,seed\n"),
         "{csv}"
     );
-    assert_eq!(csv.lines().count(), 1 + 4 * 2 + 1, "{csv}");
-    assert!(csv.contains("tiny,4,accuracy,5,"), "{csv}");
+    // Each dataset's rows average its 5 runs; the pooled rows average the 2 datasets.
+    for dataset in ["0", "1"] {
+        assert!(
+            csv.contains(&format!("tiny,{dataset},4,accuracy,5,")),
+            "{csv}"
+        );
+    }
+    assert!(csv.contains("tiny,all,4,accuracy,2,"), "{csv}");
+    assert!(csv.contains("tiny,all,4,accuracy_area,2,"), "{csv}");
     assert!(png_size(&dir.file("results/tiny-accuracy.png")).0 > 100);
     let plot = dir.file("plot.png");
     let csv_path = dir.file("results/tiny.csv");

@@ -11,6 +11,7 @@ use std::time::{Duration, Instant};
 const STUDY: &str = r#"
 [settings.protocol]
 places = ["lower-left-room", "upper-left-room", "right-of-table"]
+datasets = 2
 grids_per_place = 6
 runs = 5
 n_train = 4
@@ -87,15 +88,17 @@ fn killed_run_resumes_to_the_uninterrupted_csv() {
             done.len()
         );
         for f in &done {
-            // Each finished condition is whole: header + 4 training counts × 2 measures + area.
+            // Each finished condition is whole: every one of its rows, pooled rows last, is in
+            // the uninterrupted CSV.
             let text = std::fs::read_to_string(f).unwrap();
-            assert_eq!(
-                text.lines().count(),
-                1 + 4 * 2 + 1,
-                "{}: {text}",
-                f.display()
+            assert!(text.lines().count() > 10, "{}: {text}", f.display());
+            assert!(
+                text.lines().last().unwrap().contains(",all,"),
+                "ends with its pooled rows: {text}"
             );
-            assert!(reference.contains(text.lines().nth(1).unwrap()), "{text}");
+            for line in text.lines().skip(1) {
+                assert!(reference.contains(line), "{line} not in the reference");
+            }
         }
     } else {
         eprintln!("the run finished before it could be killed; only the rerun is checked");

@@ -199,6 +199,7 @@ impl Settings {
                 ))
             }
         };
+        range("datasets", p.datasets, 1, 10_000)?;
         range("grids_per_place", p.grids_per_place, 1, 10_000)?;
         range("runs", p.runs, 1, 1_000_000)?;
         range("n_train", p.n_train, 1, 1_000_000)?;

@@ -2,7 +2,9 @@
 //! the overrides of the quick version; expanded into checked conditions before any work.
 
 use crate::checked_settings::CheckedSettings;
+use crate::claims::Claim;
 use crate::error::{HarnessError, Result};
+use crate::measure::Measure;
 use crate::settings::Settings;
 use crate::toml_file::{parse_toml, read_text};
 use serde::{Deserialize, Serialize};
@@ -22,46 +24,28 @@ pub struct SweepAxis {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum FigureKind {
-    /// Mean with 95% CI against the number of training cases, one line per series.
+    /// Mean with 95% CI against the number of training cases, one line per series (and per
+    /// measure, when `measures` lists several).
     LearningCurve,
     /// Training cases needed to reach `threshold` accuracy against a sweep key (Figure 5b).
     Crossover,
+    /// The measure after the last stored case (or `accuracy_area`) against a sweep key `x`,
+    /// with 95% CIs over datasets, one line per series.
+    Sweep,
+    /// Accuracy after the last stored case against the distance from the test grid to the
+    /// nearest stored case of its own place, one line per series.
+    ByDistance,
 }
 
-/// The measure on a learning curve's y axis.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Hash, PartialOrd, Ord)]
-#[serde(rename_all = "snake_case")]
-pub enum Measure {
-    /// Fraction of test grids recognised as their true place.
-    Accuracy,
-    /// Distance between the true and the estimated position, metres.
-    PositionErrorM,
-    /// Per-run accuracy averaged over the whole curve (1 … n_train stored cases): the
-    /// normalised area under the learning curve, with its own 95% CI over runs. One row per
-    /// condition, at the largest n_train.
-    AccuracyArea,
-}
-
-impl Measure {
-    /// Every measure, in CSV order.
-    pub const ALL: [Measure; 3] = [
-        Measure::Accuracy,
-        Measure::PositionErrorM,
-        Measure::AccuracyArea,
-    ];
-
-    /// The name used in CSV files.
+impl FigureKind {
+    /// The kind's name in experiment files.
     pub fn name(self) -> &'static str {
         match self {
-            Measure::Accuracy => "accuracy",
-            Measure::PositionErrorM => "position_error_m",
-            Measure::AccuracyArea => "accuracy_area",
+            FigureKind::LearningCurve => "learning-curve",
+            FigureKind::Crossover => "crossover",
+            FigureKind::Sweep => "sweep",
+            FigureKind::ByDistance => "by-distance",
         }
-    }
-
-    /// The measure called `name` in CSV files.
-    pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|m| m.name() == name)
     }
 }
 
@@ -76,9 +60,13 @@ pub struct FigureSpec {
     /// Kind of figure.
     #[serde(default = "default_kind")]
     pub kind: FigureKind,
-    /// Measure on the y axis (learning curves).
+    /// Measure on the y axis (learning curves, sweeps).
     #[serde(default = "default_measure")]
     pub measure: Measure,
+    /// Several measures of one kind on one learning-curve figure, one line each (instead of
+    /// `measure`), e.g. the position error split by recognition outcome.
+    #[serde(default)]
+    pub measures: Vec<Measure>,
     /// Sweep key whose values make the lines; none = one line.
     #[serde(default)]
     pub series: Option<String>,
@@ -136,6 +124,18 @@ pub struct ExperimentFile {
     /// Settings overrides (`"protocol.runs" = 40`) for the quick version.
     #[serde(default)]
     pub quick: toml::Table,
+    /// The paper's claims this study checks (`["4a", "4b", "4c"]`): the report judges each on
+    /// the study that lists it.
+    #[serde(default)]
+    pub claims: Vec<Claim>,
+    /// The claims whose departure from the paper this study tests a hypothesis about: the
+    /// report cites its numbers under those claims.
+    #[serde(default)]
+    pub explains: Vec<Claim>,
+    /// The condition the others are compared with (sweep values, as a figure filter); the first
+    /// condition when empty.
+    #[serde(default)]
+    pub baseline: toml::Table,
 }
 
 /// Full scale or the quick version.
@@ -289,10 +289,14 @@ impl Experiment {
                     ));
                 }
             }
-            if f.kind == FigureKind::Crossover && f.x.is_none() {
+            if matches!(f.kind, FigureKind::Crossover | FigureKind::Sweep) && f.x.is_none() {
                 return Err(HarnessError::config(
                     path,
-                    format!("figures[{i}] ({}): a crossover figure needs `x`", f.file),
+                    format!(
+                        "figures[{i}] ({}): a {} figure needs `x`",
+                        f.file,
+                        f.kind.name()
+                    ),
                 ));
             }
         }

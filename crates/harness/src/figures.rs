@@ -15,7 +15,7 @@ mod curves;
 mod environment;
 mod grids;
 mod select;
-mod words;
+mod sweep;
 
 pub use csv_plot::plot_csv;
 pub use environment::{draw_office, render_environment};
@@ -32,22 +32,39 @@ use curves::{CurvePlot, Line};
 use select::{chance, label, selected};
 use std::path::Path;
 
-/// The learning-curve figure `spec` asks for, from `results`.
+/// The learning-curve figure `spec` asks for, from `results`: one line per selected condition
+/// and per measure (`spec.measures`, or `spec.measure` alone).
 fn learning_curve(spec: &FigureSpec, results: &StudyResults) -> CurvePlot {
     let excluded: Vec<&str> = spec.filter.keys().map(String::as_str).collect();
+    let measures = if spec.measures.is_empty() {
+        vec![spec.measure]
+    } else {
+        spec.measures.clone()
+    };
+    let several = measures.len() > 1;
+    let measures = &measures;
     let lines = selected(&results.conditions, &spec.filter, &excluded)
         .into_iter()
-        .map(|(identity, c, rows)| {
+        .flat_map(|(identity, c, rows)| {
             let scans = c.settings.strategy().scans_per_position;
-            Line {
-                chance: chance(c),
-                ..Line::from_rows(label(&identity, Some(scans)), rows.iter(), spec.measure)
-            }
+            let condition = label(&identity, Some(scans));
+            measures.iter().map(move |&m| {
+                let label = match (&condition, several) {
+                    (Some(c), true) => Some(format!("{c}, {}", m.words())),
+                    (None, true) => Some(m.words()),
+                    (c, false) => c.clone(),
+                };
+                Line {
+                    chance: chance(c),
+                    ..Line::from_rows(label, rows.iter(), m)
+                }
+            })
         })
         .collect();
     CurvePlot {
         title: spec.title.clone(),
-        measure: spec.measure,
+        x_title: curves::TRAINING_CASES.into(),
+        measure: measures[0],
         lines,
         error_bars: spec.error_bars,
     }
@@ -62,6 +79,15 @@ pub fn draw_study_figures(exp: &Experiment, results: &StudyResults, out_dir: &Pa
         match spec.kind {
             FigureKind::LearningCurve => {
                 let plot = learning_curve(spec, results);
+                write_figure(&plot, &png)?;
+                write_figure(&plot, &svg)?;
+            }
+            FigureKind::Sweep | FigureKind::ByDistance => {
+                let plot = if spec.kind == FigureKind::Sweep {
+                    sweep::sweep_plot(spec, results)
+                } else {
+                    sweep::by_distance_plot(spec, results)
+                };
                 write_figure(&plot, &png)?;
                 write_figure(&plot, &svg)?;
             }
@@ -109,7 +135,7 @@ pub fn draw_office_and_grids(
     let Some(condition) = exp.conditions.first() else {
         return Ok(());
     };
-    let (_, dataset) = runner.dataset(exp, condition, &Silent)?;
+    let (_, dataset) = runner.dataset(exp, condition, 0, &Silent)?;
     draw_example_grids(&dataset, out_dir)
 }
 

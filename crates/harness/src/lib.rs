@@ -23,11 +23,13 @@
 mod atomic_file;
 mod cache_keys;
 mod checked_settings;
+pub mod claims;
 mod dataset;
 mod environment_file;
 mod error;
 mod experiment;
 pub mod figures;
+mod measure;
 pub mod progress;
 mod protocol;
 pub mod readings_csv;
@@ -41,7 +43,9 @@ mod settings;
 mod settings_error;
 mod statistics;
 mod study_runner;
+mod study_summary;
 mod toml_file;
+mod words;
 
 pub use atomic_file::write_atomic;
 pub use cache_keys::{DatasetKey, MatrixKey, MetricKey, condition_fingerprint};
@@ -49,24 +53,29 @@ pub use checked_settings::{
     CheckedProtocol, CheckedSettings, MAX_CLAMP_LOG_ODDS, MAX_DATASET_MIB, MAX_SHIFT_CELLS,
     SimulationSettings,
 };
+pub use claims::{Claim, ClaimCheck, Judgement, Verdict};
 pub use dataset::{Dataset, LabelledGrid, build_dataset};
 pub use environment_file::{load_environment, place_names};
 pub use error::{HarnessError, Result};
 pub use experiment::{
-    Condition, Experiment, ExperimentFile, FigureKind, FigureSpec, Measure, Scale, SweepAxis,
+    Condition, Experiment, ExperimentFile, FigureKind, FigureSpec, RawCondition, Scale, SweepAxis,
     expand, value_label, values_match,
 };
+pub use measure::{Measure, NEAREST_BIN_EDGES_M, NEAREST_BINS, nearest_bin};
 pub use protocol::{
     LearningCurve, PointStats, partition, recognition_trace, run_protocol, subsets,
 };
-pub use report::{ClaimCheck, Verdict, check_claims, write_report};
+pub use report::{check_claims, write_report, write_timings};
 pub use reproduce::{experiment_files, load_all, reproduce, run_experiment};
-pub use results::{ConditionRows, CurvePoint, CurveRow, StudyTable, curve, curve_rows};
+pub use results::{
+    ConditionRows, CurvePoint, CurveRow, StudyTable, curve, curve_rows, dataset_values, pooled_rows,
+};
 pub use scan_plan::{ScanPlan, simulate_grid};
 pub use score_matrix::ScoreMatrix;
-pub use seeds::{derive_seed, rng_for};
+pub use seeds::{dataset_seed, derive_seed, rng_for};
 pub use settings::{GridSettings, LearnerSettings, MetricKind, ProtocolSettings, Settings};
 pub use settings_error::SettingsError;
-pub use statistics::{RunningStats, crossover, t_quantile_975};
+pub use statistics::{Estimate, PairedDifference, RunningStats, crossover, t_quantile_975};
 pub use study_runner::{RunOptions, StudyOutcome, StudyResults, StudyRunner, partial_dir};
+pub use study_summary::{ConditionSummary, condition_words, summarise};
 pub use toml_file::{load_toml, parse_toml};

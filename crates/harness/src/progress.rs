@@ -31,9 +31,11 @@ impl Progress for TerminalProgress {
     fn begin(&self, label: &str, total: u64) {
         let bar = ProgressBar::new(total);
         bar.set_style(
-            ProgressStyle::with_template("{prefix:>28} [{bar:30}] {pos}/{len} {elapsed_precise}")
-                .expect("static template")
-                .progress_chars("=> "),
+            ProgressStyle::with_template(
+                "{prefix:>40} [{bar:30}] {pos}/{len} datasets, {elapsed_precise} (ETA {eta})",
+            )
+            .expect("static template")
+            .progress_chars("=> "),
         );
         bar.set_prefix(label.to_string());
         *self.bar.lock().expect("progress lock") = Some(bar);

@@ -3,6 +3,7 @@
 
 use crate::checked_settings::CheckedProtocol;
 use crate::dataset::Dataset;
+use crate::measure::{Measure, NEAREST_BINS, nearest_bin_of};
 use crate::seeds::{STREAM_RUNS, rng_for};
 use crate::settings::ProtocolSettings;
 use crate::statistics::RunningStats;
@@ -10,13 +11,22 @@ use placelearn_grid::GridGeometry;
 use placelearn_learner::{NearestCase, Registration, estimated_position};
 use rand::seq::SliceRandom;
 
-/// Statistics over runs at one number of training cases.
+/// Statistics over runs at one number of training cases: one [`RunningStats`] per measure of
+/// [`Measure::CURVE`], in that order.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct PointStats {
-    /// Per-run test accuracy.
-    pub accuracy: RunningStats,
-    /// Per-run mean position error over the test cases, metres.
-    pub position_error_m: RunningStats,
+    /// Per-run values of each curve measure.
+    pub measures: [RunningStats; Measure::CURVE.len()],
+}
+
+impl PointStats {
+    /// The statistics of `measure` (a curve measure).
+    pub fn get(&self, measure: Measure) -> Option<&RunningStats> {
+        Measure::CURVE
+            .iter()
+            .position(|&m| m == measure)
+            .map(|i| &self.measures[i])
+    }
 }
 
 /// A learning curve: `points[k - 1]` holds the statistics after `k` stored cases.
@@ -26,6 +36,10 @@ pub struct LearningCurve {
     pub points: Vec<PointStats>,
     /// Per-run accuracy averaged over all training counts (area under the curve).
     pub accuracy_area: RunningStats,
+    /// Per distance bin ([`crate::measure::NEAREST_BIN_EDGES_M`]): whether each test grid was
+    /// recognised after the last stored case (1 or 0), binned by the distance from its position
+    /// to the nearest stored case of its own place.
+    pub accuracy_nearest: [RunningStats; NEAREST_BINS],
 }
 
 /// All `k`-subsets of `0..n`, in lexicographic order.
@@ -78,32 +92,61 @@ pub fn partition(
     (test, train)
 }
 
-/// What the learner answers for test grid `test` after each stored case of `train` (in storage
-/// order): the winning dataset grid and its registration, by the learner's one recognition rule
-/// ([`NearestCase`]). `register(test, stored)` gives the registration of dataset grid `test`
-/// against stored grid `stored`.
-pub fn recognition_trace(
-    test: usize,
-    train: &[usize],
-    register: &dyn Fn(usize, usize) -> Registration,
-) -> Vec<(usize, Registration)> {
+/// What the learner answers after each stored case, given the registration of the test grid
+/// against each stored case in storage order: the winning case and its registration, by the
+/// learner's one recognition rule ([`NearestCase`]).
+pub fn recognition_trace(offers: &[(usize, Registration)]) -> Vec<(usize, Registration)> {
     let mut nearest = NearestCase::default();
-    train
+    offers
         .iter()
-        .map(|&stored| {
-            nearest.offer(stored, register(test, stored));
+        .map(|&(case, reg)| {
+            nearest.offer(case, reg);
             let (winner, reg) = nearest.best().expect("a case was offered");
             (winner, *reg)
         })
         .collect()
 }
 
+/// Per-run sums at each training count, reset for every run.
+struct RunSums {
+    correct: Vec<usize>,
+    error: Vec<f64>,
+    /// (sum, count) of the position error over correctly and wrongly recognised test grids, and
+    /// against the true place's cases only.
+    correct_error: Vec<(f64, usize)>,
+    wrong_error: Vec<(f64, usize)>,
+    true_place_error: Vec<(f64, usize)>,
+}
+
+impl RunSums {
+    fn new(n: usize) -> Self {
+        Self {
+            correct: vec![0; n],
+            error: vec![0.0; n],
+            correct_error: vec![(0.0, 0); n],
+            wrong_error: vec![(0.0, 0); n],
+            true_place_error: vec![(0.0, 0); n],
+        }
+    }
+}
+
+/// Pushes `sum / count` when any test grid contributed.
+fn push_mean(stats: &mut RunningStats, (sum, count): (f64, usize)) {
+    if count > 0 {
+        stats.push(sum / count as f64);
+    }
+}
+
 /// Runs the protocol. `register(test, stored)` gives the registration of dataset grid `test`
 /// against stored grid `stored` (a lookup into a [`crate::ScoreMatrix`], or a fresh computation).
 ///
 /// After each stored case every test grid is recognised by [`recognition_trace`]; the estimated
-/// position is the learner's [`estimated_position`]. In subset mode every subset's runs are
-/// pooled (equal runs per subset, so the mean is the average of the subsets' means).
+/// position is the learner's [`estimated_position`]. Besides accuracy and position error over
+/// every test grid, the curve records the position error of correctly and of wrongly recognised
+/// test grids, the error when a test grid is registered against its own place's stored cases
+/// only (the same rule restricted to them), and after the last stored case the accuracy by the
+/// distance to the nearest stored case of the test grid's place. In subset mode every subset's
+/// runs are pooled (equal runs per subset, so the mean is the average of the subsets' means).
 pub fn run_protocol(
     dataset: &Dataset,
     geometry: &GridGeometry,
@@ -115,40 +158,72 @@ pub fn run_protocol(
         Some(k) => subsets(dataset.places.len(), k),
         None => vec![(0..dataset.places.len()).collect()],
     };
-    let mut points = vec![PointStats::default(); protocol.n_train];
-    let mut correct = vec![0usize; protocol.n_train];
-    let mut error_sum = vec![0.0f64; protocol.n_train];
+    let n_train = protocol.n_train;
+    let mut points = vec![PointStats::default(); n_train];
     let mut accuracy_area = RunningStats::default();
+    let mut accuracy_nearest = [RunningStats::default(); NEAREST_BINS];
     for (s, places) in place_sets.iter().enumerate() {
         let pool = dataset.pool(places);
         for run in 0..protocol.runs {
             let (test, train) = partition(&pool, protocol, seed, s, run);
-            correct.iter_mut().for_each(|c| *c = 0);
-            error_sum.iter_mut().for_each(|e| *e = 0.0);
+            let mut sums = RunSums::new(n_train);
             for &t in &test {
                 let truth = &dataset.grids[t];
-                for (k, (winner, reg)) in recognition_trace(t, &train, register).iter().enumerate()
-                {
-                    let stored = &dataset.grids[*winner];
-                    if stored.place == truth.place {
-                        correct[k] += 1;
+                let error_of = |winner: usize, reg: &Registration| {
+                    estimated_position(dataset.grids[winner].position, reg, geometry)
+                        .distance(truth.position)
+                };
+                let offers: Vec<(usize, Registration)> =
+                    train.iter().map(|&j| (j, register(t, j))).collect();
+                let trace = recognition_trace(&offers);
+                let mut own_place = NearestCase::default();
+                for (k, (winner, reg)) in trace.iter().enumerate() {
+                    let error = error_of(*winner, reg);
+                    sums.error[k] += error;
+                    let right = dataset.grids[*winner].place == truth.place;
+                    let split = if right {
+                        sums.correct[k] += 1;
+                        &mut sums.correct_error[k]
+                    } else {
+                        &mut sums.wrong_error[k]
+                    };
+                    *split = (split.0 + error, split.1 + 1);
+                    let (stored, stored_reg) = offers[k];
+                    if dataset.grids[stored].place == truth.place {
+                        own_place.offer(stored, stored_reg);
                     }
-                    let estimate = estimated_position(stored.position, reg, geometry);
-                    error_sum[k] += estimate.distance(truth.position);
+                    if let Some((w, r)) = own_place.best() {
+                        let e = &mut sums.true_place_error[k];
+                        *e = (e.0 + error_of(w, r), e.1 + 1);
+                    }
+                }
+                let nearest = train
+                    .iter()
+                    .filter(|&&j| dataset.grids[j].place == truth.place)
+                    .map(|&j| dataset.grids[j].position.distance(truth.position))
+                    .min_by(f64::total_cmp);
+                if let (Some(d), Some((winner, _))) = (nearest, trace.last()) {
+                    let right = dataset.grids[*winner].place == truth.place;
+                    accuracy_nearest[nearest_bin_of(d)].push(f64::from(u8::from(right)));
                 }
             }
             let n_test = test.len() as f64;
-            for k in 0..protocol.n_train {
-                points[k].accuracy.push(correct[k] as f64 / n_test);
-                points[k].position_error_m.push(error_sum[k] / n_test);
+            for (k, point) in points.iter_mut().enumerate() {
+                let [acc, err, err_right, err_wrong, err_true] = &mut point.measures;
+                acc.push(sums.correct[k] as f64 / n_test);
+                err.push(sums.error[k] / n_test);
+                push_mean(err_right, sums.correct_error[k]);
+                push_mean(err_wrong, sums.wrong_error[k]);
+                push_mean(err_true, sums.true_place_error[k]);
             }
-            let total: usize = correct.iter().sum();
-            accuracy_area.push(total as f64 / (n_test * protocol.n_train as f64));
+            let total: usize = sums.correct.iter().sum();
+            accuracy_area.push(total as f64 / (n_test * n_train as f64));
         }
     }
     LearningCurve {
         points,
         accuracy_area,
+        accuracy_nearest,
     }
 }
 

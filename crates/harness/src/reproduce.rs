@@ -71,5 +71,6 @@ pub fn reproduce(
     }
     crate::figures::draw_office_and_grids(&mut runner, &outcomes, out_dir)?;
     crate::report::write_report(&outcomes, scale, out_dir)?;
+    crate::report::write_timings(&outcomes, out_dir)?;
     Ok(outcomes)
 }

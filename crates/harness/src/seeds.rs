@@ -12,6 +12,14 @@ pub const STREAM_NOISE: u64 = 2;
 pub const STREAM_RUNS: u64 = 3;
 /// Stream tag: the check, before any work, that the robot fits in every place.
 pub const STREAM_PLACE_CHECK: u64 = 4;
+/// Stream tag: the seed of each dataset of a study.
+pub const STREAM_DATASET: u64 = 5;
+
+/// The seed of dataset `d` of a study with seed `study_seed`: every grid of the dataset (its
+/// positions, headings and noise) and every partition of its runs derive from it.
+pub fn dataset_seed(study_seed: u64, d: usize) -> u64 {
+    derive_seed(study_seed, &[STREAM_DATASET, d as u64])
+}
 
 /// SplitMix64 finaliser: a bijective mixing of 64 bits.
 fn mix(mut z: u64) -> u64 {

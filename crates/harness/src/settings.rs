@@ -77,15 +77,21 @@ impl Default for LearnerSettings {
     }
 }
 
-/// The experimental protocol: which places, how many grids, runs and cases.
+/// The experimental protocol: how many independent datasets, which places, how many grids, runs
+/// and cases.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ProtocolSettings {
+    /// Independent draws of the whole dataset (positions, headings, noise), each from its own
+    /// derived seed; the runs below happen inside each. Verdicts use the variation between
+    /// datasets.
+    pub datasets: usize,
     /// Places whose grids make the dataset, in order.
     pub places: Vec<String>,
     /// Grids generated per place (the pool).
     pub grids_per_place: usize,
-    /// Runs (random partitions and storage orders) per condition, or per subset of places.
+    /// Runs (random partitions and storage orders) per dataset, or per dataset and subset of
+    /// places.
     pub runs: usize,
     /// Training cases stored per run; the curve is recorded after each one.
     pub n_train: usize,
@@ -109,6 +115,7 @@ impl Default for ProtocolSettings {
             ]
             .map(String::from)
             .to_vec(),
+            datasets: 20,
             grids_per_place: 6,
             runs: 400,
             n_train: 33,

@@ -1,4 +1,5 @@
-//! Running means and 95% confidence intervals, and the 90%-crossover of a learning curve.
+//! Running means and 95% confidence intervals, estimates across datasets, paired differences,
+//! and the crossover of a learning curve.
 
 /// Mean and variance by Welford's method.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -42,6 +43,80 @@ impl RunningStats {
             return 0.0;
         }
         t_quantile_975(self.n - 1) * self.std_dev() / (self.n as f64).sqrt()
+    }
+}
+
+/// A mean over independent units (datasets) with the half-width of its 95% t-interval.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Estimate {
+    /// The mean.
+    pub mean: f64,
+    /// Half-width of the 95% confidence interval of the mean (Student's t, `n − 1` degrees of
+    /// freedom; 0 for fewer than two units).
+    pub ci95: f64,
+    /// Number of units.
+    pub n: u64,
+}
+
+impl Estimate {
+    /// The estimate of the mean of `values`.
+    pub fn of(values: &[f64]) -> Self {
+        let mut s = RunningStats::default();
+        values.iter().for_each(|&v| s.push(v));
+        Self {
+            mean: s.mean(),
+            ci95: s.ci95(),
+            n: s.count(),
+        }
+    }
+
+    /// Lower end of the 95% confidence interval.
+    pub fn low(&self) -> f64 {
+        self.mean - self.ci95
+    }
+
+    /// Upper end of the 95% confidence interval.
+    pub fn high(&self) -> f64 {
+        self.mean + self.ci95
+    }
+}
+
+/// Paired differences `a_d − b_d` over units `d` (datasets that share poses and partitions):
+/// their mean with its 95% t-interval, and how many units go each way.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PairedDifference {
+    /// Mean difference and its 95% CI.
+    pub estimate: Estimate,
+    /// Units where `a > b`.
+    pub positive: u64,
+    /// Units where `a < b`.
+    pub negative: u64,
+}
+
+impl PairedDifference {
+    /// The paired differences of `a` and `b`, matched by position.
+    ///
+    /// # Panics
+    ///
+    /// When `a` and `b` differ in length (they must pair the same units).
+    pub fn of(a: &[f64], b: &[f64]) -> Self {
+        assert_eq!(a.len(), b.len(), "paired samples of different sizes");
+        let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
+        Self {
+            estimate: Estimate::of(&d),
+            positive: d.iter().filter(|&&x| x > 0.0).count() as u64,
+            negative: d.iter().filter(|&&x| x < 0.0).count() as u64,
+        }
+    }
+
+    /// True when the whole 95% CI of the mean difference lies above 0: `a` is clearly larger.
+    pub fn clearly_positive(&self) -> bool {
+        self.estimate.n >= 2 && self.estimate.low() > 0.0
+    }
+
+    /// True when the whole 95% CI lies below 0: `b` is clearly larger.
+    pub fn clearly_negative(&self) -> bool {
+        self.estimate.n >= 2 && self.estimate.high() < 0.0
     }
 }
 
@@ -97,6 +172,21 @@ mod tests {
     fn t_quantile_is_continuous_at_the_table_end() {
         assert!((t_quantile_975(31) - 2.040).abs() < 2e-3);
         assert!((t_quantile_975(399) - 1.966).abs() < 1e-3);
+    }
+
+    #[test]
+    fn paired_differences_use_the_pairing() {
+        // Large spread between units, a constant small gain within each: the paired test sees
+        // it, an unpaired comparison of the two means would not.
+        let a = [0.50, 0.71, 0.62, 0.90, 0.55];
+        let b: Vec<f64> = a.iter().map(|x| x - 0.02).collect();
+        let d = PairedDifference::of(&a, &b);
+        assert!(d.clearly_positive(), "{d:?}");
+        assert_eq!((d.positive, d.negative), (5, 0));
+        let (ea, eb) = (Estimate::of(&a), Estimate::of(&b));
+        assert!(ea.low() < eb.high(), "the unpaired intervals overlap");
+        // One unit alone decides nothing.
+        assert!(!PairedDifference::of(&[0.9], &[0.1]).clearly_positive());
     }
 
     #[test]

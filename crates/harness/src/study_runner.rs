@@ -10,9 +10,11 @@ use crate::environment_file::load_environment;
 use crate::error::{HarnessError, Result};
 use crate::experiment::{Condition, Experiment};
 use crate::progress::Progress;
+use crate::progress::Silent;
 use crate::protocol::run_protocol;
-use crate::results::{ConditionRows, CurveRow, StudyTable, curve_rows};
+use crate::results::{ConditionRows, CurveRow, StudyTable, curve_rows, pooled_rows};
 use crate::score_matrix::ScoreMatrix;
+use crate::seeds::dataset_seed;
 use placelearn_sim::Environment;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -147,31 +149,35 @@ impl StudyRunner {
         Ok(())
     }
 
-    /// The dataset of a condition, simulated once.
+    /// Dataset `d` of a condition, simulated once.
     pub fn dataset(
         &mut self,
         exp: &Experiment,
         c: &Condition,
+        d: usize,
         progress: &dyn Progress,
     ) -> Result<(DatasetKey, Arc<Dataset>)> {
-        let key = DatasetKey::new(&exp.environment_path, &c.settings, exp.file.seed);
+        let seed = dataset_seed(exp.file.seed, d);
+        let key = DatasetKey::new(&exp.environment_path, &c.settings, seed);
         if let Some(d) = self.datasets.get(&key) {
             return Ok((key, d.clone()));
         }
         let env = self.environment(&exp.environment_path)?;
-        let d = Arc::new(build_dataset(&env, &c.settings, exp.file.seed, progress)?);
+        let d = Arc::new(build_dataset(&env, &c.settings, seed, progress)?);
         self.datasets.insert(key.clone(), d.clone());
         Ok((key, d))
     }
 
-    /// The score matrix of a condition's dataset under its metric and window, computed once.
+    /// The score matrix of dataset `d` of a condition under its metric and window, computed
+    /// once.
     pub fn matrix(
         &mut self,
         exp: &Experiment,
         c: &Condition,
+        d: usize,
         progress: &dyn Progress,
     ) -> Result<(Arc<Dataset>, Arc<ScoreMatrix>)> {
-        let (dataset_key, dataset) = self.dataset(exp, c, progress)?;
+        let (dataset_key, dataset) = self.dataset(exp, c, d, progress)?;
         let key = MatrixKey::new(dataset_key, &c.settings);
         if let Some(m) = self.matrices.get(&key) {
             return Ok((dataset, m.clone()));
@@ -186,22 +192,33 @@ impl StudyRunner {
         Ok((dataset, m))
     }
 
-    /// Computes one condition's rows.
+    /// Computes one condition's rows: the protocol inside each of its datasets, then the rows
+    /// pooled over datasets.
     pub fn run_condition(
         &mut self,
         exp: &Experiment,
         c: &Condition,
         progress: &dyn Progress,
     ) -> Result<Vec<CurveRow>> {
-        let (dataset, matrix) = self.matrix(exp, c, progress)?;
-        let curve = run_protocol(
-            &dataset,
-            &c.settings.geometry(),
-            c.settings.protocol(),
-            exp.file.seed,
-            &|t, s| *matrix.get(t, s),
-        );
-        Ok(curve_rows(&curve))
+        let datasets = c.settings.protocol().datasets;
+        progress.begin(&format!("{} [{}]", exp.name(), c.label()), datasets as u64);
+        let mut rows = Vec::new();
+        for d in 0..datasets {
+            let (dataset, matrix) = self.matrix(exp, c, d, &Silent)?;
+            let curve = run_protocol(
+                &dataset,
+                &c.settings.geometry(),
+                c.settings.protocol(),
+                dataset_seed(exp.file.seed, d),
+                &|t, s| *matrix.get(t, s),
+            );
+            rows.extend(curve_rows(&curve, d));
+            progress.advance(1);
+        }
+        progress.end();
+        let pooled = pooled_rows(&rows);
+        rows.extend(pooled);
+        Ok(rows)
     }
 
     /// Runs every condition of a study. Finished conditions are written to

@@ -38,11 +38,15 @@ fn csv_is_identical_for_one_and_two_threads_and_reruns() {
     let again = run_csv(&exp, &dir.join("t3"), 2);
     assert_eq!(one, two);
     assert_eq!(two, again);
-    assert_eq!(
-        one.lines().count(),
-        1 + 2 * (6 * 2 + 1),
-        "header + conditions × (n_train × 2 measures + area)"
-    );
+    // Both conditions, each with the rows of its 2 datasets and its pooled rows.
+    for error in ["0.0", "0.3"] {
+        for dataset in ["0", "1", "all"] {
+            assert!(
+                one.contains(&format!("tiny,{error},{dataset},6,accuracy_area,")),
+                "{error} {dataset}"
+            );
+        }
+    }
     let _ = std::fs::remove_dir_all(dir);
 }
 

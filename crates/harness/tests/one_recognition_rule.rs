@@ -38,7 +38,8 @@ fn protocol_and_library_give_the_same_answers() {
                 .unwrap();
         }
         for &t in &test {
-            let trace = recognition_trace(t, &train, &|a, b| *matrix.get(a, b));
+            let offers: Vec<_> = train.iter().map(|&j| (j, *matrix.get(t, j))).collect();
+            let trace = recognition_trace(&offers);
             let (winner, reg) = *trace.last().unwrap();
             let found = library.recognize(&dataset.grids[t].grid).unwrap();
             assert_eq!(train[found.case_index], winner, "run {run}, test {t}");

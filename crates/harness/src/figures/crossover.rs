@@ -4,7 +4,8 @@
 
 use super::canvas::{FONT, Figure, draw_marked_line, frame, msg, text, title_band};
 use super::select::{label, selected};
-use crate::experiment::{FigureSpec, Measure};
+use crate::experiment::FigureSpec;
+use crate::measure::Measure;
 use crate::statistics::crossover;
 use crate::study_runner::StudyResults;
 use plotters::coord::Shift;
@@ -128,7 +129,7 @@ impl CrossoverTable {
                     .points
                     .iter()
                     .filter(|p| p.cases.is_none())
-                    .map(|p| super::words::describe(&self.x_key, &p.x_label, None))
+                    .map(|p| crate::words::describe(&self.x_key, &p.x_label, None))
                     .collect();
                 if xs.is_empty() {
                     return None;
@@ -201,7 +202,7 @@ impl Figure for CrossoverPlot {
             .y_label_formatter(&whole)
             .label_style(text(14.0))
             .axis_desc_style(text(16.0))
-            .x_desc(super::words::axis_title(&t.x_key))
+            .x_desc(crate::words::axis_title(&t.x_key))
             .y_desc(y_desc)
             .draw()
             .map_err(msg)?;

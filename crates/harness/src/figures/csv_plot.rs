@@ -5,7 +5,7 @@ use super::canvas::write_figure;
 use super::curves::{CurvePlot, Line, measure_label};
 use super::select::label;
 use crate::error::Result;
-use crate::experiment::Measure;
+use crate::measure::Measure;
 use crate::results::StudyTable;
 use std::path::Path;
 
@@ -42,6 +42,7 @@ pub(crate) fn curves_from_table(path: &Path, table: &StudyTable, measure: Measur
     };
     CurvePlot {
         title: format!("{name}: {}", measure_label(measure).to_lowercase()),
+        x_title: super::curves::TRAINING_CASES.into(),
         measure,
         lines,
         error_bars: true,

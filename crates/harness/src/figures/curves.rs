@@ -1,9 +1,10 @@
-//! Learning-curve figures (Figures 3, 4 and 5a): mean recognition accuracy or position error
-//! against the number of stored training cases, one line per condition, with 95% confidence
-//! intervals as error bars and the chance level as a dashed line.
+//! Line figures with 95% confidence intervals: learning curves (Figures 3, 4 and 5a: mean
+//! recognition accuracy or position error against the number of stored training cases, with the
+//! chance level as a dashed line), and the same drawing against any numeric x (a sweep key, a
+//! distance).
 
 use super::canvas::{FONT, Figure, colour, draw_marked_line, frame, msg, text, title_band};
-use crate::experiment::Measure;
+use crate::measure::Measure;
 use crate::results::{CurvePoint, CurveRow, curve};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -11,19 +12,40 @@ use plotters::prelude::*;
 /// Image size of a learning-curve figure.
 pub(crate) const CURVE_SIZE: (u32, u32) = (800, 560);
 
+/// A point in plot coordinates: x, the mean, and the half-width of its 95% CI.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct PlotPoint {
+    /// Position on the x axis.
+    pub x: f64,
+    /// Mean.
+    pub mean: f64,
+    /// Half-width of the 95% confidence interval.
+    pub ci95: f64,
+}
+
+impl From<CurvePoint> for PlotPoint {
+    fn from(p: CurvePoint) -> Self {
+        Self {
+            x: p.n_train as f64,
+            mean: p.mean,
+            ci95: p.ci95,
+        }
+    }
+}
+
 /// One line of a figure.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Line {
     /// Legend entry; `None` for the only, unlabelled line.
     pub label: Option<String>,
-    /// Points in increasing training count.
-    pub points: Vec<CurvePoint>,
+    /// Points in increasing x.
+    pub points: Vec<PlotPoint>,
     /// Chance accuracy of this line's condition (1 / number of places), if known.
     pub chance: Option<f64>,
 }
 
 impl Line {
-    /// The points of `rows` that measure `measure`, sorted by training count.
+    /// The pooled learning curve of `measure` in `rows`, sorted by training count.
     pub fn from_rows<'a>(
         label: Option<String>,
         rows: impl IntoIterator<Item = &'a CurveRow>,
@@ -31,17 +53,25 @@ impl Line {
     ) -> Self {
         Self {
             label,
-            points: curve(rows, measure),
+            points: curve(rows, measure)
+                .into_iter()
+                .map(PlotPoint::from)
+                .collect(),
             chance: None,
         }
     }
 }
 
-/// A learning-curve figure.
+/// The x-axis title of learning curves.
+pub(crate) const TRAINING_CASES: &str = "Number of training cases";
+
+/// A line figure.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct CurvePlot {
     /// Title above the plot.
     pub title: String,
+    /// The x-axis title ([`TRAINING_CASES`] for learning curves, which start at 0).
+    pub x_title: String,
     /// The y-axis measure.
     pub measure: Measure,
     /// The lines, in legend order.
@@ -53,9 +83,9 @@ pub(crate) struct CurvePlot {
 /// The y-axis label of a measure.
 pub(crate) fn measure_label(measure: Measure) -> &'static str {
     match measure {
-        Measure::Accuracy => "Recognition accuracy",
-        Measure::PositionErrorM => "Error in estimated position (m)",
-        Measure::AccuracyArea => "Mean accuracy over the curve",
+        Measure::Accuracy | Measure::AccuracyNearest(_) => "Recognition accuracy",
+        m if m.is_position_error() => "Error in estimated position (m)",
+        _ => "Mean accuracy over the curve",
     }
 }
 
@@ -84,14 +114,23 @@ impl Figure for CurvePlot {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
         root.fill(&WHITE).map_err(msg)?;
         let area = title_band(root, &self.title, 40, 19.0)?;
-        let x_max = self
-            .lines
-            .iter()
-            .flat_map(|l| l.points.iter().map(|p| p.n_train as f64))
-            .fold(1.0, f64::max);
+        let xs = || self.lines.iter().flat_map(|l| l.points.iter().map(|p| p.x));
+        let learning_curve = self.x_title == TRAINING_CASES;
+        let (x_start, x_end) = if learning_curve {
+            (0.0, xs().fold(1.0, f64::max) + 1.0)
+        } else {
+            let lo = xs().fold(f64::INFINITY, f64::min);
+            let hi = xs().fold(f64::NEG_INFINITY, f64::max);
+            let pad = ((hi - lo) * 0.06).max(0.05);
+            if lo.is_finite() {
+                (lo - pad, hi + pad)
+            } else {
+                (0.0, 1.0)
+            }
+        };
         let y_max = match self.measure {
-            Measure::Accuracy | Measure::AccuracyArea => 1.0,
-            Measure::PositionErrorM => {
+            m if !m.is_position_error() => 1.0,
+            _ => {
                 let top = self
                     .lines
                     .iter()
@@ -102,33 +141,42 @@ impl Figure for CurvePlot {
                 (top * 1.08).max(0.1)
             }
         };
-        let x_end = x_max + 1.0;
         let mut chart = ChartBuilder::on(&area)
             .margin_left(12)
             .margin_right(28)
             .margin_bottom(10)
             .x_label_area_size(52)
             .y_label_area_size(70)
-            .build_cartesian_2d(0.0..x_end, 0.0..y_max)
+            .build_cartesian_2d(x_start..x_end, 0.0..y_max)
             .map_err(msg)?;
-        let x_fmt = |x: &f64| format!("{x:.0}");
+        let x_fmt = |x: &f64| {
+            if learning_curve || (x - x.round()).abs() < 1e-9 {
+                format!("{x:.0}")
+            } else {
+                format!("{x:.2}")
+            }
+        };
         let y_fmt = |y: &f64| match self.measure {
-            Measure::Accuracy | Measure::AccuracyArea => format!("{y:.1}"),
-            Measure::PositionErrorM if y_max < 1.0 => format!("{y:.2}"),
-            Measure::PositionErrorM => format!("{y:.1}"),
+            m if !m.is_position_error() => format!("{y:.1}"),
+            _ if y_max < 1.0 => format!("{y:.2}"),
+            _ => format!("{y:.1}"),
         };
         chart
             .configure_mesh()
             .light_line_style(TRANSPARENT)
             .bold_line_style(RGBColor(232, 232, 232))
             .axis_style(BLACK.stroke_width(1))
-            .x_labels(((x_end / 5.0).ceil() as usize + 1).clamp(2, 12))
+            .x_labels(if learning_curve {
+                ((x_end / 5.0).ceil() as usize + 1).clamp(2, 12)
+            } else {
+                8
+            })
             .y_labels(11)
             .x_label_formatter(&x_fmt)
             .y_label_formatter(&y_fmt)
             .label_style(text(14.0))
             .axis_desc_style(text(16.0))
-            .x_desc("Number of training cases")
+            .x_desc(&self.x_title)
             .y_desc(measure_label(self.measure))
             .draw()
             .map_err(msg)?;
@@ -148,7 +196,7 @@ impl Figure for CurvePlot {
                 };
                 chart
                     .draw_series(DashedLineSeries::new(
-                        [(0.0, p), (x_end, p)],
+                        [(x_start, p), (x_end, p)],
                         6,
                         5,
                         c.stroke_width(1),
@@ -167,23 +215,24 @@ impl Figure for CurvePlot {
         for (i, line) in self.lines.iter().enumerate() {
             let c = colour(i);
             // Spread the error bars of different lines apart a little so they stay readable.
+            let width = if learning_curve {
+                0.5
+            } else {
+                (x_end - x_start) * 0.02
+            };
             let dodge = if self.error_bars && n_lines > 1 {
-                (i as f64 - (n_lines - 1) as f64 / 2.0) * (0.5 / n_lines as f64)
+                (i as f64 - (n_lines - 1) as f64 / 2.0) * (width / n_lines as f64)
             } else {
                 0.0
             };
-            let pts: Vec<(f64, f64)> = line
-                .points
-                .iter()
-                .map(|p| (p.n_train as f64 + dodge, p.mean))
-                .collect();
+            let pts: Vec<(f64, f64)> = line.points.iter().map(|p| (p.x + dodge, p.mean)).collect();
             if self.error_bars {
                 chart
                     .draw_series(line.points.iter().map(|p| {
                         let lo = (p.mean - p.ci95).max(0.0);
                         let hi = (p.mean + p.ci95).min(y_max);
                         ErrorBar::new_vertical(
-                            p.n_train as f64 + dodge,
+                            p.x + dodge,
                             lo,
                             p.mean,
                             hi,
@@ -210,8 +259,8 @@ impl Figure for CurvePlot {
         }
         if chance_label.is_some() || self.lines.iter().any(|l| l.label.is_some()) {
             let position = match self.measure {
-                Measure::Accuracy | Measure::AccuracyArea => SeriesLabelPosition::LowerRight,
-                Measure::PositionErrorM => SeriesLabelPosition::UpperRight,
+                m if m.is_position_error() => SeriesLabelPosition::UpperRight,
+                _ => SeriesLabelPosition::LowerRight,
             };
             chart
                 .configure_series_labels()

@@ -2,9 +2,9 @@
 //! [`Condition::matches`]), the sweep values that tell its lines apart, legend labels and chance
 //! levels.
 
-use super::words::describe;
 use crate::experiment::Condition;
 use crate::results::CurveRow;
+use crate::words::describe;
 
 /// The sweep values of `c` except those of the `excluded` keys: what tells a line apart.
 pub(crate) fn identity(c: &Condition, excluded: &[&str]) -> Vec<(String, String)> {

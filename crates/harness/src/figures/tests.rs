@@ -2,7 +2,8 @@
 
 use super::*;
 use crate::dataset::{Dataset, LabelledGrid};
-use crate::experiment::{Condition, ExperimentFile, Measure};
+use crate::experiment::{Condition, ExperimentFile};
+use crate::measure::Measure;
 use crate::results::CurveRow;
 use crate::settings::Settings;
 use placelearn_grid::{EvidenceGrid, GridGeometry, Point2};
@@ -32,14 +33,16 @@ fn rows(acc: &[f64]) -> Vec<CurveRow> {
         out.push(CurveRow {
             n_train: k + 1,
             measure: Measure::Accuracy,
-            runs: 40,
+            dataset: None,
+            n: 20,
             mean: a,
             ci95: 0.05,
         });
         out.push(CurveRow {
             n_train: k + 1,
             measure: Measure::PositionErrorM,
-            runs: 40,
+            dataset: None,
+            n: 20,
             mean: 1.0 / (k + 1) as f64,
             ci95: 0.1,
         });

@@ -42,6 +42,7 @@ pub fn write_experiment(dir: &Path, name: &str, body: &str) -> PathBuf {
 pub const TINY_STUDY: &str = r#"
 [settings.protocol]
 places = ["lower-left-room", "upper-left-room", "left-of-table"]
+datasets = 2
 grids_per_place = 4
 runs = 10
 n_train = 6

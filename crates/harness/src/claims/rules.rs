@@ -1,0 +1,593 @@
+//! One pure rule per claim. Inputs are per-dataset values (index `d` of every slice is dataset
+//! `d`, so slices pair datasets that share their poses and partitions) and pooled curves; the
+//! output is a verdict with the numbers and the rule in words.
+
+use super::{Judgement, Verdict};
+use crate::results::CurvePoint;
+use crate::statistics::{Estimate, PairedDifference, crossover};
+
+/// `x` as a percentage with one decimal.
+pub(crate) fn pct(x: f64) -> String {
+    format!("{:.1}%", 100.0 * x)
+}
+
+/// An estimate of a fraction: `85.2% ± 2.0%`.
+pub(crate) fn pct_ci(e: &Estimate) -> String {
+    format!("{} ± {}", pct(e.mean), pct(e.ci95))
+}
+
+/// A paired difference of fractions in percentage points, with how the datasets split:
+/// `+3.1 ± 1.2 points (higher in 15, lower in 4 of 20 datasets)`.
+pub(crate) fn points(d: &PairedDifference) -> String {
+    format!(
+        "{:+.1} ± {:.1} points (higher in {}, lower in {} of {} datasets)",
+        100.0 * d.estimate.mean,
+        100.0 * d.estimate.ci95,
+        d.positive,
+        d.negative,
+        d.estimate.n
+    )
+}
+
+/// A paired difference in metres.
+fn metres(d: &PairedDifference) -> String {
+    format!(
+        "{:+.2} ± {:.2} m (larger in {}, smaller in {} of {} datasets)",
+        d.estimate.mean, d.estimate.ci95, d.positive, d.negative, d.estimate.n
+    )
+}
+
+/// Training cases at which a pooled curve first reaches `level` (interpolated).
+pub(crate) fn cases_to(curve: &[CurvePoint], level: f64) -> Option<f64> {
+    let xy: Vec<(f64, f64)> = curve.iter().map(|p| (p.n_train as f64, p.mean)).collect();
+    crossover(&xy, level)
+}
+
+pub(crate) fn fmt_cases(x: Option<f64>) -> String {
+    x.map_or("not reached".into(), |v| format!("{v:.1}"))
+}
+
+/// Claim 1: the accuracy after the last stored case is clearly above the accuracy after the
+/// first (paired by dataset), and the pooled curve reaches 70% only after more cases than there
+/// are places (several per place). Partly: it rises, but 70% comes sooner or never.
+pub fn accuracy_rises(
+    first: &[f64],
+    last: &[f64],
+    pooled: &[CurvePoint],
+    places: usize,
+) -> Judgement {
+    let gain = PairedDifference::of(last, first);
+    let to70 = cases_to(pooled, 0.7);
+    let rises = gain.clearly_positive();
+    let several = to70.is_some_and(|c| c > places as f64);
+    let verdict = match (rises, several) {
+        (true, true) => Verdict::Reproduced,
+        (true, false) => Verdict::Partly,
+        _ => Verdict::NotReproduced,
+    };
+    Judgement {
+        verdict,
+        evidence: format!(
+            "accuracy {} after 1 case, {} after {}: {}; 70% first reached after {} cases ({places} places). Rule: the paired gain is clearly positive, and 70% is reached but only after more cases than places.",
+            pct_ci(&Estimate::of(first)),
+            pct_ci(&Estimate::of(last)),
+            pooled.last().map_or(0, |p| p.n_train),
+            points(&gain),
+            fmt_cases(to70)
+        ),
+    }
+}
+
+/// Claim 2: after the last stored case the mean accuracy over datasets is at least 90% and its
+/// 95% CI stays below 100% (errors remain); partly for 75% to 90%.
+pub fn errors_remain(last: &[f64], n_train: usize) -> Judgement {
+    let e = Estimate::of(last);
+    let verdict = if e.mean >= 0.9 && e.high() < 1.0 {
+        Verdict::Reproduced
+    } else if (0.75..0.9).contains(&e.mean) {
+        Verdict::Partly
+    } else {
+        Verdict::NotReproduced
+    };
+    Judgement {
+        verdict,
+        evidence: format!(
+            "accuracy after {n_train} cases: {} over {} datasets (from {} to {}). Rule: reproduced when the mean is at least 90% and its CI stays below 100%, partly for 75–90%.",
+            pct_ci(&e),
+            e.n,
+            pct(last.iter().copied().fold(f64::INFINITY, f64::min)),
+            pct(last.iter().copied().fold(f64::NEG_INFINITY, f64::max))
+        ),
+    }
+}
+
+/// Claim 3: the position error after the last stored case is clearly below the error after the
+/// first (paired by dataset). `split` adds the error of correctly and wrongly recognised test
+/// grids and of registration against the true place only, after the last case.
+pub fn position_error_falls(
+    first: &[f64],
+    last: &[f64],
+    n_train: usize,
+    split: &[(&str, Estimate)],
+) -> Judgement {
+    let fall = PairedDifference::of(first, last);
+    let verdict = if fall.clearly_positive() {
+        Verdict::Reproduced
+    } else {
+        Verdict::NotReproduced
+    };
+    let m = |e: &Estimate| format!("{:.2} ± {:.2} m", e.mean, e.ci95);
+    let split: Vec<String> = split
+        .iter()
+        .map(|(what, e)| format!("{what} {}", m(e)))
+        .collect();
+    Judgement {
+        verdict,
+        evidence: format!(
+            "position error {} after 1 case, {} after {n_train} (fall {}); after {n_train} cases: {}. Rule: the paired fall is clearly positive.",
+            m(&Estimate::of(first)),
+            m(&Estimate::of(last)),
+            metres(&fall),
+            split.join(", ")
+        ),
+    }
+}
+
+/// Per-dataset values of one noise level: `(error, one-position, two-position)`.
+pub type NoiseLevel<'a> = (f64, &'a [f64], &'a [f64]);
+
+/// Claim 4a: at every noise level two-position grids' mean accuracy over the curve is clearly
+/// above one-position grids' (paired by dataset: the two share their first positions). Partly:
+/// at some levels.
+pub fn two_position_faster(levels: &[NoiseLevel]) -> Judgement {
+    if levels.is_empty() {
+        return Judgement::not_run("no noise level has both strategies");
+    }
+    let mut faster = 0;
+    let lines: Vec<String> = levels
+        .iter()
+        .map(|(error, one, two)| {
+            let d = PairedDifference::of(two, one);
+            faster += usize::from(d.clearly_positive());
+            format!(
+                "error {error}: {} (one) vs {} (two), {}",
+                pct_ci(&Estimate::of(one)),
+                pct_ci(&Estimate::of(two)),
+                points(&d)
+            )
+        })
+        .collect();
+    let verdict = match faster {
+        n if n == levels.len() => Verdict::Reproduced,
+        0 => Verdict::NotReproduced,
+        _ => Verdict::Partly,
+    };
+    Judgement {
+        verdict,
+        evidence: format!(
+            "mean accuracy over the curve, {}. Rule: the paired difference (two − one) is clearly positive at all {} noise levels (it is at {faster}).",
+            lines.join("; "),
+            levels.len()
+        ),
+    }
+}
+
+/// One strategy's evidence on noise: `(positions, lowest error, highest error, per-dataset
+/// values at the lowest, at the highest)`.
+pub type NoiseContrast<'a> = (usize, f64, f64, &'a [f64], &'a [f64]);
+
+/// The paired change from the lowest to the highest noise, in words, with its direction.
+fn contrast_line((positions, lo, hi, at_lo, at_hi): &NoiseContrast) -> (PairedDifference, String) {
+    let d = PairedDifference::of(at_lo, at_hi);
+    let direction = if d.clearly_positive() {
+        "lower with noise"
+    } else if d.clearly_negative() {
+        "HIGHER with noise"
+    } else {
+        "no clear difference"
+    };
+    (
+        d,
+        format!(
+            "{positions}-position: {} at error {lo}, {} at error {hi}; {} ({direction})",
+            pct_ci(&Estimate::of(at_lo)),
+            pct_ci(&Estimate::of(at_hi)),
+            points(&d)
+        ),
+    )
+}
+
+/// Claim 4b: for both strategies the mean accuracy over the curve is clearly lower at the
+/// highest noise than at the lowest (paired by dataset: noise levels share poses). Partly: for
+/// one strategy.
+pub fn noise_slows_learning(strategies: &[NoiseContrast]) -> Judgement {
+    if strategies.is_empty() {
+        return Judgement::not_run("no strategy has two noise levels");
+    }
+    let (slowed, lines): (Vec<bool>, Vec<String>) = strategies
+        .iter()
+        .map(|s| {
+            let (d, line) = contrast_line(s);
+            (d.clearly_positive(), line)
+        })
+        .unzip();
+    let n = slowed.iter().filter(|&&s| s).count();
+    let verdict = match n {
+        n if n == strategies.len() => Verdict::Reproduced,
+        0 => Verdict::NotReproduced,
+        _ => Verdict::Partly,
+    };
+    Judgement {
+        verdict,
+        evidence: format!(
+            "mean accuracy over the curve: {}. Rule: the paired difference (lowest − highest noise) is clearly positive for every strategy (it is for {n} of {}).",
+            lines.join("; "),
+            strategies.len()
+        ),
+    }
+}
+
+/// Claim 4c: for one-position grids the final accuracy is clearly lower at the highest noise
+/// than at the lowest (paired by dataset).
+pub fn noise_lowers_asymptote(one_position: &NoiseContrast, n_train: usize) -> Judgement {
+    let (d, line) = contrast_line(one_position);
+    Judgement {
+        verdict: if d.clearly_positive() {
+            Verdict::Reproduced
+        } else {
+            Verdict::NotReproduced
+        },
+        evidence: format!(
+            "accuracy after {n_train} cases, {line}. Rule: the paired difference (lowest − highest noise) is clearly positive."
+        ),
+    }
+}
+
+/// One strategy's mean accuracy over the curve per number of places: `(positions, [(k,
+/// per-dataset values)])`, `k` increasing.
+pub type PlacesSeries<'a> = (usize, Vec<(usize, &'a [f64])>);
+
+/// Claim 5a: for every strategy the mean accuracy over the curve falls clearly with every added
+/// place (paired by dataset). Partly: it falls clearly from the fewest to the most places but
+/// not at every step.
+pub fn more_places_slower(strategies: &[PlacesSeries]) -> Judgement {
+    let usable: Vec<&PlacesSeries> = strategies.iter().filter(|(_, s)| s.len() >= 2).collect();
+    if usable.is_empty() {
+        return Judgement::not_run("no strategy has two numbers of places");
+    }
+    let (mut every_step, mut overall) = (true, true);
+    let lines: Vec<String> = usable
+        .iter()
+        .map(|(positions, series)| {
+            let steps = series
+                .windows(2)
+                .filter(|w| PairedDifference::of(w[0].1, w[1].1).clearly_positive())
+                .count();
+            every_step &= steps == series.len() - 1;
+            let (first, last) = (&series[0], &series[series.len() - 1]);
+            let span = PairedDifference::of(first.1, last.1);
+            overall &= span.clearly_positive();
+            format!(
+                "{positions}-position, k = {}: {}; {} to {} places {}; clear at {steps} of {} steps",
+                series
+                    .iter()
+                    .map(|(k, _)| k.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                series
+                    .iter()
+                    .map(|(_, v)| pct_ci(&Estimate::of(v)))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                first.0,
+                last.0,
+                points(&span),
+                series.len() - 1
+            )
+        })
+        .collect();
+    let verdict = if every_step {
+        Verdict::Reproduced
+    } else if overall {
+        Verdict::Partly
+    } else {
+        Verdict::NotReproduced
+    };
+    Judgement {
+        verdict,
+        evidence: format!(
+            "mean accuracy over the curve, {}. Rule: the paired difference between k and k + 1 places is clearly positive at every step for every strategy (partly: only from the fewest to the most places).",
+            lines.join("; ")
+        ),
+    }
+}
+
+/// Least-squares line `y = a + b·x`; returns `(a, b, R²)`.
+pub fn linear_fit(xy: &[(f64, f64)]) -> (f64, f64, f64) {
+    let n = xy.len() as f64;
+    let (mx, my) = (
+        xy.iter().map(|p| p.0).sum::<f64>() / n,
+        xy.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let sxx: f64 = xy.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let sxy: f64 = xy.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let syy: f64 = xy.iter().map(|p| (p.1 - my).powi(2)).sum();
+    let b = if sxx > 0.0 { sxy / sxx } else { 0.0 };
+    let r2 = if syy > 0.0 && sxx > 0.0 {
+        (sxy * sxy) / (sxx * syy)
+    } else {
+        1.0
+    };
+    (my - b * mx, b, r2)
+}
+
+/// One strategy's crossovers: `(positions, [(k, cases to 90% of the pooled curve)])`.
+pub type Crossovers = (usize, Vec<(usize, Option<f64>)>);
+
+/// Claim 5b: for every strategy every k's pooled curve reaches 90%, and a line through the
+/// crossovers against k has a positive slope and R² ≥ 0.9 (at least three k). Partly: for some
+/// strategies.
+pub fn crossovers_linear(strategies: &[Crossovers]) -> Judgement {
+    if strategies.is_empty() {
+        return Judgement::not_run("no crossovers");
+    }
+    let mut linear = 0;
+    let lines: Vec<String> = strategies
+        .iter()
+        .map(|(positions, cross)| {
+            let reached: Vec<(f64, f64)> = cross
+                .iter()
+                .filter_map(|(k, c)| c.map(|c| (*k as f64, c)))
+                .collect();
+            let fit = (reached.len() >= 2).then(|| linear_fit(&reached));
+            if let Some((_, b, r2)) = fit
+                && reached.len() == cross.len()
+                && reached.len() >= 3
+                && b > 0.0
+                && r2 >= 0.9
+            {
+                linear += 1;
+            }
+            format!(
+                "{positions}-position cases to 90%: {}{}",
+                cross
+                    .iter()
+                    .map(|(k, c)| format!("k={k}: {}", fmt_cases(*c)))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                fit.map_or(String::new(), |(a, b, r2)| format!(
+                    " (line {a:.1} + {b:.1}·k, R² = {r2:.3})"
+                ))
+            )
+        })
+        .collect();
+    let verdict = match linear {
+        n if n == strategies.len() => Verdict::Reproduced,
+        0 => Verdict::NotReproduced,
+        _ => Verdict::Partly,
+    };
+    Judgement {
+        verdict,
+        evidence: format!(
+            "{}. Rule: every k reaches 90% on the curve pooled over datasets, and a line through the crossovers has positive slope and R² ≥ 0.9 (for {linear} of {} strategies).",
+            lines.join("; "),
+            strategies.len()
+        ),
+    }
+}
+
+/// Claim 6: F's mean accuracy over the curve and its final accuracy are both clearly above
+/// Moravec/Blackwell's (paired by dataset: same grids, same partitions). Partly: the first only.
+pub fn ternary_beats_mb(
+    (f_area, mb_area): (&[f64], &[f64]),
+    (f_final, mb_final): (&[f64], &[f64]),
+    n_train: usize,
+) -> Judgement {
+    let area = PairedDifference::of(f_area, mb_area);
+    let last = PairedDifference::of(f_final, mb_final);
+    let verdict = match (area.clearly_positive(), last.clearly_positive()) {
+        (true, true) => Verdict::Reproduced,
+        (true, false) => Verdict::Partly,
+        _ => Verdict::NotReproduced,
+    };
+    let who = if area.clearly_negative() {
+        " — M/B is clearly better"
+    } else {
+        ""
+    };
+    Judgement {
+        verdict,
+        evidence: format!(
+            "mean accuracy over the curve {} (F) vs {} (M/B): {}{who}; accuracy after {n_train} cases {} vs {}: {}. Rule: both paired differences (F − M/B) are clearly positive (partly: the first only).",
+            pct_ci(&Estimate::of(f_area)),
+            pct_ci(&Estimate::of(mb_area)),
+            points(&area),
+            pct_ci(&Estimate::of(f_final)),
+            pct_ci(&Estimate::of(mb_final)),
+            points(&last)
+        ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Twenty datasets of a condition: a spread of worlds around `mean`.
+    fn worlds(mean: f64) -> Vec<f64> {
+        (0..20)
+            .map(|d| mean + 0.06 * ((d * 7 % 20) as f64 / 19.0 - 0.5))
+            .collect()
+    }
+
+    fn curve(values: &[f64]) -> Vec<CurvePoint> {
+        values
+            .iter()
+            .enumerate()
+            .map(|(k, &mean)| CurvePoint {
+                n_train: k + 1,
+                mean,
+                ci95: 0.01,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn claim_1_outcomes() {
+        let rising: Vec<f64> = (0..12).map(|k| 0.15 + 0.07 * k as f64).collect();
+        let j = accuracy_rises(&worlds(0.15), &worlds(0.9), &curve(&rising), 6);
+        assert_eq!(j.verdict, Verdict::Reproduced, "{}", j.evidence);
+        // 70% after 2 cases with 6 places: it rises, but not "several per place".
+        let fast = [0.5, 0.8, 0.9];
+        let j = accuracy_rises(&worlds(0.5), &worlds(0.9), &curve(&fast), 6);
+        assert_eq!(j.verdict, Verdict::Partly);
+        let j = accuracy_rises(&worlds(0.5), &worlds(0.5), &curve(&[0.5, 0.5]), 6);
+        assert_eq!(j.verdict, Verdict::NotReproduced);
+    }
+
+    #[test]
+    fn claim_2_outcomes() {
+        assert_eq!(
+            errors_remain(&worlds(0.95), 33).verdict,
+            Verdict::Reproduced
+        );
+        assert_eq!(errors_remain(&worlds(0.85), 33).verdict, Verdict::Partly);
+        assert_eq!(
+            errors_remain(&[1.0; 20], 33).verdict,
+            Verdict::NotReproduced
+        );
+        assert_eq!(
+            errors_remain(&worlds(0.5), 33).verdict,
+            Verdict::NotReproduced
+        );
+    }
+
+    #[test]
+    fn claim_3_outcomes() {
+        let e = Estimate::of(&[1.0, 1.2]);
+        let j = position_error_falls(&worlds(6.0), &worlds(1.2), 33, &[("correct", e)]);
+        assert_eq!(j.verdict, Verdict::Reproduced);
+        assert!(j.evidence.contains("correct 1.10"), "{}", j.evidence);
+        let j = position_error_falls(&worlds(1.0), &worlds(1.0), 33, &[]);
+        assert_eq!(j.verdict, Verdict::NotReproduced);
+    }
+
+    #[test]
+    fn claim_4a_outcomes() {
+        let (one, two, same) = (worlds(0.6), worlds(0.7), worlds(0.6));
+        let all = [(0.0, &one[..], &two[..]), (0.45, &one[..], &two[..])];
+        assert_eq!(two_position_faster(&all).verdict, Verdict::Reproduced);
+        let some = [(0.0, &one[..], &two[..]), (0.45, &one[..], &same[..])];
+        assert_eq!(two_position_faster(&some).verdict, Verdict::Partly);
+        let none = [(0.0, &one[..], &same[..])];
+        assert_eq!(two_position_faster(&none).verdict, Verdict::NotReproduced);
+        assert_eq!(two_position_faster(&[]).verdict, Verdict::NotRun);
+    }
+
+    /// The case the statistics are for: one dataset alone shows a large effect, the paired test
+    /// over twenty does not.
+    #[test]
+    fn one_dataset_would_say_reproduced_and_twenty_paired_do_not() {
+        let low = worlds(0.65);
+        // Noise changes each world's accuracy by ±4 points, in both directions.
+        let high: Vec<f64> = low
+            .iter()
+            .enumerate()
+            .map(|(d, v)| v + if d % 2 == 0 { -0.04 } else { 0.04 })
+            .collect();
+        let strategies = [(1, 0.0, 0.45, &low[..], &high[..])];
+        let paired = noise_slows_learning(&strategies);
+        assert_eq!(
+            paired.verdict,
+            Verdict::NotReproduced,
+            "{}",
+            paired.evidence
+        );
+        // Dataset 0 alone: lower with noise by 4 points, far beyond its runs' own CI.
+        assert!(low[0] - high[0] > 0.03);
+        assert!(paired.evidence.contains("higher in 10, lower in 10"));
+        // With a consistent 2-point loss in every world the paired test finds it.
+        let consistent: Vec<f64> = low.iter().map(|v| v - 0.02).collect();
+        let strategies = [(1, 0.0, 0.45, &low[..], &consistent[..])];
+        assert_eq!(
+            noise_slows_learning(&strategies).verdict,
+            Verdict::Reproduced
+        );
+    }
+
+    #[test]
+    fn claim_4b_and_4c_outcomes() {
+        let (lo, hi) = (worlds(0.7), worlds(0.6));
+        let both = [
+            (1, 0.0, 0.45, &lo[..], &hi[..]),
+            (2, 0.0, 0.45, &lo[..], &hi[..]),
+        ];
+        assert_eq!(noise_slows_learning(&both).verdict, Verdict::Reproduced);
+        let one = [
+            (1, 0.0, 0.45, &lo[..], &hi[..]),
+            (2, 0.0, 0.45, &hi[..], &lo[..]),
+        ];
+        let j = noise_slows_learning(&one);
+        assert_eq!(j.verdict, Verdict::Partly);
+        assert!(j.evidence.contains("HIGHER with noise"), "{}", j.evidence);
+        assert_eq!(noise_slows_learning(&[]).verdict, Verdict::NotRun);
+        assert_eq!(
+            noise_lowers_asymptote(&(1, 0.0, 0.45, &lo[..], &hi[..]), 33).verdict,
+            Verdict::Reproduced
+        );
+        assert_eq!(
+            noise_lowers_asymptote(&(1, 0.0, 0.45, &lo[..], &lo[..]), 33).verdict,
+            Verdict::NotReproduced
+        );
+    }
+
+    #[test]
+    fn claim_5a_outcomes() {
+        let v: Vec<Vec<f64>> = [0.9, 0.8, 0.7].iter().map(|&m| worlds(m)).collect();
+        let falling = [(1, vec![(2, &v[0][..]), (3, &v[1][..]), (4, &v[2][..])])];
+        assert_eq!(more_places_slower(&falling).verdict, Verdict::Reproduced);
+        let flat_step = [(1, vec![(2, &v[0][..]), (3, &v[0][..]), (4, &v[2][..])])];
+        assert_eq!(more_places_slower(&flat_step).verdict, Verdict::Partly);
+        let rising = [(1, vec![(2, &v[2][..]), (3, &v[0][..])])];
+        assert_eq!(more_places_slower(&rising).verdict, Verdict::NotReproduced);
+        assert_eq!(more_places_slower(&[]).verdict, Verdict::NotRun);
+    }
+
+    #[test]
+    fn claim_5b_outcomes() {
+        let line = |b: f64| (2..=6).map(|k| (k, Some(b * k as f64 - 5.0))).collect();
+        let j = crossovers_linear(&[(1, line(6.0)), (2, line(5.0))]);
+        assert_eq!(j.verdict, Verdict::Reproduced, "{}", j.evidence);
+        let mut missing: Vec<(usize, Option<f64>)> = line(6.0);
+        missing[4].1 = None;
+        assert_eq!(
+            crossovers_linear(&[(1, missing), (2, line(5.0))]).verdict,
+            Verdict::Partly
+        );
+        let flat = (2..=6)
+            .map(|k| (k, Some([3.0, 9.0, 2.0, 8.0, 1.0][k - 2])))
+            .collect();
+        assert_eq!(
+            crossovers_linear(&[(1, flat)]).verdict,
+            Verdict::NotReproduced
+        );
+        let (a, b, r2) = linear_fit(&[(1.0, 3.0), (2.0, 5.0), (3.0, 7.0)]);
+        assert!((a - 1.0).abs() < 1e-12 && (b - 2.0).abs() < 1e-12 && (r2 - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn claim_6_outcomes() {
+        let (f, mb) = (worlds(0.7), worlds(0.6));
+        assert_eq!(
+            ternary_beats_mb((&f, &mb), (&f, &mb), 33).verdict,
+            Verdict::Reproduced
+        );
+        assert_eq!(
+            ternary_beats_mb((&f, &mb), (&f, &f), 33).verdict,
+            Verdict::Partly
+        );
+        let j = ternary_beats_mb((&mb, &f), (&mb, &f), 33);
+        assert_eq!(j.verdict, Verdict::NotReproduced);
+        assert!(j.evidence.contains("M/B is clearly better"));
+    }
+}

@@ -1,0 +1,103 @@
+//! Figures against a sweep key or a distance rather than the number of training cases: a
+//! measure after the last stored case against a swept setting (`kind = "sweep"`), and accuracy
+//! against the distance to the nearest stored case of the test grid's place
+//! (`kind = "by-distance"`). Both are [`CurvePlot`]s with another x axis.
+
+use super::curves::{CurvePlot, Line, PlotPoint};
+use super::select::{chance, label, selected};
+use crate::experiment::FigureSpec;
+use crate::measure::{Measure, NEAREST_BINS, nearest_bin};
+use crate::results::CurveRow;
+use crate::study_runner::StudyResults;
+use crate::words::axis_title;
+
+/// The pooled row of `measure` after `n_train` cases.
+fn pooled(rows: &[CurveRow], measure: Measure, n_train: usize) -> Option<&CurveRow> {
+    rows.iter()
+        .find(|r| r.dataset.is_none() && r.measure == measure && r.n_train == n_train)
+}
+
+/// `spec.measure` after the last stored case against `spec.x`, one line per series.
+pub(crate) fn sweep_plot(spec: &FigureSpec, results: &StudyResults) -> CurvePlot {
+    let x_key = spec.x.clone().unwrap_or_default();
+    let mut excluded: Vec<&str> = spec.filter.keys().map(String::as_str).collect();
+    excluded.push(&x_key);
+    let mut lines: Vec<(Vec<(String, String)>, Line)> = Vec::new();
+    for (identity, c, rows) in selected(&results.conditions, &spec.filter, &excluded) {
+        let n_train = c.settings.protocol().n_train;
+        let x = c.value(&x_key).and_then(|v| v.parse::<f64>().ok());
+        let (Some(x), Some(row)) = (x, pooled(rows, spec.measure, n_train)) else {
+            continue;
+        };
+        let point = PlotPoint {
+            x,
+            mean: row.mean,
+            ci95: row.ci95,
+        };
+        match lines.iter_mut().find(|(id, _)| *id == identity) {
+            Some((_, line)) => line.points.push(point),
+            None => {
+                let scans = c.settings.strategy().scans_per_position;
+                let line = Line {
+                    label: label(&identity, Some(scans)),
+                    points: vec![point],
+                    chance: chance(c),
+                };
+                lines.push((identity, line));
+            }
+        }
+    }
+    let mut lines: Vec<Line> = lines.into_iter().map(|(_, l)| l).collect();
+    for l in &mut lines {
+        l.points.sort_by(|a, b| a.x.total_cmp(&b.x));
+    }
+    CurvePlot {
+        title: spec.title.clone(),
+        x_title: axis_title(&x_key),
+        measure: spec.measure,
+        lines,
+        error_bars: spec.error_bars,
+    }
+}
+
+/// The middle of distance bin `b` (the open last bin is drawn half a bin past its edge).
+fn bin_middle(b: usize) -> f64 {
+    match nearest_bin(b) {
+        (lo, Some(hi)) => (lo + hi) / 2.0,
+        (lo, None) => lo + 0.25,
+    }
+}
+
+/// Accuracy after the last stored case by distance to the nearest same-place stored case.
+pub(crate) fn by_distance_plot(spec: &FigureSpec, results: &StudyResults) -> CurvePlot {
+    let excluded: Vec<&str> = spec.filter.keys().map(String::as_str).collect();
+    let lines = selected(&results.conditions, &spec.filter, &excluded)
+        .into_iter()
+        .map(|(identity, c, rows)| {
+            let n_train = c.settings.protocol().n_train;
+            let points = (0..NEAREST_BINS)
+                .filter_map(|b| {
+                    let row = pooled(rows, Measure::AccuracyNearest(b as u8), n_train)?;
+                    Some(PlotPoint {
+                        x: bin_middle(b),
+                        mean: row.mean,
+                        ci95: row.ci95,
+                    })
+                })
+                .collect();
+            let scans = c.settings.strategy().scans_per_position;
+            Line {
+                label: label(&identity, Some(scans)),
+                points,
+                chance: chance(c),
+            }
+        })
+        .collect();
+    CurvePlot {
+        title: spec.title.clone(),
+        x_title: "Distance to the nearest stored case of the same place (m; last bin ≥ 2 m)".into(),
+        measure: Measure::Accuracy,
+        lines,
+        error_bars: spec.error_bars,
+    }
+}

@@ -1,0 +1,166 @@
+//! What a row of a study's results measures, with its name in CSV files and in words.
+
+use serde::{Deserialize, Serialize};
+
+/// Upper edges of the bins of the distance from a test grid's position to the nearest stored case
+/// of its own place, metres; the last bin is open.
+pub const NEAREST_BIN_EDGES_M: [f64; 4] = [0.5, 1.0, 1.5, 2.0];
+
+/// Number of distance bins.
+pub const NEAREST_BINS: usize = NEAREST_BIN_EDGES_M.len() + 1;
+
+/// The measure of a result row.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(try_from = "String", into = "String")]
+pub enum Measure {
+    /// Fraction of test grids recognised as their true place.
+    Accuracy,
+    /// Distance between the true and the estimated position, metres, over every test grid.
+    PositionErrorM,
+    /// The same over the test grids recognised as their true place only.
+    PositionErrorCorrectM,
+    /// The same over the test grids recognised as another place only.
+    PositionErrorWrongM,
+    /// Position error when the test grid is registered against its true place's stored cases
+    /// only (defined once one of them is stored).
+    PositionErrorTruePlaceM,
+    /// Per-run accuracy averaged over the whole curve (1 … n_train stored cases): the normalised
+    /// area under the learning curve. One row per condition, at the largest n_train.
+    AccuracyArea,
+    /// Accuracy after the last stored case of the test grids whose nearest stored case of their
+    /// own place lies in distance bin `b` (see [`NEAREST_BIN_EDGES_M`]).
+    AccuracyNearest(u8),
+}
+
+impl Measure {
+    /// The measures of every training count of a learning curve, in CSV order.
+    pub const CURVE: [Measure; 5] = [
+        Measure::Accuracy,
+        Measure::PositionErrorM,
+        Measure::PositionErrorCorrectM,
+        Measure::PositionErrorWrongM,
+        Measure::PositionErrorTruePlaceM,
+    ];
+
+    /// Every measure.
+    pub fn all() -> impl Iterator<Item = Measure> {
+        Self::CURVE
+            .into_iter()
+            .chain([Measure::AccuracyArea])
+            .chain((0..NEAREST_BINS as u8).map(Measure::AccuracyNearest))
+    }
+
+    /// The name used in CSV and experiment files.
+    pub fn name(self) -> String {
+        match self {
+            Measure::Accuracy => "accuracy".into(),
+            Measure::PositionErrorM => "position_error_m".into(),
+            Measure::PositionErrorCorrectM => "position_error_correct_m".into(),
+            Measure::PositionErrorWrongM => "position_error_wrong_m".into(),
+            Measure::PositionErrorTruePlaceM => "position_error_true_place_m".into(),
+            Measure::AccuracyArea => "accuracy_area".into(),
+            Measure::AccuracyNearest(b) => {
+                let (lo, hi) = nearest_bin(b as usize);
+                match hi {
+                    Some(hi) => format!("accuracy_nearest_{lo:.1}_{hi:.1}m"),
+                    None => format!("accuracy_nearest_{lo:.1}m_up"),
+                }
+            }
+        }
+    }
+
+    /// The measure called `name` in CSV and experiment files.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::all().find(|m| m.name() == name)
+    }
+
+    /// True for the position-error measures (metres).
+    pub fn is_position_error(self) -> bool {
+        matches!(
+            self,
+            Measure::PositionErrorM
+                | Measure::PositionErrorCorrectM
+                | Measure::PositionErrorWrongM
+                | Measure::PositionErrorTruePlaceM
+        )
+    }
+
+    /// A legend entry for the measure among others of its kind.
+    pub fn words(self) -> String {
+        match self {
+            Measure::Accuracy => "recognition accuracy".into(),
+            Measure::PositionErrorM => "all test grids".into(),
+            Measure::PositionErrorCorrectM => "correctly recognised".into(),
+            Measure::PositionErrorWrongM => "wrongly recognised".into(),
+            Measure::PositionErrorTruePlaceM => "registered against the true place only".into(),
+            Measure::AccuracyArea => "mean accuracy over the curve".into(),
+            Measure::AccuracyNearest(b) => match nearest_bin(b as usize) {
+                (lo, Some(hi)) => format!("nearest same-place case {lo}–{hi} m away"),
+                (lo, None) => format!("nearest same-place case ≥ {lo} m away"),
+            },
+        }
+    }
+}
+
+/// The distance range `[lo, hi)` of bin `b`, metres (`hi = None` for the last, open bin).
+pub fn nearest_bin(b: usize) -> (f64, Option<f64>) {
+    let lo = if b == 0 {
+        0.0
+    } else {
+        NEAREST_BIN_EDGES_M[b - 1]
+    };
+    (lo, NEAREST_BIN_EDGES_M.get(b).copied())
+}
+
+/// The bin of a distance in metres.
+pub fn nearest_bin_of(distance_m: f64) -> usize {
+    NEAREST_BIN_EDGES_M
+        .iter()
+        .position(|&edge| distance_m < edge)
+        .unwrap_or(NEAREST_BIN_EDGES_M.len())
+}
+
+impl TryFrom<String> for Measure {
+    type Error = String;
+    fn try_from(name: String) -> Result<Self, String> {
+        Measure::from_name(&name).ok_or_else(|| {
+            format!(
+                "unknown measure {name:?}; known measures: {}",
+                Measure::all()
+                    .map(Measure::name)
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        })
+    }
+}
+
+impl From<Measure> for String {
+    fn from(m: Measure) -> String {
+        m.name()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_round_trip_and_bins_cover_the_line() {
+        for m in Measure::all() {
+            assert_eq!(Measure::from_name(&m.name()), Some(m), "{}", m.name());
+        }
+        assert_eq!(
+            Measure::AccuracyNearest(0).name(),
+            "accuracy_nearest_0.0_0.5m"
+        );
+        assert_eq!(
+            Measure::AccuracyNearest(4).name(),
+            "accuracy_nearest_2.0m_up"
+        );
+        assert_eq!(nearest_bin_of(0.0), 0);
+        assert_eq!(nearest_bin_of(0.5), 1);
+        assert_eq!(nearest_bin_of(7.0), 4);
+        assert!(Measure::try_from("speed".to_string()).is_err());
+    }
+}
