@@ -121,6 +121,12 @@ impl EvidenceGrid {
         &self.log_odds
     }
 
+    /// Row-major log-odds of every cell, for writers inside this crate that keep them within
+    /// the clamp.
+    pub(crate) fn log_odds_mut(&mut self) -> &mut [f32] {
+        &mut self.log_odds
+    }
+
     /// Log-odds of cell (row, col).
     pub fn log_odds_at(&self, row: usize, col: usize) -> f32 {
         self.log_odds[row * self.geometry.cols + col]

@@ -21,6 +21,13 @@ impl Point2 {
     pub fn distance(self, other: Point2) -> f64 {
         (self.x - other.x).hypot(self.y - other.y)
     }
+
+    /// This point rotated about `pivot` by `angle_rad`, counter-clockwise.
+    pub fn rotated_about(self, pivot: Point2, angle_rad: f64) -> Point2 {
+        let (sin, cos) = angle_rad.sin_cos();
+        let (dx, dy) = (self.x - pivot.x, self.y - pivot.y);
+        Point2::new(pivot.x + cos * dx - sin * dy, pivot.y + sin * dx + cos * dy)
+    }
 }
 
 /// A robot pose: position in metres and heading in radians, counter-clockwise from the world +x

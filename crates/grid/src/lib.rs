@@ -26,15 +26,18 @@
 //! ```
 #![warn(missing_docs)]
 
+mod believed_frame;
 mod error;
 mod evidence_grid;
 pub mod export;
 mod geometry;
 mod grid_geometry;
+mod grid_rotation;
 mod reading;
 mod sensor_model;
 mod strategy;
 
+pub use believed_frame::readings_in_believed_frame;
 pub use error::GridError;
 pub use evidence_grid::{
     DEFAULT_CLAMP_LOG_ODDS, EvidenceGrid, log_odds_from_probability, probability_from_log_odds,
