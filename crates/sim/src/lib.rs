@@ -23,6 +23,7 @@
 //! ```
 #![warn(missing_docs)]
 
+mod compass;
 mod environment;
 mod environment_spec;
 mod error;
@@ -31,6 +32,7 @@ mod robot;
 mod sampling;
 mod sonar;
 
+pub use compass::{Compass, MAX_COMPASS_ERROR_DEG};
 pub use environment::{Environment, Obstacle, Place, RayHit};
 pub use environment_spec::{
     EnvironmentSpec, PlaceSpec, PointSpec, RectSpec, RegularSpec, ShapeSpec, WallSpec,
