@@ -10,6 +10,12 @@
 //!   bounding whole square sets of shifts at once from dilated and eroded copies of the stored
 //!   grid (see those two functions). [`Metric::prepare`] and [`Metric::register`] dispatch to
 //!   them so that each grid is prepared once.
+//! - Under compass error, registration also searches rotations of the short-term grid about
+//!   its centre ([`RotationWindow`]): [`register_rotated_naive`] is the reference,
+//!   [`Metric::prepare_rotations`] and [`Metric::register_rotated`] the fast exact path (for the
+//!   ternary match a branch and bound over rotations on top of the one over shifts), giving a
+//!   [`RotatedRegistration`] whose rotation is the heading correction;
+//!   [`PlaceLibrary::recognize_rotated`] adds position and heading estimates.
 //! - [`PlaceLibrary`] learns by storing cases and recognises by registered score; it saves to and
 //!   loads from a versioned binary format ([`library_format`]).
 //!
@@ -50,9 +56,14 @@ mod fast_moravec_blackwell;
 mod fast_ternary;
 mod library;
 pub mod library_format;
+mod library_rotation;
 mod metric;
 mod moravec_blackwell;
 mod registration;
+mod rotated_grids;
+mod rotated_registration;
+mod rotation_search;
+mod rotation_window;
 mod shift_tree;
 mod ternary;
 mod ternary_search;
@@ -63,9 +74,13 @@ pub use fast_moravec_blackwell::{MbGrid, register_moravec_blackwell};
 pub use fast_ternary::TernaryGrid;
 pub use library::{Case, PlaceLibrary, Recognition};
 pub use library_format::{LIBRARY_FORMAT_VERSION, LIBRARY_MAGIC};
+pub use library_rotation::RotatedRecognition;
 pub use metric::{Metric, PreparedGrid};
 pub use moravec_blackwell::{MB_MAX_CERTAINTY, MoravecBlackwellMatch, mb_certainty, mb_term};
 pub use registration::{Registration, RegistrationWindow, check_same_geometry, register_naive};
+pub use rotated_grids::RotatedGrids;
+pub use rotated_registration::{RotatedRegistration, register_rotated_naive};
+pub use rotation_window::{MAX_ROTATION_STEPS, RotationCandidate, RotationWindow};
 pub use ternary::{
     DEFAULT_TAU, TernaryMatch, classify, classify_with_threshold, log_odds_threshold, validate_tau,
 };

@@ -16,6 +16,15 @@ pub struct Case {
     pub grid: EvidenceGrid,
 }
 
+impl Case {
+    /// The position of a robot whose grid registers against this case at `registration`: the
+    /// case's position plus the registration shift in metres ([`Registration::shift_m`]).
+    pub fn position_at(&self, registration: &Registration) -> Point2 {
+        let (dx, dy) = registration.shift_m(self.grid.geometry());
+        Point2::new(self.position.x + dx, self.position.y + dy)
+    }
+}
+
 /// The answer of [`PlaceLibrary::recognize`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Recognition {
@@ -99,6 +108,11 @@ impl PlaceLibrary {
         Ok(self.cases.len() - 1)
     }
 
+    /// The stored grids prepared with the library's metric, in case order.
+    pub(crate) fn prepared(&self) -> &[PreparedGrid] {
+        &self.prepared
+    }
+
     /// The stored cases, in storage order.
     pub fn cases(&self) -> &[Case] {
         &self.cases
@@ -162,13 +176,12 @@ impl PlaceLibrary {
         }
         let (case_index, registration) = best.ok_or(LearnerError::EmptyLibrary)?;
         let case = &self.cases[case_index];
-        let (dx, dy) = registration.shift_m(case.grid.geometry());
         Ok(Recognition {
             place: case.place.clone(),
             score: registration.score,
             case_index,
             registration,
-            estimated_position: Point2::new(case.position.x + dx, case.position.y + dy),
+            estimated_position: case.position_at(&registration),
         })
     }
 

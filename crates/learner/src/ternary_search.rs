@@ -42,6 +42,12 @@ pub fn register_ternary(
     stored: &TernaryGrid,
     window: RegistrationWindow,
 ) -> Result<Registration, LearnerError> {
+    check_pair(short, stored)?;
+    Ok(register_with_tier(short, stored, window, Tier::detect()))
+}
+
+/// Errors unless two prepared grids share geometry and threshold.
+fn check_pair(short: &TernaryGrid, stored: &TernaryGrid) -> Result<(), LearnerError> {
     check_same_geometry(&short.geometry, &stored.geometry)?;
     if short.tau.to_bits() != stored.tau.to_bits() {
         return Err(LearnerError::MetricMismatch(format!(
@@ -49,7 +55,19 @@ pub fn register_ternary(
             short.tau, stored.tau
         )));
     }
-    Ok(register_with_tier(short, stored, window, Tier::detect()))
+    Ok(())
+}
+
+/// The bounds [`register_ternary`] searches the window's shifts with (`window.row_shifts`
+/// × `window.col_shifts`), for a search that drives [`best_shift`] itself (the rotation
+/// search). Errors as [`register_ternary`].
+pub(crate) fn pair_bounds<'a>(
+    short: &'a TernaryGrid,
+    stored: &'a TernaryGrid,
+    window: RegistrationWindow,
+) -> Result<impl SetBound + 'a, LearnerError> {
+    check_pair(short, stored)?;
+    Ok(Search::new(short, stored, window, Tier::detect()))
 }
 
 /// [`register_ternary`] with a given kernel variant (the tests run every variant).
