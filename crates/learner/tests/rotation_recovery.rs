@@ -86,8 +86,7 @@ fn a_known_compass_error_is_recovered_within_one_step() {
 #[test]
 fn displaced_views_recover_the_heading_to_a_few_degrees_and_the_position() {
     // Views from all over the room: the grids differ in what they saw, so the best rotation is
-    // less sharp than for one spot (measured on these 12 views: mean |error| 1.65°, worst 3.6°;
-    // with a perfect compass the search picks up to 3° of spurious rotation on them).
+    // less sharp than for one spot (measured on these 12 views: mean |error| 1.0°, worst 2.8°).
     let stored_at = Point2::new(2.1, 1.8);
     let stored = believed_grid(ROOM, stored_at, 0.0, 1);
     let mut errors = Vec::new();
@@ -117,7 +116,7 @@ fn displaced_views_recover_the_heading_to_a_few_degrees_and_the_position() {
     }
     let mean = errors.iter().sum::<f64>() / errors.len() as f64;
     let worst = errors.iter().copied().fold(0.0, f64::max);
-    assert!(mean <= 2.0 && worst <= 4.0, "heading errors {errors:?}");
+    assert!(mean <= 1.5 && worst <= 3.5, "heading errors {errors:?}");
 }
 
 #[test]
