@@ -24,16 +24,19 @@ use crate::evidence_grid::EvidenceGrid;
 /// Offsets closer than this (in cells) to a cell-centre line are snapped onto it.
 const SNAP_CELLS: f64 = 1e-9;
 
-/// Splits a continuous cell-centre coordinate into its lower cell and the weight of the next,
-/// snapping weights within [`SNAP_CELLS`] of 0 or 1.
+/// Splits a continuous cell-centre coordinate, known to be ≥ −1, into its lower cell index
+/// (≥ −1) and the weight of the next, snapping weights within [`SNAP_CELLS`] of 0 or 1.
 #[inline]
-fn split(coordinate: f64) -> (f64, f64) {
-    let lower = coordinate.floor();
-    let weight = coordinate - lower;
+fn split(coordinate: f64) -> (isize, f64) {
+    // `coordinate + 1 ≥ 0`, so truncation is the floor (and needs no libm call).
+    let lifted = coordinate + 1.0;
+    let lower = lifted as usize;
+    let weight = lifted - lower as f64;
+    let lower = lower as isize - 1;
     if weight < SNAP_CELLS {
         (lower, 0.0)
     } else if weight > 1.0 - SNAP_CELLS {
-        (lower + 1.0, 0.0)
+        (lower + 1, 0.0)
     } else {
         (lower, weight)
     }
@@ -70,8 +73,8 @@ impl EvidenceGrid {
         let (sin, cos) = angle_rad.sin_cos();
         let source = self.log_odds();
         // Log-odds of source cell (row, col), the prior beyond the grid.
-        let at = |row: f64, col: f64| -> f64 {
-            if row >= 0.0 && col >= 0.0 && row < rows as f64 && col < cols as f64 {
+        let at = |row: isize, col: isize| -> f64 {
+            if row >= 0 && col >= 0 && (row as usize) < rows && (col as usize) < cols {
                 f64::from(source[row as usize * cols + col as usize])
             } else {
                 0.0
@@ -85,16 +88,22 @@ impl EvidenceGrid {
                 // Rotated back by −angle to where it comes from, in source cell-centre indices.
                 let xs = cos * x + sin * y;
                 let ys = cos * y - sin * x;
-                let (r0, wr) = split(half_rows - ys - 0.5);
-                let (c0, wc) = split(xs + half_cols - 0.5);
+                let (row_f, col_f) = (half_rows - ys - 0.5, xs + half_cols - 0.5);
+                // Beyond one cell outside, all four neighbours are outside: the prior.
+                if !(row_f > -1.0 && col_f > -1.0 && row_f < rows as f64 && col_f < cols as f64) {
+                    *cell = 0.0;
+                    continue;
+                }
+                let (r0, wr) = split(row_f);
+                let (c0, wc) = split(col_f);
                 let mut value = at(r0, c0) * (1.0 - wr) * (1.0 - wc);
                 if wc > 0.0 {
-                    value += at(r0, c0 + 1.0) * (1.0 - wr) * wc;
+                    value += at(r0, c0 + 1) * (1.0 - wr) * wc;
                 }
                 if wr > 0.0 {
-                    value += at(r0 + 1.0, c0) * wr * (1.0 - wc);
+                    value += at(r0 + 1, c0) * wr * (1.0 - wc);
                     if wc > 0.0 {
-                        value += at(r0 + 1.0, c0 + 1.0) * wr * wc;
+                        value += at(r0 + 1, c0 + 1) * wr * wc;
                     }
                 }
                 *cell = value as f32;
