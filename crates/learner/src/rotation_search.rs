@@ -12,6 +12,13 @@
 //! the rotation loses ties and "at least it" when it wins them. What survives is exactly the
 //! rotation's own best shift if that beats the incumbent, and nothing otherwise: the pruning
 //! never changes the answer, which is the exhaustive search's (a property test holds them equal).
+//!
+//! What it buys depends on how sharply the score peaks over rotation. On the office's 64 × 64
+//! grids it hardly peaks: over ±10° the best score of a pair changes by 5–10%, while the
+//! top-level bounds exceed the best score by 50–90% and the finer ones by more than that 5–10%,
+//! so nearly every rotation is searched down to its best shifts. Measured (benches/rotation.rs
+//! in the harness): ±10° in 1° steps costs about 15–19 times a translation-only registration,
+//! the exhaustive search over rotations 18–25 times.
 
 use crate::error::LearnerError;
 use crate::fast_ternary::TernaryGrid;
