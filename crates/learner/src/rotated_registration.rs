@@ -16,11 +16,12 @@ use crate::error::LearnerError;
 use crate::registration::{Registration, RegistrationWindow, register_naive, tie_key};
 use crate::rotation_window::{RotationCandidate, RotationWindow};
 use placelearn_grid::EvidenceGrid;
+use serde::{Deserialize, Serialize};
 
 /// The best registration over rotations and translations of a short-term grid against a stored
 /// grid: the short-term grid rotated by `rotation_deg` about its centre, then registered at
 /// `registration`'s shift.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RotatedRegistration {
     /// The translation registration of the rotated short-term grid (score, shift in the stored
     /// grid's frame, overlap).

@@ -30,7 +30,7 @@ impl Default for RotationWindow {
 }
 
 /// One rotation searched: `angle_deg = index · step`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RotationCandidate {
     /// The step count `k`, negative for clockwise rotations.
     pub index: i32,
