@@ -17,6 +17,14 @@ pub struct Case {
     pub grid: EvidenceGrid,
 }
 
+impl Case {
+    /// The position of a robot whose grid registers against this case at `registration`: the
+    /// case's position plus the registration shift in metres ([`estimated_position`]).
+    pub fn position_at(&self, registration: &Registration) -> Point2 {
+        estimated_position(self.position, registration, self.grid.geometry())
+    }
+}
+
 /// The answer of [`PlaceLibrary::recognize`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Recognition {
@@ -100,6 +108,11 @@ impl PlaceLibrary {
         Ok(self.cases.len() - 1)
     }
 
+    /// The stored grids prepared with the library's metric, in case order.
+    pub(crate) fn prepared(&self) -> &[PreparedGrid] {
+        &self.prepared
+    }
+
     /// The stored cases, in storage order.
     pub fn cases(&self) -> &[Case] {
         &self.cases
@@ -166,11 +179,7 @@ impl PlaceLibrary {
             score: registration.score,
             case_index,
             registration: *registration,
-            estimated_position: estimated_position(
-                case.position,
-                registration,
-                case.grid.geometry(),
-            ),
+            estimated_position: case.position_at(registration),
         })
     }
 
