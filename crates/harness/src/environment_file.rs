@@ -1,12 +1,17 @@
-//! Loading environment files (`configs/*.toml`) with errors that name the file.
+//! Loading environment files (`configs/*.toml`, or a map: see `map_environment_file`) with
+//! errors that name the file.
 
 use crate::error::{HarnessError, Result};
 use crate::toml_file::load_toml;
 use placelearn_sim::{Environment, EnvironmentSpec};
 use std::path::Path;
 
-/// Reads, parses and validates an environment file.
+/// Reads, parses and validates an environment file: a TOML of walls, obstacles and places, a
+/// TOML naming an occupancy map (`map = "…yaml"`), or a bare map_server YAML.
 pub fn load_environment(path: &Path) -> Result<Environment> {
+    if let Some(env) = crate::map_environment_file::load_if_map_environment(path)? {
+        return Ok(env);
+    }
     let spec: EnvironmentSpec = load_toml(path)?;
     spec.build()
         .map_err(|e| HarnessError::config(path, e.to_string()))

@@ -14,11 +14,13 @@ mod csv_plot;
 mod curves;
 mod environment;
 mod grids;
+mod room_overlay;
 mod select;
 
 pub use csv_plot::plot_csv;
 pub use environment::{draw_office, render_environment};
 pub use grids::{draw_example_grids, render_grid_png};
+pub use room_overlay::{OverlayLabel, render_room_overlay};
 
 use crate::atomic_file::write_atomic;
 use crate::error::Result;

@@ -1,6 +1,7 @@
 //! A built environment: parry2d geometry for ray casting and collision, and named places.
 
 use crate::error::SimError;
+use crate::occupancy_map::{OccupancyMap, UnknownCells};
 use crate::polygon::Polygon;
 use parry2d::math::{Pose as ParryPose, Vector};
 use parry2d::query::{PointQuery, Ray, RayCast};
@@ -36,13 +37,15 @@ pub struct RayHit {
 }
 
 /// Walls, obstacles and places, with the geometry in one parry2d `Compound` of segments and
-/// convex polygons.
+/// convex polygons; an environment built from an occupancy map also keeps the map, whose solid
+/// pixels are the inside of its walls.
 pub struct Environment {
     name: String,
     walls: Vec<(Point2, Point2)>,
     obstacles: Vec<Obstacle>,
     places: Vec<Place>,
     compound: Compound,
+    map: Option<(OccupancyMap, UnknownCells)>,
 }
 
 impl std::fmt::Debug for Environment {
@@ -52,6 +55,10 @@ impl std::fmt::Debug for Environment {
             .field("walls", &self.walls.len())
             .field("obstacles", &self.obstacles.len())
             .field("places", &self.places)
+            .field(
+                "map",
+                &self.map.as_ref().map(|(m, _)| (m.width(), m.height())),
+            )
             .finish()
     }
 }
@@ -87,7 +94,20 @@ impl Environment {
             obstacles,
             places,
             compound: Compound::new(shapes),
+            map: None,
         }
+    }
+
+    /// Attaches the occupancy map the walls were traced from: its solid pixels (under
+    /// `unknown`) count as inside an obstacle for [`Environment::clearance`].
+    pub(crate) fn with_map(mut self, map: OccupancyMap, unknown: UnknownCells) -> Self {
+        self.map = Some((map, unknown));
+        self
+    }
+
+    /// The occupancy map this environment was built from, with its unknown-pixel policy.
+    pub fn occupancy_map(&self) -> Option<(&OccupancyMap, UnknownCells)> {
+        self.map.as_ref().map(|(m, u)| (m, *u))
     }
 
     /// The environment's name.
@@ -170,8 +190,15 @@ impl Environment {
         })
     }
 
-    /// Distance from `p` to the nearest surface (0 inside an obstacle), metres.
+    /// Distance from `p` to the nearest surface (0 inside an obstacle, or in a solid pixel of
+    /// the occupancy map), metres.
     pub fn clearance(&self, p: Point2) -> f64 {
+        if let Some((map, unknown)) = &self.map
+            && let Some((col, row)) = map.pixel_at(p)
+            && unknown.is_solid(map.cell(col, row))
+        {
+            return 0.0;
+        }
         self.compound
             .distance_to_point(&ParryPose::IDENTITY, v(p), true) as f64
     }

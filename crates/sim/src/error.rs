@@ -40,6 +40,36 @@ pub enum SimError {
         /// How many candidates were tried.
         attempts: usize,
     },
+    /// An occupancy map image is too large to hold (the limit is [`crate::MAX_MAP_PIXELS`]).
+    #[error(
+        "the map image is {width} × {height} = {pixels} pixels (about {estimate_mib} MiB to load and segment): at most {max_pixels} pixels are allowed"
+    )]
+    MapTooLarge {
+        /// Image width, pixels.
+        width: usize,
+        /// Image height, pixels.
+        height: usize,
+        /// `width × height`.
+        pixels: u128,
+        /// Estimated memory the map would take, MiB.
+        estimate_mib: u128,
+        /// The limit, pixels.
+        max_pixels: usize,
+    },
+    /// A raster (label image, pixel data) does not have the size it must have.
+    #[error("{what} is {width} × {height} pixels but must be {expected_width} × {expected_height}")]
+    SizeMismatch {
+        /// What has the wrong size, e.g. `the label image`.
+        what: String,
+        /// Its width, pixels.
+        width: usize,
+        /// Its height, pixels.
+        height: usize,
+        /// The width it must have.
+        expected_width: usize,
+        /// The height it must have.
+        expected_height: usize,
+    },
 }
 
 pub(crate) fn env_error(item: impl Into<String>, problem: impl Into<String>) -> SimError {

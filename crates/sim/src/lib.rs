@@ -23,20 +23,34 @@
 //! ```
 #![warn(missing_docs)]
 
+mod building;
+mod contour;
 mod environment;
 mod environment_spec;
 mod error;
+mod map_environment;
+mod occupancy_map;
+mod place_labels;
 mod polygon;
 mod robot;
+mod room_segmentation;
 mod sampling;
 mod sonar;
 
+pub use building::{BuildingParams, generate_building};
 pub use environment::{Environment, Obstacle, Place, RayHit};
 pub use environment_spec::{
     EnvironmentSpec, PlaceSpec, PointSpec, RectSpec, RegularSpec, ShapeSpec, WallSpec,
 };
 pub use error::SimError;
+pub use map_environment::{MapGeometryOptions, free_pixels_in, map_environment, map_wall_rings};
+pub use occupancy_map::{
+    MAX_MAP_PIXELS, MapImage, MapMetadata, MapMode, Occupancy, OccupancyMap, PixelChannels,
+    UnknownCells, check_map_size,
+};
+pub use place_labels::{LabelImage, places_from_labels};
 pub use polygon::Polygon;
 pub use robot::RobotSpec;
+pub use room_segmentation::{RoomSegmentation, SegmentationParams, segment_rooms};
 pub use sampling::{MAX_SAMPLING_ATTEMPTS, sample_nearby_position, sample_position};
 pub use sonar::{ErrorModel, INCH_M, SonarParams};

@@ -1,0 +1,345 @@
+//! Generated office floors: deterministic for a seed, from 2 to 500 rooms.
+//!
+//! Layout: the rooms are split over `B = ⌈rooms / 20⌉` bands stacked south to north. A band is
+//! a corridor (1.8–2.6 m wide) with a row of rooms on each side (at most 10 per row; the north
+//! row takes the odd one), each room 3–6 m wide and its row 3.5–6 m deep, every room with one
+//! door (0.9–1.1 m) onto the corridor. With more than one band, a 2.2 m spine corridor along
+//! the west side joins the band corridors. Rows are stretched to the longest row's length, so
+//! room widths vary within and between rows.
+//!
+//! Furniture, all against walls away from the door or in the room's middle: a desk on the back
+//! wall (85 % of rooms), a shelf on a side wall in the back half (60 %), a table in the middle
+//! (50 %; rectangular, or a regular polygon of 5–8 sides like the paper's octagonal table).
+//! Places: one per room (`room-1` … in band order, south row then north row, west to east), the
+//! room's interior inset by 5 cm; optionally corridor places (`corridor-B-J`), each band
+//! corridor cut into pieces of about 8 m. Coordinates are rounded to centimetres.
+
+use crate::environment_spec::{
+    EnvironmentSpec, PlaceSpec, RectSpec, RegularSpec, ShapeSpec, WallSpec,
+};
+use crate::error::{SimError, invalid};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+/// What to generate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BuildingParams {
+    /// Number of rooms (2 to 500), one place each.
+    pub rooms: usize,
+    /// Seed of the layout: the same seed gives the same building.
+    pub seed: u64,
+    /// Also make places of the corridors.
+    #[serde(default)]
+    pub corridor_places: bool,
+}
+
+/// Rooms per row at most.
+const MAX_ROOMS_PER_ROW: usize = 10;
+/// Width of the west spine corridor, metres.
+const SPINE_WIDTH_M: f64 = 2.2;
+/// Inset of a place from its room's walls, metres.
+const PLACE_INSET_M: f64 = 0.05;
+/// Target length of a corridor place, metres.
+const CORRIDOR_PLACE_M: f64 = 8.0;
+
+fn cm(x: f64) -> f64 {
+    (x * 100.0).round() / 100.0
+}
+
+fn rect(min: [f64; 2], max: [f64; 2]) -> RectSpec {
+    RectSpec {
+        min: [cm(min[0]), cm(min[1])],
+        max: [cm(max[0]), cm(max[1])],
+    }
+}
+
+fn wall(a: [f64; 2], b: [f64; 2]) -> WallSpec {
+    WallSpec {
+        points: vec![[cm(a[0]), cm(a[1])], [cm(b[0]), cm(b[1])]],
+        closed: false,
+    }
+}
+
+/// One row of rooms: the x boundaries of its rooms and its door intervals.
+struct Row {
+    bounds: Vec<f64>,
+    doors: Vec<(f64, f64)>,
+    depth: f64,
+}
+
+fn row(rng: &mut ChaCha8Rng, rooms: usize) -> (Vec<f64>, f64) {
+    let widths = (0..rooms).map(|_| rng.random_range(3.0..6.0)).collect();
+    (widths, rng.random_range(3.5..6.0))
+}
+
+/// Walls of a corridor-side wall at height `y` from `x0` to `x1`, interrupted by `doors`.
+fn door_wall(y: f64, x0: f64, x1: f64, doors: &[(f64, f64)], walls: &mut Vec<WallSpec>) {
+    let mut cur = x0;
+    for &(a, b) in doors {
+        walls.push(wall([cur, y], [a, y]));
+        cur = b;
+    }
+    walls.push(wall([cur, y], [x1, y]));
+}
+
+/// A room's extent `[x0, x1] × [y0, y1]`, metres, and whether its door is in its south wall.
+#[derive(Clone, Copy)]
+struct RoomBox {
+    x0: f64,
+    x1: f64,
+    y0: f64,
+    y1: f64,
+    door_south: bool,
+}
+
+/// Furniture of `room`, labelled `label`.
+fn furnish(rng: &mut ChaCha8Rng, label: &str, room: &RoomBox, out: &mut Vec<ShapeSpec>) {
+    let RoomBox {
+        x0,
+        x1,
+        y0,
+        y1,
+        door_south,
+    } = *room;
+    let (w, d) = (x1 - x0, y1 - y0);
+    // `back(t)` maps a distance t from the back wall to y.
+    let back = |t: f64| if door_south { y1 - t } else { y0 + t };
+    let span = |a: f64, b: f64| [a.min(b), a.max(b)];
+    if rng.random_range(0.0..1.0) < 0.85 {
+        let len = rng.random_range(1.2..(w - 1.0).min(2.0));
+        let depth = rng.random_range(0.6..0.8);
+        let x = x0 + rng.random_range(0.05..w - len - 0.05);
+        let ys = span(back(0.05), back(0.05 + depth));
+        out.push(ShapeSpec {
+            name: format!("{label} desk"),
+            rect: Some(rect([x, ys[0]], [x + len, ys[1]])),
+            ..Default::default()
+        });
+    }
+    if rng.random_range(0.0..1.0) < 0.6 {
+        // In the back part of a side wall: from 0.9 m off the back wall (clear of a desk) to
+        // 1.2 m short of the corridor wall (clear of the door).
+        let len = rng.random_range(1.0..(d - 2.2).min(2.0));
+        let depth = rng.random_range(0.35..0.45);
+        let east = rng.random_range(0.0..1.0) < 0.5;
+        let xs = if east {
+            [x1 - 0.05 - depth, x1 - 0.05]
+        } else {
+            [x0 + 0.05, x0 + 0.05 + depth]
+        };
+        let t = rng.random_range(0.9..d - 1.2 - len);
+        let ys = span(back(t), back(t + len));
+        out.push(ShapeSpec {
+            name: format!("{label} shelf"),
+            rect: Some(rect([xs[0], ys[0]], [xs[1], ys[1]])),
+            ..Default::default()
+        });
+    }
+    if rng.random_range(0.0..1.0) < 0.5 {
+        let centre = [x0 + w / 2.0, y0 + d / 2.0];
+        if rng.random_range(0.0..1.0) < 0.5 {
+            let (hw, hd) = (rng.random_range(0.4..0.7), rng.random_range(0.3..0.5));
+            out.push(ShapeSpec {
+                name: format!("{label} table"),
+                rect: Some(rect(
+                    [centre[0] - hw, centre[1] - hd],
+                    [centre[0] + hw, centre[1] + hd],
+                )),
+                ..Default::default()
+            });
+        } else {
+            let sides = rng.random_range(5..=8usize);
+            out.push(ShapeSpec {
+                name: format!("{label} {sides}-sided table"),
+                regular: Some(RegularSpec {
+                    centre: [cm(centre[0]), cm(centre[1])],
+                    radius: cm(rng.random_range(0.4..0.6)),
+                    sides,
+                    rotation_deg: cm(rng.random_range(0.0..90.0)),
+                }),
+                ..Default::default()
+            });
+        }
+    }
+}
+
+/// Generates the building `params` asks for (see the module docs for the layout).
+pub fn generate_building(params: &BuildingParams) -> Result<EnvironmentSpec, SimError> {
+    if !(2..=500).contains(&params.rooms) {
+        return Err(invalid("rooms", params.rooms, "2 to 500"));
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
+    let bands = params.rooms.div_ceil(2 * MAX_ROOMS_PER_ROW);
+    let x_start = if bands > 1 { SPINE_WIDTH_M } else { 0.0 };
+    // Rooms per band, then widths and depths of each row: (south, north) per band.
+    let mut rows_raw: Vec<[(Vec<f64>, f64); 2]> = Vec::new();
+    let mut corridors = Vec::new();
+    for b in 0..bands {
+        let n = params.rooms / bands + usize::from(b < params.rooms % bands);
+        let south = row(&mut rng, n / 2);
+        let north = row(&mut rng, n - n / 2);
+        rows_raw.push([south, north]);
+        corridors.push(rng.random_range(1.8..2.6));
+    }
+    let length = rows_raw
+        .iter()
+        .flat_map(|r| r.iter().map(|(w, _)| w.iter().sum::<f64>()))
+        .fold(0.0f64, f64::max);
+    let x_end = cm(x_start + length);
+    let rows: Vec<[Row; 2]> = rows_raw
+        .into_iter()
+        .map(|pair| {
+            pair.map(|(widths, depth)| {
+                let scale = length / widths.iter().sum::<f64>();
+                let mut bounds = vec![x_start];
+                for w in &widths {
+                    bounds.push(bounds.last().copied().unwrap_or(0.0) + w * scale);
+                }
+                let bounds: Vec<f64> = bounds.into_iter().map(cm).collect();
+                let doors = bounds
+                    .windows(2)
+                    .map(|s| {
+                        let door = rng.random_range(0.9..1.1);
+                        let a = rng.random_range(s[0] + 0.3..s[1] - 0.3 - door);
+                        (cm(a), cm(a + door))
+                    })
+                    .collect();
+                Row {
+                    bounds,
+                    doors,
+                    depth: cm(depth),
+                }
+            })
+        })
+        .collect();
+    let mut walls = Vec::new();
+    let mut obstacles = Vec::new();
+    let mut places = Vec::new();
+    let mut corridor_places = Vec::new();
+    let mut y0 = 0.0f64;
+    let mut room = 0;
+    for (b, [south, north]) in rows.iter().enumerate() {
+        let cw = cm(corridors[b]);
+        let ys = [
+            (y0, y0 + south.depth),
+            (y0 + south.depth + cw, y0 + south.depth + cw + north.depth),
+        ];
+        for (side, r) in [south, north].into_iter().enumerate() {
+            let (ya, yb) = ys[side];
+            let door_south = side == 1;
+            let corridor_y = if door_south { ya } else { yb };
+            door_wall(corridor_y, x_start, x_end, &r.doors, &mut walls);
+            for &x in &r.bounds[1..r.bounds.len() - 1] {
+                walls.push(wall([x, ya], [x, yb]));
+            }
+            if bands > 1 {
+                walls.push(wall([x_start, ya], [x_start, yb]));
+            }
+            for s in r.bounds.windows(2) {
+                room += 1;
+                let label = format!("room-{room}");
+                let extent = RoomBox {
+                    x0: s[0],
+                    x1: s[1],
+                    y0: ya,
+                    y1: yb,
+                    door_south,
+                };
+                furnish(&mut rng, &label, &extent, &mut obstacles);
+                places.push(PlaceSpec {
+                    name: label,
+                    polygon: None,
+                    rect: Some(rect(
+                        [s[0] + PLACE_INSET_M, ya + PLACE_INSET_M],
+                        [s[1] - PLACE_INSET_M, yb - PLACE_INSET_M],
+                    )),
+                });
+            }
+        }
+        let (ca, cb) = (ys[0].1, ys[1].0);
+        let pieces = ((x_end - x_start) / CORRIDOR_PLACE_M).round().max(1.0) as usize;
+        let step = (x_end - x_start) / pieces as f64;
+        for j in 0..pieces {
+            let xa = x_start + j as f64 * step;
+            corridor_places.push(PlaceSpec {
+                name: format!("corridor-{}-{}", b + 1, j + 1),
+                polygon: None,
+                rect: Some(rect(
+                    [xa + PLACE_INSET_M, ca + PLACE_INSET_M],
+                    [xa + step - PLACE_INSET_M, cb - PLACE_INSET_M],
+                )),
+            });
+        }
+        y0 = ys[1].1;
+        if b + 1 < bands {
+            walls.push(wall([x_start, y0], [x_end, y0]));
+        }
+    }
+    walls.insert(
+        0,
+        WallSpec {
+            points: vec![[0.0, 0.0], [x_end, 0.0], [x_end, cm(y0)], [0.0, cm(y0)]],
+            closed: true,
+        },
+    );
+    if params.corridor_places {
+        places.extend(corridor_places);
+    }
+    Ok(EnvironmentSpec {
+        name: format!("building-{}-rooms-seed-{}", params.rooms, params.seed),
+        description: format!(
+            "Generated office floor: {} rooms in {bands} band(s) of two rows along a corridor{}, seed {}",
+            params.rooms,
+            if bands > 1 {
+                ", joined by a west spine corridor"
+            } else {
+                ""
+            },
+            params.seed
+        ),
+        walls,
+        obstacles,
+        places,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn room_count_out_of_range_is_refused() {
+        for rooms in [0, 1, 501] {
+            let e = generate_building(&BuildingParams {
+                rooms,
+                seed: 1,
+                corridor_places: false,
+            })
+            .unwrap_err()
+            .to_string();
+            assert!(e.contains("rooms") && e.contains("2 to 500"), "{e}");
+        }
+    }
+
+    #[test]
+    fn one_place_per_room_and_it_builds() {
+        for rooms in [2, 3, 21, 40, 41] {
+            let spec = generate_building(&BuildingParams {
+                rooms,
+                seed: 9,
+                corridor_places: true,
+            })
+            .unwrap();
+            let env = spec.build().unwrap();
+            let named_rooms = env
+                .places()
+                .iter()
+                .filter(|p| p.name.starts_with("room-"))
+                .count();
+            assert_eq!(named_rooms, rooms);
+            assert!(env.places().iter().any(|p| p.name.starts_with("corridor-")));
+        }
+    }
+}
