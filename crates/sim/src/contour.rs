@@ -271,4 +271,58 @@ mod tests {
         assert_eq!(rings[0].len(), 6);
         assert_eq!(simplify_ring(&rings[0], 2.0).len(), 4);
     }
+
+    fn even_odd(rings: &[Vec<ImagePoint>], p: ImagePoint) -> bool {
+        let mut inside = false;
+        for ring in rings {
+            let n = ring.len();
+            for i in 0..n {
+                let (a, b) = (ring[i], ring[(i + 1) % n]);
+                if (a.1 > p.1) != (b.1 > p.1) && p.0 < (b.0 - a.0) * (p.1 - a.1) / (b.1 - a.1) + a.0
+                {
+                    inside = !inside;
+                }
+            }
+        }
+        inside
+    }
+
+    fn ring_distance(p: ImagePoint, ring: &[ImagePoint]) -> f64 {
+        let n = ring.len();
+        (0..n)
+            .map(|i| segment_distance(p, ring[i], ring[(i + 1) % n]))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn rings_contain_exactly_the_region_and_simplify_within_tolerance(
+            w in 1usize..14,
+            h in 1usize..14,
+            bits in proptest::collection::vec(proptest::bool::ANY, 196),
+            tolerance in 0.0f64..2.5,
+        ) {
+            let inside = |c: usize, r: usize| bits[r * 14 + c];
+            let rings = trace_rings(0..w, 0..h, inside);
+            for r in 0..h {
+                for c in 0..w {
+                    let centre = (c as f64 + 0.5, r as f64 + 0.5);
+                    proptest::prop_assert_eq!(even_odd(&rings, centre), inside(c, r), "pixel {},{}", c, r);
+                }
+            }
+            let total: f64 = rings.iter().map(|r| ring_area(r)).sum();
+            let count = (0..w * h).filter(|&i| inside(i % w, i / w)).count();
+            proptest::prop_assert!((total - count as f64).abs() < 1e-9);
+            for ring in &rings {
+                let s = simplify_ring(ring, tolerance);
+                proptest::prop_assert!(s.len() >= 3);
+                for &p in ring {
+                    proptest::prop_assert!(ring_distance(p, &s) <= tolerance + 1e-9);
+                }
+                for &p in &s {
+                    proptest::prop_assert!(ring_distance(p, ring) <= 1e-9);
+                }
+            }
+        }
+    }
 }

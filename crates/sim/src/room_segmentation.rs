@@ -345,6 +345,21 @@ mod tests {
         );
     }
 
+    proptest::proptest! {
+        #[test]
+        fn distance_transform_equals_brute_force(
+            w in 1usize..20,
+            h in 1usize..20,
+            bits in proptest::collection::vec(proptest::bool::weighted(0.15), 400),
+        ) {
+            let solid: Vec<bool> = bits[..w * h].to_vec();
+            proptest::prop_assert_eq!(
+                squared_distance_transform(w, h, &solid),
+                brute_force_d2(w, h, &solid)
+            );
+        }
+    }
+
     #[test]
     fn two_rooms_joined_by_a_door_are_two_rooms() {
         // 0.1 m pixels: two 3 m × 3 m rooms side by side, a 0.8 m door in the wall between.
