@@ -1,6 +1,7 @@
 //! The crate layering of SPEC §2, read from the manifests: `harness → learner → grid`,
 //! `harness → sim → grid`; `sim` and `learner` never depend on each other; `grid` and `learner`
-//! know no parry2d geometry; only `harness` and `xtask` use toml, csv or plotters.
+//! know no parry2d geometry; only `harness` and `xtask` use toml, csv, plotters or the image
+//! and YAML decoders (png, yaml-rust2).
 
 use std::path::Path;
 
@@ -25,7 +26,7 @@ fn assert_none(crate_dir: &str, forbidden: &[&str]) {
     }
 }
 
-const IO_CRATES: [&str; 3] = ["toml", "csv", "plotters"];
+const IO_CRATES: [&str; 5] = ["toml", "csv", "plotters", "png", "yaml-rust2"];
 
 #[test]
 fn grid_is_the_bottom_layer() {

@@ -2,6 +2,12 @@
 //! octagonal table in parry2d geometry, named place regions, and a Nomad 200 with a ring of 16
 //! sonars whose physics follow the paper's `halfcone`, `critical` and `error` parameters.
 //!
+//! Beyond the paper's office: an [`OccupancyMap`] (ROS map_server's pixel rule) becomes an
+//! environment with [`map_environment`] (walls traced along the solid pixels' edges and
+//! simplified), its places come from a label raster ([`places_from_labels`]) or an automatic
+//! room segmentation ([`segment_rooms`]), and [`generate_building`] makes office floors of 2 to
+//! 500 rooms from a seed.
+//!
 //! ```
 //! use placelearn_sim::{EnvironmentSpec, RobotSpec, SonarParams, WallSpec};
 //! use placelearn_grid::Pose;
@@ -43,7 +49,7 @@ pub use environment_spec::{
     EnvironmentSpec, PlaceSpec, PointSpec, RectSpec, RegularSpec, ShapeSpec, WallSpec,
 };
 pub use error::SimError;
-pub use map_environment::{MapGeometryOptions, free_pixels_in, map_environment, map_wall_rings};
+pub use map_environment::{MapGeometryOptions, has_free_pixel, map_environment, map_wall_rings};
 pub use occupancy_map::{
     MAX_MAP_PIXELS, MapImage, MapMetadata, MapMode, Occupancy, OccupancyMap, PixelChannels,
     UnknownCells, check_map_size,

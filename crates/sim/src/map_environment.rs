@@ -83,8 +83,8 @@ pub fn map_wall_rings(
         .collect())
 }
 
-/// Number of pixels whose centre lies in `region` and that are not solid under `unknown`.
-pub fn free_pixels_in(map: &OccupancyMap, unknown: UnknownCells, region: &Polygon) -> usize {
+/// True when some pixel whose centre lies in `region` is not solid under `unknown`.
+pub fn has_free_pixel(map: &OccupancyMap, unknown: UnknownCells, region: &Polygon) -> bool {
     let (lo, hi) = region.bounds();
     let corners = [
         Point2::new(lo.x, lo.y),
@@ -105,15 +105,10 @@ pub fn free_pixels_in(map: &OccupancyMap, unknown: UnknownCells, region: &Polygo
     let clamp = |x: f64, n: usize| x.floor().clamp(0.0, n as f64) as usize;
     let (c0, c1) = (clamp(u0, map.width()), clamp(u1 + 1.0, map.width()));
     let (r0, r1) = (clamp(v0, map.height()), clamp(v1 + 1.0, map.height()));
-    let mut n = 0;
-    for r in r0..r1 {
-        for c in c0..c1 {
-            if !unknown.is_solid(map.cell(c, r)) && region.contains(map.pixel_centre(c, r)) {
-                n += 1;
-            }
-        }
-    }
-    n
+    (r0..r1).any(|r| {
+        (c0..c1)
+            .any(|c| !unknown.is_solid(map.cell(c, r)) && region.contains(map.pixel_centre(c, r)))
+    })
 }
 
 /// The environment of `map` with the walls, furniture and places of `extras` added (its
@@ -133,7 +128,7 @@ pub fn map_environment(
     }));
     let env = spec.build()?;
     for (i, place) in env.places().iter().enumerate() {
-        if free_pixels_in(map, options.unknown, &place.region) == 0 {
+        if !has_free_pixel(map, options.unknown, &place.region) {
             return Err(env_error(
                 format!("places[{i}] {:?}", place.name),
                 format!(

@@ -1,9 +1,11 @@
 //! Places from a label raster of a map's size: 0 = no place, `k` = place `k`. Each label's
-//! pixels are traced into rings (marching squares) and simplified like walls; the rings of one
-//! label (several pieces, holes around furniture) become one [`PlaceSpec`] polygon joined by
-//! zero-width bridges (a "keyhole" polygon: the bridges are walked there and back, so the
-//! even–odd containment test and the signed area see exactly the union of the pieces minus the
-//! holes).
+//! pixels are traced into rings along the pixel edges and simplified like walls. A hole is kept
+//! only when it holds another place's pixels (a room enclosed by a ring corridor); holes of
+//! furniture or unlabelled pixels are filled, since pose sampling already refuses solid pixels.
+//! The rings of one label become one [`PlaceSpec`] polygon joined by zero-width bridges, each
+//! piece at its vertex nearest to the polygon so far (a "keyhole" polygon: a bridge is walked
+//! there and back, so the even–odd containment test and the signed area see exactly the union
+//! of the pieces minus the kept holes).
 
 use crate::contour::{ImagePoint, ring_area, simplify_ring, trace_rings};
 use crate::environment_spec::{PlaceSpec, PointSpec};
@@ -36,58 +38,87 @@ fn label_bounds(labels: &LabelImage) -> BTreeMap<u32, [usize; 4]> {
     b
 }
 
-/// One polygon from rings in world coordinates, the largest first, joined by bridges from the
-/// first ring's first vertex.
-fn keyhole(rings: Vec<Vec<PointSpec>>) -> Vec<PointSpec> {
+/// One polygon from rings, the first (largest) first, each further ring bridged in at the pair
+/// of vertices nearest each other.
+fn keyhole(rings: Vec<Vec<ImagePoint>>) -> Vec<ImagePoint> {
     let mut rings = rings.into_iter();
-    let Some(first) = rings.next() else {
+    let Some(mut out) = rings.next() else {
         return Vec::new();
     };
-    let anchor = first[0];
-    let mut out = first;
     for ring in rings {
-        out.push(anchor);
-        out.extend(ring.iter().copied());
-        out.push(ring[0]);
-        out.push(anchor);
-    }
-    if out.len() > 1 && out.last() == Some(&anchor) {
-        out.pop();
+        let d2 = |a: ImagePoint, b: ImagePoint| (a.0 - b.0).powi(2) + (a.1 - b.1).powi(2);
+        let (mut best, mut at, mut from) = (f64::INFINITY, 0, 0);
+        for (i, &p) in out.iter().enumerate() {
+            for (j, &q) in ring.iter().enumerate() {
+                let d = d2(p, q);
+                if d < best {
+                    (best, at, from) = (d, i, j);
+                }
+            }
+        }
+        let mut joined = Vec::with_capacity(out.len() + ring.len() + 2);
+        joined.extend_from_slice(&out[..=at]);
+        joined.extend(ring[from..].iter().chain(&ring[..=from]).copied());
+        joined.extend_from_slice(&out[at..]);
+        out = joined;
     }
     out
 }
 
-/// The place polygon of the pixels for which `inside` holds within the given bounds, in world
+/// True when pixel centre `p` lies inside `ring` (even–odd).
+fn ring_contains(ring: &[ImagePoint], p: ImagePoint) -> bool {
+    let n = ring.len();
+    let mut inside = false;
+    for i in 0..n {
+        let (a, b) = (ring[i], ring[(i + 1) % n]);
+        if (a.1 > p.1) != (b.1 > p.1) && p.0 < (b.0 - a.0) * (p.1 - a.1) / (b.1 - a.1) + a.0 {
+            inside = !inside;
+        }
+    }
+    inside
+}
+
+/// The place polygon of label `k` within its pixel bounds `[c0, c1, r0, r1]`, in world
 /// coordinates, simplified within `tolerance_px`; outer boundaries counter-clockwise.
-pub(crate) fn region_polygon(
+fn label_polygon(
     map: &OccupancyMap,
+    labels: &LabelImage,
+    k: u32,
     bounds: [usize; 4],
     tolerance_px: f64,
-    inside: impl Fn(usize, usize) -> bool,
 ) -> Vec<PointSpec> {
-    let mut rings: Vec<(f64, Vec<ImagePoint>)> =
-        trace_rings(bounds[0]..bounds[1], bounds[2]..bounds[3], inside)
-            .into_iter()
-            .map(|r| {
-                let s = simplify_ring(&r, tolerance_px);
-                (ring_area(&r), s)
+    let w = labels.width;
+    let at = |c: usize, r: usize| labels.labels[r * w + c];
+    let holds_other_place = |ring: &[ImagePoint]| {
+        let (mut u0, mut u1, mut v0, mut v1) = (f64::INFINITY, 0.0f64, f64::INFINITY, 0.0f64);
+        for &(u, v) in ring {
+            (u0, u1, v0, v1) = (u0.min(u), u1.max(u), v0.min(v), v1.max(v));
+        }
+        (v0 as usize..v1 as usize).any(|r| {
+            (u0 as usize..u1 as usize).any(|c| {
+                let l = at(c, r);
+                l != 0 && l != k && ring_contains(ring, (c as f64 + 0.5, r as f64 + 0.5))
             })
-            .collect();
+        })
+    };
+    let mut rings: Vec<(f64, Vec<ImagePoint>)> =
+        trace_rings(bounds[0]..bounds[1], bounds[2]..bounds[3], |c, r| {
+            at(c, r) == k
+        })
+        .into_iter()
+        .map(|r| (ring_area(&r), r))
+        .filter(|(area, r)| *area > 0.0 || holds_other_place(r))
+        .map(|(area, r)| (area, simplify_ring(&r, tolerance_px)))
+        .collect();
     // Largest outer boundary first; ties by trace order (the sort is stable).
     rings.sort_by(|a, b| b.0.total_cmp(&a.0));
-    keyhole(
-        rings
-            .into_iter()
-            .map(|(_, r)| {
-                r.into_iter()
-                    .map(|(u, v)| {
-                        let p = map.image_to_world(u, v);
-                        [p.x, p.y]
-                    })
-                    .collect()
-            })
-            .collect(),
-    )
+    keyhole(rings.into_iter().map(|(_, r)| r).collect())
+        .into_iter()
+        .map(|(u, v)| {
+            let p = map.image_to_world(u, v);
+            [p.x, p.y]
+        })
+        .collect()
 }
 
 /// The places of a label raster for `map`: one per non-zero label, in increasing label order,
@@ -134,7 +165,6 @@ pub fn places_from_labels(
             ),
         ));
     }
-    let w = labels.width;
     Ok(bounds
         .iter()
         .map(|(&k, &b)| PlaceSpec {
@@ -142,9 +172,7 @@ pub fn places_from_labels(
                 .get(&k)
                 .cloned()
                 .unwrap_or_else(|| format!("{default_prefix}-{k}")),
-            polygon: Some(region_polygon(map, b, tolerance_px, |c, r| {
-                labels.labels[r * w + c] == k
-            })),
+            polygon: Some(label_polygon(map, labels, k, b, tolerance_px)),
             rect: None,
         })
         .collect())
@@ -218,6 +246,33 @@ mod tests {
             }
         }
         assert!(outer.signed_area() > 0.0);
+    }
+
+    #[test]
+    fn a_hole_without_another_place_is_filled() {
+        // Label 1 around an unlabelled 2 × 2 hole (furniture).
+        let (w, h) = (6, 6);
+        let labels: Vec<u32> = (0..w * h)
+            .map(|i| {
+                let (c, r) = (i % w, i / w);
+                u32::from(
+                    (1..5).contains(&c)
+                        && (1..5).contains(&r)
+                        && !((2..4).contains(&c) && (2..4).contains(&r)),
+                )
+            })
+            .collect();
+        let m = map(w, h);
+        let img = LabelImage {
+            width: w,
+            height: h,
+            labels,
+        };
+        let places = places_from_labels(&m, &img, &BTreeMap::new(), "place", 1.0).unwrap();
+        let p = polygon(&places[0]);
+        assert_eq!(p.vertices().len(), 4, "{:?}", p.vertices());
+        assert!(p.contains(m.pixel_centre(2, 2)));
+        assert!((p.signed_area() - 16.0 * 0.25).abs() < 1e-9);
     }
 
     #[test]
