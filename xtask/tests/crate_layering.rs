@@ -1,7 +1,8 @@
 //! The crate layering (ARCHITECTURE.md, "Invariants"), read from the manifests:
 //! `cli → harness → learner → grid`, `harness → sim → grid`; `sim` and `learner` never depend on
 //! each other; `grid` and `learner` know no parry2d geometry; only `harness` (and the binaries)
-//! use toml, csv or plotters; only the binaries (`cli`, `xtask`) use anyhow and clap.
+//! use toml, csv, plotters or the image and YAML decoders (png, yaml-rust2); only the binaries
+//! (`cli`, `xtask`) use anyhow and clap.
 
 use std::path::Path;
 
@@ -26,7 +27,7 @@ fn assert_none(crate_dir: &str, forbidden: &[&str]) {
     }
 }
 
-const IO_CRATES: [&str; 3] = ["toml", "csv", "plotters"];
+const IO_CRATES: [&str; 5] = ["toml", "csv", "plotters", "png", "yaml-rust2"];
 
 #[test]
 fn grid_is_the_bottom_layer() {

@@ -29,9 +29,14 @@ mod environment_file;
 mod error;
 mod experiment;
 pub mod figures;
+mod generated_building_file;
+mod map_environment_file;
 mod measure;
+mod occupancy_map_file;
+mod places_file;
 pub mod progress;
 mod protocol;
+mod raster_file;
 pub mod readings_csv;
 mod report;
 mod reproduce;
@@ -61,10 +66,18 @@ pub use experiment::{
     Condition, Experiment, ExperimentFile, FigureKind, FigureSpec, RawCondition, Scale, SweepAxis,
     expand, value_label, values_match,
 };
+pub use generated_building_file::{building_toml, write_generated_building};
+pub use map_environment_file::{
+    LabelsSpec, MapEnvironmentFile, SegmentationSpec, is_map_yaml, load_bare_map,
+    load_map_environment, read_map_environment_file,
+};
 pub use measure::{Measure, NEAREST_BIN_EDGES_M, NEAREST_BINS, nearest_bin};
+pub use occupancy_map_file::{MapYaml, load_occupancy_map, parse_map_yaml};
+pub use places_file::{FoundPlaces, find_places, write_automatic_places};
 pub use protocol::{
     LearningCurve, PointStats, partition, recognition_trace, run_protocol, subsets,
 };
+pub use raster_file::{read_label_image, read_map_image};
 pub use report::{check_claims, write_report, write_timings};
 pub use reproduce::{experiment_files, load_all, reproduce, run_experiment};
 pub use results::{
