@@ -21,6 +21,14 @@ pub struct Args {
     /// Repetitions of each timed operation (the median is reported).
     #[arg(long, default_value_t = 15)]
     reps: usize,
+    /// Instead of the table: the time of every ordered pair of the office's score matrix on one
+    /// thread, per metric, same place and different place.
+    #[arg(long)]
+    pairs: bool,
+    /// Instead of the table: write the office's 36 grids as CSV (ternary classes and log-odds)
+    /// into this folder, for tools/scipy_correlate.py.
+    #[arg(long, value_name = "DIR")]
+    export_grids: Option<std::path::PathBuf>,
 }
 
 /// Median wall time of `reps` calls of `f`.
@@ -44,6 +52,15 @@ pub fn run(args: Args, root: &Path) -> anyhow::Result<()> {
     let env = load_environment(&root.join("configs/office.toml"))?;
     let mut settings = Settings::default();
     settings.protocol.grids_per_place = 6;
+    if let Some(dir) = &args.export_grids {
+        let dataset = build_dataset(&env, &settings, 1995, &Silent)?;
+        return crate::export_grids::run(&dataset, dir);
+    }
+    if args.pairs {
+        let dataset = build_dataset(&env, &settings, 1995, &Silent)?;
+        let window = RegistrationWindow::half_grid(&settings.grid.geometry());
+        return crate::bench_pairs::run(&dataset, window, 3);
+    }
     let place = env.place("lower-left-room")?;
     let mut rng = rng_for(1, &[1]);
     let pose = Pose {

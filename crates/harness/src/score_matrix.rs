@@ -16,7 +16,8 @@ pub struct ScoreMatrix {
 
 impl ScoreMatrix {
     /// Registers every ordered pair (test grid `i` against stored grid `j`, `i ≠ j`), rows in
-    /// parallel. Each grid is prepared for the metric once.
+    /// parallel. Each grid is prepared for the metric once, and each unordered pair is searched
+    /// once for both directions ([`Metric::register_pair`], exactly the two registrations).
     pub fn compute(
         dataset: &Dataset,
         metric: Metric,
@@ -31,32 +32,33 @@ impl ScoreMatrix {
             .collect();
         let n = prepared.len();
         progress.begin("registering pairs", (n * n.saturating_sub(1)) as u64);
+        // Row i holds the pairs (i, j) for j > i, both directions each.
         let rows = (0..n)
             .into_par_iter()
             .map(|i| {
-                let row = (0..n)
-                    .map(|j| {
-                        if i == j {
-                            Ok(Registration {
-                                score: f64::NAN,
-                                shift_rows: 0,
-                                shift_cols: 0,
-                                overlap_cells: 0,
-                            })
-                        } else {
-                            metric.register(&prepared[i], &prepared[j], window)
-                        }
-                    })
+                let row = (i + 1..n)
+                    .map(|j| metric.register_pair(&prepared[i], &prepared[j], window))
                     .collect::<std::result::Result<Vec<_>, _>>();
-                progress.advance(n.saturating_sub(1) as u64);
+                progress.advance(2 * (n - i - 1) as u64);
                 row
             })
-            .collect::<std::result::Result<Vec<_>, _>>();
+            .collect::<std::result::Result<Vec<_>, _>>()?;
         progress.end();
-        Ok(Self {
-            n,
-            cells: rows?.into_iter().flatten().collect(),
-        })
+        let diagonal = Registration {
+            score: f64::NAN,
+            shift_rows: 0,
+            shift_cols: 0,
+            overlap_cells: 0,
+        };
+        let mut cells = vec![diagonal; n * n];
+        for (i, row) in rows.into_iter().enumerate() {
+            for (k, (forward, backward)) in row.into_iter().enumerate() {
+                let j = i + 1 + k;
+                cells[i * n + j] = forward;
+                cells[j * n + i] = backward;
+            }
+        }
+        Ok(Self { n, cells })
     }
 
     /// Number of grids.

@@ -18,7 +18,7 @@ use crate::moravec_blackwell::{mb_certainty, mb_term};
 use crate::registration::{
     Registration, RegistrationWindow, check_same_geometry, overlap, overlap_cells,
 };
-use crate::shift_tree::{Need, SetBound, TOP_LEVEL, best_shift};
+use crate::shift_tree::{Need, SetBound, TOP_LEVEL, best_shift, best_shift_pair};
 use placelearn_grid::{EvidenceGrid, GridGeometry};
 use std::sync::OnceLock;
 
@@ -208,28 +208,42 @@ pub fn register_moravec_blackwell(
     window: RegistrationWindow,
 ) -> Result<Registration, LearnerError> {
     check_same_geometry(&short.geometry, &stored.geometry)?;
-    let g = short.geometry;
-    let (mr, mc) = (*window.row_shifts(&g).end(), *window.col_shifts(&g).end());
-    let n = g.cells() as f64;
-    let search = Search {
-        a: short,
-        b: stored,
-        rows: (-mr, mr),
-        cols: (-mc, mc),
-        row_bound: line_bounds(mr, &short.row_h, &stored.row_h),
-        col_bound: line_bounds(mc, &short.col_h, &stored.col_h),
-        // Each term lies in [log2(1 − MAX²), 1], |term| < 21; rounding of a sum of n terms (or
-        // of n tangent bounds) is below n·ε·Σ|t| ≤ 21·n²·ε. Twice that, plus a constant, is safe.
-        margin: 42.0 * (n + 4.0) * (n + 4.0) * f64::EPSILON + 1e-9,
-        table: tangents(),
-    };
-    let (score, d_row, d_col) = best_shift(&search, search.rows, search.cols);
-    Ok(Registration {
+    let search = Search::new(short, stored, window);
+    let best = best_shift(&search, search.rows, search.cols, &[]);
+    Ok(registration(&short.geometry, best))
+}
+
+/// Registers two prepared grids both ways with the Moravec/Blackwell match:
+/// `(register_moravec_blackwell(a, b, window), register_moravec_blackwell(b, a, window))`, found
+/// by one search.
+///
+/// The term is symmetric (`a·b = b·a` exactly in floating point), and at shift `t` the
+/// overlapping cells of `(a, b)` are those of `(b, a)` at `−t` in the same row-major order, so
+/// the score of `(a, b)` at `t` is bit for bit that of `(b, a)` at `−t`. One branch and bound over
+/// `a`'s scores keeps the best shift of each direction (they differ only in the tie-break among
+/// equal scores) and drops a set of shifts only when it is hopeless for both.
+///
+/// Errors when the grids differ in geometry.
+pub fn register_moravec_blackwell_pair(
+    a: &MbGrid,
+    b: &MbGrid,
+    window: RegistrationWindow,
+) -> Result<(Registration, Registration), LearnerError> {
+    check_same_geometry(&a.geometry, &b.geometry)?;
+    let search = Search::new(a, b, window);
+    let (ab, ba) = best_shift_pair(&search, search.rows, search.cols, &[]);
+    Ok((registration(&a.geometry, ab), registration(&a.geometry, ba)))
+}
+
+/// The registration of a search's best `(score, d_row, d_col)`.
+fn registration(geometry: &GridGeometry, best: (f64, i32, i32)) -> Registration {
+    let (score, d_row, d_col) = best;
+    Registration {
         score,
         shift_rows: d_row,
         shift_cols: d_col,
-        overlap_cells: overlap_cells(&g, d_row, d_col),
-    })
+        overlap_cells: overlap_cells(geometry, d_row, d_col),
+    }
 }
 
 /// The state of one search.
@@ -244,7 +258,26 @@ struct Search<'a> {
     table: &'static [(f64, f64); TANGENTS],
 }
 
-impl Search<'_> {
+impl<'a> Search<'a> {
+    fn new(a: &'a MbGrid, b: &'a MbGrid, window: RegistrationWindow) -> Self {
+        let g = a.geometry;
+        let (mr, mc) = (*window.row_shifts(&g).end(), *window.col_shifts(&g).end());
+        let n = g.cells() as f64;
+        Self {
+            a,
+            b,
+            rows: (-mr, mr),
+            cols: (-mc, mc),
+            row_bound: line_bounds(mr, &a.row_h, &b.row_h),
+            col_bound: line_bounds(mc, &a.col_h, &b.col_h),
+            // Each term lies in [log2(1 − MAX²), 1], |term| < 21; rounding of a sum of n terms
+            // (or of n tangent bounds) is below n·ε·Σ|t| ≤ 21·n²·ε. Twice that, plus a constant,
+            // is safe.
+            margin: 42.0 * (n + 4.0) * (n + 4.0) * f64::EPSILON + 1e-9,
+            table: tangents(),
+        }
+    }
+
     /// Short-term rows that can meet a stored cell for row shifts `[r0, r0 + k)`.
     fn rows(&self, r0: i64, k: i64) -> std::ops::Range<usize> {
         let rows = self.a.geometry.rows as i64;

@@ -9,7 +9,10 @@
 //!   [`Registration`] much faster: both run an exact branch and bound over the window's shifts,
 //!   bounding whole square sets of shifts at once from dilated and eroded copies of the stored
 //!   grid (see those two functions). [`Metric::prepare`] and [`Metric::register`] dispatch to
-//!   them so that each grid is prepared once.
+//!   them so that each grid is prepared once. Both metrics are symmetric (the score of `(a, b)`
+//!   at shift `t` is that of `(b, a)` at `−t`), so [`register_ternary_pair`],
+//!   [`register_moravec_blackwell_pair`] and [`Metric::register_pair`] return both directions
+//!   from one search.
 //! - [`PlaceLibrary`] learns by storing cases and recognises by registered score; it saves to and
 //!   loads from a versioned binary format ([`library_format`]).
 //!
@@ -59,7 +62,9 @@ mod ternary_search;
 
 pub use cell_match::CellMatch;
 pub use error::LearnerError;
-pub use fast_moravec_blackwell::{MbGrid, register_moravec_blackwell};
+pub use fast_moravec_blackwell::{
+    MbGrid, register_moravec_blackwell, register_moravec_blackwell_pair,
+};
 pub use fast_ternary::TernaryGrid;
 pub use library::{Case, PlaceLibrary, Recognition};
 pub use library_format::{LIBRARY_FORMAT_VERSION, LIBRARY_MAGIC};
@@ -69,4 +74,4 @@ pub use registration::{Registration, RegistrationWindow, check_same_geometry, re
 pub use ternary::{
     DEFAULT_TAU, TernaryMatch, classify, classify_with_threshold, log_odds_threshold, validate_tau,
 };
-pub use ternary_search::register_ternary;
+pub use ternary_search::{register_ternary, register_ternary_pair};

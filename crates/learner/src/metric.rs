@@ -2,12 +2,14 @@
 
 use crate::cell_match::CellMatch;
 use crate::error::LearnerError;
-use crate::fast_moravec_blackwell::{MbGrid, register_moravec_blackwell};
+use crate::fast_moravec_blackwell::{
+    MbGrid, register_moravec_blackwell, register_moravec_blackwell_pair,
+};
 use crate::fast_ternary::TernaryGrid;
 use crate::moravec_blackwell::MoravecBlackwellMatch;
 use crate::registration::{Registration, RegistrationWindow};
 use crate::ternary::{DEFAULT_TAU, TernaryMatch, validate_tau};
-use crate::ternary_search::register_ternary;
+use crate::ternary_search::{register_ternary, register_ternary_pair};
 use placelearn_grid::{EvidenceGrid, GridGeometry};
 use serde::{Deserialize, Serialize};
 
@@ -102,13 +104,45 @@ impl Metric {
                 PreparedGrid::MoravecBlackwell(a),
                 PreparedGrid::MoravecBlackwell(b),
             ) => register_moravec_blackwell(a, b, window),
-            _ => Err(LearnerError::MetricMismatch(format!(
-                "grids prepared as {} and {} registered with {}",
-                describe(short),
-                describe(stored),
-                self.label()
-            ))),
+            _ => Err(self.mismatch(short, stored)),
         }
+    }
+
+    /// Registers two grids prepared by this metric both ways with one search:
+    /// `(self.register(a, b, window), self.register(b, a, window))`, exactly, for about the cost
+    /// of one (see [`register_ternary_pair`] and [`register_moravec_blackwell_pair`]).
+    ///
+    /// Errors as [`Metric::register`].
+    pub fn register_pair(
+        &self,
+        a: &PreparedGrid,
+        b: &PreparedGrid,
+        window: RegistrationWindow,
+    ) -> Result<(Registration, Registration), LearnerError> {
+        self.validate()?;
+        match (self, a, b) {
+            (Metric::Ternary { tau }, PreparedGrid::Ternary(x), PreparedGrid::Ternary(y))
+                if x.tau().to_bits() == tau.to_bits() && y.tau().to_bits() == tau.to_bits() =>
+            {
+                register_ternary_pair(x, y, window)
+            }
+            (
+                Metric::MoravecBlackwell,
+                PreparedGrid::MoravecBlackwell(x),
+                PreparedGrid::MoravecBlackwell(y),
+            ) => register_moravec_blackwell_pair(x, y, window),
+            _ => Err(self.mismatch(a, b)),
+        }
+    }
+
+    /// The error for grids prepared otherwise than this metric prepares them.
+    fn mismatch(&self, short: &PreparedGrid, stored: &PreparedGrid) -> LearnerError {
+        LearnerError::MetricMismatch(format!(
+            "grids prepared as {} and {} registered with {}",
+            describe(short),
+            describe(stored),
+            self.label()
+        ))
     }
 
     /// Prepares both grids and registers them (for one-off pairs).
@@ -185,6 +219,11 @@ mod tests {
         let mb = Metric::MoravecBlackwell;
         let err = t.register(&t.prepare(&g), &mb.prepare(&g), w).unwrap_err();
         assert!(matches!(err, LearnerError::MetricMismatch(_)), "{err}");
+        let err = mb
+            .register_pair(&t.prepare(&g), &t.prepare(&g), w)
+            .unwrap_err();
+        assert!(matches!(err, LearnerError::MetricMismatch(_)), "{err}");
+        assert!(t.register_pair(&t.prepare(&g), &t.prepare(&g), w).is_ok());
         let other = Metric::Ternary { tau: 0.5 };
         assert!(
             t.register(&other.prepare(&g), &other.prepare(&g), w)

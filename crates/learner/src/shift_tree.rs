@@ -5,6 +5,13 @@
 //! shifts (and for a single shift its exact score); sets are visited best bound first, and a set
 //! whose bound cannot beat the best so far under the tie-break rule is dropped. Pruning therefore
 //! never changes the result: it is exactly the exhaustive search's.
+//!
+//! **Both directions at once.** Both metrics' scores are symmetric: the score of (short `a`,
+//! stored `b`) at shift `t` is that of (`b`, `a`) at `−t`, term for term in the same order. The
+//! window is symmetric too, so one search over `a`'s scores answers both registrations: they
+//! share the best score and differ only in the tie-break among equal scores (the key of `t` for
+//! `(a, b)`, of `−t` for `(b, a)`). [`best_shift_pair`] keeps one incumbent per direction and
+//! drops a set only when it is hopeless for both.
 
 use crate::registration::tie_key;
 
@@ -35,19 +42,94 @@ pub(crate) trait SetBound {
     fn bound(&self, r0: i32, c0: i32, level: usize, need: Need) -> Option<f64>;
 }
 
-/// The best shift of the window `rows × cols` (inclusive ranges) and its exact score.
+/// Per-line bounds (one per row shift or column shift of the window, from its first shift) and
+/// their maxima over every run of `2^level` consecutive shifts, `level ≤ TOP_LEVEL`, so that a
+/// set's best line bound is one look-up.
+#[derive(Debug, Clone)]
+pub(crate) struct LineMax<T> {
+    /// `max[level][i]`: the largest bound of shifts `i .. i + 2^level` (clipped to the window).
+    max: Vec<Vec<T>>,
+}
+
+impl<T: Copy + PartialOrd> LineMax<T> {
+    /// The maxima of `bounds` over every aligned-or-not run of `2^level` shifts.
+    pub fn new(bounds: Vec<T>) -> Self {
+        let mut max = Vec::with_capacity(TOP_LEVEL + 1);
+        max.push(bounds);
+        for level in 1..=TOP_LEVEL {
+            let prev: &Vec<T> = &max[level - 1];
+            let half = 1usize << (level - 1);
+            let next = (0..prev.len())
+                .map(|i| match prev.get(i + half) {
+                    Some(&b) if b > prev[i] => b,
+                    _ => prev[i],
+                })
+                .collect();
+            max.push(next);
+        }
+        Self { max }
+    }
+
+    /// The largest bound of shifts `start .. start + 2^level` (indices from the window's first
+    /// shift, clipped to the window).
+    #[inline]
+    pub fn get(&self, start: usize, level: usize) -> T {
+        self.max[level][start]
+    }
+}
+
+/// The best shift `(score, d_row, d_col)` of the window `rows × cols` (inclusive ranges) and
+/// its exact score, with `hints` (shifts likely to score well) scored first.
 pub(crate) fn best_shift<B: SetBound>(
     metric: &B,
     rows: (i32, i32),
     cols: (i32, i32),
+    hints: &[(i32, i32)],
 ) -> (f64, i32, i32) {
+    search(metric, rows, cols, hints, false).0
+}
+
+/// Both directions of a symmetric metric over a symmetric window (`rows.0 == −rows.1`,
+/// `cols.0 == −cols.1`): the best shift for `(a, b)` and the best shift for `(b, a)`, each as
+/// `(score, d_row, d_col)` in its own direction's coordinates.
+pub(crate) fn best_shift_pair<B: SetBound>(
+    metric: &B,
+    rows: (i32, i32),
+    cols: (i32, i32),
+    hints: &[(i32, i32)],
+) -> ((f64, i32, i32), (f64, i32, i32)) {
+    debug_assert!(rows.0 == -rows.1 && cols.0 == -cols.1, "symmetric window");
+    let (forward, (score, r, c)) = search(metric, rows, cols, hints, true);
+    (forward, (score, -r, -c))
+}
+
+/// The search; the second result is the mirrored incumbent (in `a`'s coordinates), meaningful
+/// only when `mirror`.
+fn search<B: SetBound>(
+    metric: &B,
+    rows: (i32, i32),
+    cols: (i32, i32),
+    hints: &[(i32, i32)],
+    mirror: bool,
+) -> ((f64, i32, i32), (f64, i32, i32)) {
+    let none = Incumbent {
+        best: (f64::NEG_INFINITY, 0, 0),
+        key: (i64::MAX, i32::MAX, i32::MAX),
+    };
     let mut tree = Tree {
         metric,
         rows,
         cols,
-        best: (f64::NEG_INFINITY, 0, 0),
-        best_key: (i64::MAX, i32::MAX, i32::MAX),
+        mirror,
+        incumbents: [none, none],
     };
+    for &(r, c) in hints {
+        if tree.clip(r, c, 1).is_some()
+            && let Some(score) = tree.set_bound(r, c, 0)
+        {
+            tree.visit(score, r, c, 0);
+        }
+    }
     let side = 1i32 << TOP_LEVEL;
     let mut tiles = Vec::new();
     for r0 in (rows.0..=rows.1).step_by(side as usize) {
@@ -61,7 +143,14 @@ pub(crate) fn best_shift<B: SetBound>(
     for (bound, r, c) in tiles {
         tree.visit(bound, r, c, TOP_LEVEL);
     }
-    tree.best
+    (tree.incumbents[0].best, tree.incumbents[1].best)
+}
+
+/// The best `(score, d_row, d_col)` so far for one direction, with its tie-break key.
+#[derive(Debug, Clone, Copy)]
+struct Incumbent {
+    best: (f64, i32, i32),
+    key: (i64, i32, i32),
 }
 
 /// The state of one search.
@@ -69,9 +158,31 @@ struct Tree<'m, B> {
     metric: &'m B,
     rows: (i32, i32),
     cols: (i32, i32),
-    /// Best (score, d_row, d_col) so far.
-    best: (f64, i32, i32),
-    best_key: (i64, i32, i32),
+    /// Whether the second incumbent (the mirrored direction) is tracked.
+    mirror: bool,
+    /// The incumbents of the direct and the mirrored direction. Both see every exact score, so
+    /// they always hold the same score.
+    incumbents: [Incumbent; 2],
+}
+
+const NO_KEY: (i64, i32, i32) = (i64::MAX, i32::MAX, i32::MAX);
+
+/// An `f64` ordered by `total_cmp`, for sort keys.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct OrdF64(f64);
+
+impl Eq for OrdF64 {}
+
+impl PartialOrd for OrdF64 {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for OrdF64 {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&other.0)
+    }
 }
 
 impl<B: SetBound> Tree<'_, B> {
@@ -82,20 +193,25 @@ impl<B: SetBound> Tree<'_, B> {
         (r_lo <= r_hi && c_lo <= c_hi).then_some((r_lo, r_hi, c_lo, c_hi))
     }
 
-    /// The smallest tie-break key of the window's part of a set (the shift nearest (0, 0)).
-    fn min_key(&self, r0: i32, c0: i32, side: i32) -> (i64, i32, i32) {
+    /// The smallest tie-break keys of the window's part of a set (the shift nearest (0, 0)):
+    /// as seen by the direct direction, and by the mirrored one (the key of `−t`).
+    fn min_keys(&self, r0: i32, c0: i32, side: i32) -> [(i64, i32, i32); 2] {
         match self.clip(r0, c0, side) {
             Some((r_lo, r_hi, c_lo, c_hi)) => {
-                tie_key(0i32.clamp(r_lo, r_hi), 0i32.clamp(c_lo, c_hi))
+                let direct = tie_key(0i32.clamp(r_lo, r_hi), 0i32.clamp(c_lo, c_hi));
+                let mirrored = tie_key(0i32.clamp(-r_hi, -r_lo), 0i32.clamp(-c_hi, -c_lo));
+                [direct, mirrored]
             }
-            None => (i64::MAX, i32::MAX, i32::MAX),
+            None => [NO_KEY, NO_KEY],
         }
     }
 
     fn need(&self, r0: i32, c0: i32, side: i32) -> Need {
+        let [direct, mirrored] = self.min_keys(r0, c0, side);
+        let [a, b] = &self.incumbents;
         Need {
-            score: self.best.0,
-            strict: self.min_key(r0, c0, side) >= self.best_key,
+            score: a.best.0,
+            strict: direct >= a.key && (!self.mirror || mirrored >= b.key),
         }
     }
 
@@ -110,12 +226,25 @@ impl<B: SetBound> Tree<'_, B> {
 
     /// Orders sets best bound first, then by their nearest shift.
     fn sort(&self, sets: &mut [(f64, i32, i32)], side: i32) {
-        sets.sort_by(|x, y| {
-            y.0.total_cmp(&x.0).then_with(|| {
-                self.min_key(x.1, x.2, side)
-                    .cmp(&self.min_key(y.1, y.2, side))
-            })
+        sets.sort_by_cached_key(|&(bound, r, c)| {
+            (
+                std::cmp::Reverse(OrdF64(bound)),
+                self.min_keys(r, c, side)[0],
+            )
         });
+    }
+
+    /// Records the exact `score` of shift `(r, c)` in each direction's incumbent it beats.
+    fn offer(&mut self, score: f64, r: i32, c: i32) {
+        let keys = [tie_key(r, c), tie_key(-r, -c)];
+        for (incumbent, key) in self.incumbents.iter_mut().zip(keys) {
+            if score > incumbent.best.0 || (score == incumbent.best.0 && key < incumbent.key) {
+                *incumbent = Incumbent {
+                    best: (score, r, c),
+                    key,
+                };
+            }
+        }
     }
 
     /// Searches the set of side `2^level` at (r0, c0) whose bound is `bound`.
@@ -125,9 +254,8 @@ impl<B: SetBound> Tree<'_, B> {
             return;
         }
         if level == 0 {
-            // A single shift: the bound is its exact score, and it beats the best so far.
-            self.best = (bound, r0, c0);
-            self.best_key = tie_key(r0, c0);
+            // A single shift: the bound is its exact score.
+            self.offer(bound, r0, c0);
             return;
         }
         let half = side / 2;
@@ -140,9 +268,37 @@ impl<B: SetBound> Tree<'_, B> {
             }
         }
         let kids = &mut kids[..n];
-        self.sort(kids, half);
+        // Best bound first, then nearest shift (a small insertion sort: at most four sets).
+        let key = |&(b, r, c): &(f64, i32, i32)| {
+            (OrdF64(b), std::cmp::Reverse(self.min_keys(r, c, half)[0]))
+        };
+        for i in 1..kids.len() {
+            let mut j = i;
+            while j > 0 && key(&kids[j - 1]) < key(&kids[j]) {
+                kids.swap(j - 1, j);
+                j -= 1;
+            }
+        }
         for &(b, r, c) in kids.iter() {
             self.visit(b, r, c, level - 1);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn line_maxima_are_the_maxima_of_each_run() {
+        let bounds: Vec<i64> = (0..37).map(|i| (i * 7919 % 23) - 11).collect();
+        let line = LineMax::new(bounds.clone());
+        for level in 0..=TOP_LEVEL {
+            for start in 0..bounds.len() {
+                let end = (start + (1 << level)).min(bounds.len());
+                let want = bounds[start..end].iter().copied().max().unwrap();
+                assert_eq!(line.get(start, level), want, "level {level} start {start}");
+            }
         }
     }
 }

@@ -19,7 +19,7 @@ use crate::fast_ternary::{LEVELS, PAD, TernaryGrid, funnel};
 use crate::registration::{
     Registration, RegistrationWindow, check_same_geometry, overlap, overlap_cells,
 };
-use crate::shift_tree::{Need, SetBound, TOP_LEVEL, best_shift};
+use crate::shift_tree::{LineMax, Need, SetBound, TOP_LEVEL, best_shift, best_shift_pair};
 
 const _: () = assert!(TOP_LEVEL == LEVELS, "one dilation level per tree level");
 
@@ -60,12 +60,54 @@ fn register_with_tier(
     tier: Tier,
 ) -> Registration {
     let search = Search::new(short, stored, window, tier);
-    let (score, d_row, d_col) = best_shift(&search, search.rows, search.cols);
+    let best = best_shift(&search, search.rows, search.cols, &[]);
+    registration(&short.geometry, best)
+}
+
+/// Registers two prepared grids both ways with the ternary match:
+/// `(register_ternary(a, b, window), register_ternary(b, a, window))`, found by one search.
+///
+/// The score of `(a, b)` at shift `t` is that of `(b, a)` at `−t`, so one branch and bound over
+/// `a`'s scores serves both directions; it keeps the best shift of each (they differ only in the
+/// tie-break among equal scores) and drops a set of shifts only when it is hopeless for both.
+/// Costs about as much as one [`register_ternary`].
+///
+/// Errors when the grids differ in geometry or were prepared with different thresholds.
+pub fn register_ternary_pair(
+    a: &TernaryGrid,
+    b: &TernaryGrid,
+    window: RegistrationWindow,
+) -> Result<(Registration, Registration), LearnerError> {
+    check_same_geometry(&a.geometry, &b.geometry)?;
+    if a.tau.to_bits() != b.tau.to_bits() {
+        return Err(LearnerError::MetricMismatch(format!(
+            "ternary grids prepared with tau {} and {}",
+            a.tau, b.tau
+        )));
+    }
+    Ok(pair_with_tier(a, b, window, Tier::detect()))
+}
+
+/// [`register_ternary_pair`] with a given kernel variant.
+fn pair_with_tier(
+    a: &TernaryGrid,
+    b: &TernaryGrid,
+    window: RegistrationWindow,
+    tier: Tier,
+) -> (Registration, Registration) {
+    let search = Search::new(a, b, window, tier);
+    let (ab, ba) = best_shift_pair(&search, search.rows, search.cols, &[]);
+    (registration(&a.geometry, ab), registration(&a.geometry, ba))
+}
+
+/// The registration of a search's best `(score, d_row, d_col)`.
+fn registration(geometry: &placelearn_grid::GridGeometry, best: (f64, i32, i32)) -> Registration {
+    let (score, d_row, d_col) = best;
     Registration {
         score,
         shift_rows: d_row,
         shift_cols: d_col,
-        overlap_cells: overlap_cells(&short.geometry, d_row, d_col),
+        overlap_cells: overlap_cells(geometry, d_row, d_col),
     }
 }
 
@@ -80,6 +122,9 @@ enum Tier {
     /// `popcnt`, BMI2 shifts and AVX2 vectors.
     #[cfg(target_arch = "x86_64")]
     Avx2,
+    /// AVX-512 with its vector popcount (`vpopcntq`), eight rows per instruction.
+    #[cfg(target_arch = "x86_64")]
+    Avx512,
 }
 
 impl Tier {
@@ -88,6 +133,15 @@ impl Tier {
         #[cfg(target_arch = "x86_64")]
         {
             if std::arch::is_x86_feature_detected!("popcnt") {
+                if std::arch::is_x86_feature_detected!("avx512f")
+                    && std::arch::is_x86_feature_detected!("avx512vpopcntdq")
+                    && std::arch::is_x86_feature_detected!("avx512vl")
+                    && std::arch::is_x86_feature_detected!("avx512bw")
+                    && std::arch::is_x86_feature_detected!("bmi2")
+                    && std::arch::is_x86_feature_detected!("avx2")
+                {
+                    return Tier::Avx512;
+                }
                 if std::arch::is_x86_feature_detected!("bmi2")
                     && std::arch::is_x86_feature_detected!("avx2")
                 {
@@ -119,33 +173,55 @@ struct Search<'a> {
     rows: (i32, i32),
     cols: (i32, i32),
     /// Agreement bounds per row shift and per column shift, indexed from the window's start.
-    row_bound: Vec<i64>,
-    col_bound: Vec<i64>,
+    row_bound: LineMax<i64>,
+    col_bound: LineMax<i64>,
     tier: Tier,
 }
 
 /// `Σ min(occA, occB) + min(emptyA, emptyB)` over the overlapping lines, for every shift from
 /// `-m` to `m`.
-fn line_bounds(m: i32, a: (&[i32], &[i32]), b: (&[i32], &[i32])) -> Vec<i64> {
+#[inline(always)]
+fn line_bounds_kernel(m: i32, a: (&[i32], &[i32]), b: (&[i32], &[i32])) -> Vec<i64> {
     let len = a.0.len();
-    (-m..=m)
-        .map(|d| {
-            let (lo, hi) = overlap(d, len);
-            let j = (lo as i64 + i64::from(d)) as usize;
-            let n = hi - lo;
-            let occ: i32 = a.0[lo..hi]
-                .iter()
-                .zip(&b.0[j..j + n])
-                .map(|(x, y)| *x.min(y))
-                .sum();
-            let emp: i32 = a.1[lo..hi]
-                .iter()
-                .zip(&b.1[j..j + n])
-                .map(|(x, y)| *x.min(y))
-                .sum();
-            i64::from(occ) + i64::from(emp)
-        })
-        .collect()
+    let mut out = Vec::with_capacity(2 * m as usize + 1);
+    // Plain loops (no closures), so that the caller's CPU features apply to every line.
+    for d in -m..=m {
+        let (lo, hi) = overlap(d, len);
+        let j = (lo as i64 + i64::from(d)) as usize;
+        let n = hi - lo;
+        let (a_occ, a_emp) = (&a.0[lo..hi], &a.1[lo..hi]);
+        let (b_occ, b_emp) = (&b.0[j..j + n], &b.1[j..j + n]);
+        let mut sum = 0i32;
+        for i in 0..n {
+            sum += a_occ[i].min(b_occ[i]) + a_emp[i].min(b_emp[i]);
+        }
+        out.push(i64::from(sum));
+    }
+    out
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "popcnt,bmi2,avx2")]
+fn line_bounds_avx2(m: i32, a: (&[i32], &[i32]), b: (&[i32], &[i32])) -> Vec<i64> {
+    line_bounds_kernel(m, a, b)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "popcnt,bmi2,avx2,avx512f,avx512vl,avx512bw,avx512vpopcntdq")]
+fn line_bounds_avx512(m: i32, a: (&[i32], &[i32]), b: (&[i32], &[i32])) -> Vec<i64> {
+    line_bounds_kernel(m, a, b)
+}
+
+/// [`line_bounds_kernel`] compiled for the tier, as the maxima over runs of shifts.
+fn line_bounds(tier: Tier, m: i32, a: (&[i32], &[i32]), b: (&[i32], &[i32])) -> LineMax<i64> {
+    // SAFETY: the tier's CPU features were detected by `Tier::detect`.
+    LineMax::new(match tier {
+        #[cfg(target_arch = "x86_64")]
+        Tier::Avx2 => unsafe { line_bounds_avx2(m, a, b) },
+        #[cfg(target_arch = "x86_64")]
+        Tier::Avx512 => unsafe { line_bounds_avx512(m, a, b) },
+        _ => line_bounds_kernel(m, a, b),
+    })
 }
 
 impl<'a> Search<'a> {
@@ -157,8 +233,8 @@ impl<'a> Search<'a> {
             b,
             rows: (-mr, mr),
             cols: (-mc, mc),
-            row_bound: line_bounds(mr, (&a.row_occ, &a.row_emp), (&b.row_occ, &b.row_emp)),
-            col_bound: line_bounds(mc, (&a.col_occ, &a.col_emp), (&b.col_occ, &b.col_emp)),
+            row_bound: line_bounds(tier, mr, (&a.row_occ, &a.row_emp), (&b.row_occ, &b.row_emp)),
+            col_bound: line_bounds(tier, mc, (&a.col_occ, &a.col_emp), (&b.col_occ, &b.col_emp)),
             tier,
         }
     }
@@ -184,12 +260,8 @@ impl SetBound for Search<'_> {
     fn bound(&self, r0: i32, c0: i32, level: usize, need: Need) -> Option<f64> {
         let side = 1i32 << level;
         // The cheap bounds first: the best row shift and the best column shift of the set.
-        let rows = (r0.max(self.rows.0) - self.rows.0) as usize
-            ..=((r0 + side - 1).min(self.rows.1) - self.rows.0) as usize;
-        let cols = (c0.max(self.cols.0) - self.cols.0) as usize
-            ..=((c0 + side - 1).min(self.cols.1) - self.cols.0) as usize;
-        let row_max = self.row_bound[rows].iter().copied().max().unwrap_or(0);
-        let col_max = self.col_bound[cols].iter().copied().max().unwrap_or(0);
+        let row_max = self.row_bound.get((r0 - self.rows.0) as usize, level);
+        let col_max = self.col_bound.get((c0 - self.cols.0) as usize, level);
         if need.hopeless(row_max.min(col_max) as f64) {
             return None;
         }
@@ -214,6 +286,10 @@ impl SetBound for Search<'_> {
             (Tier::Avx2, 0) => unsafe { exact_avx2(a, b, job) },
             #[cfg(target_arch = "x86_64")]
             (Tier::Avx2, _) => unsafe { bound_avx2(a, b, job) },
+            #[cfg(target_arch = "x86_64")]
+            (Tier::Avx512, 0) => unsafe { exact_avx512(a, b, job) },
+            #[cfg(target_arch = "x86_64")]
+            (Tier::Avx512, _) => unsafe { bound_avx512(a, b, job) },
         };
         Some(bound as f64)
     }
@@ -234,6 +310,16 @@ with_features!(exact_popcnt, "popcnt", exact_rows);
 with_features!(exact_avx2, "popcnt,bmi2,avx2", exact_rows);
 with_features!(bound_popcnt, "popcnt", bound_rows);
 with_features!(bound_avx2, "popcnt,bmi2,avx2", bound_rows);
+with_features!(
+    exact_avx512,
+    "popcnt,bmi2,avx2,avx512f,avx512vl,avx512bw,avx512vpopcntdq",
+    exact_rows
+);
+with_features!(
+    bound_avx512,
+    "popcnt,bmi2,avx2,avx512f,avx512vl,avx512bw,avx512vpopcntdq",
+    bound_rows
+);
 
 /// Short-term word column `w` (rows `job.lo..job.hi`) and the two stored word columns holding
 /// its cells at column shift `job.c0` (rows shifted by `job.r0`), each as a slice of equal

@@ -152,6 +152,26 @@ proptest! {
         let fast = Metric::MoravecBlackwell.register_grids(&c.short, &c.stored, c.window).unwrap();
         prop_assert_eq!(fast, naive);
     }
+
+    #[test]
+    fn pair_searches_equal_naive_both_ways_on_room_grids(c in room_case()) {
+        check_pair(&c)?;
+    }
+}
+
+/// One search for both directions returns exactly the naive registrations of `(short, stored)`
+/// and of `(stored, short)`, for each metric.
+fn check_pair(c: &Case) -> Result<(), TestCaseError> {
+    for metric in [Metric::Ternary { tau: c.tau }, Metric::MoravecBlackwell] {
+        let cell_match = metric.cell_match();
+        let forward = register_naive(&c.short, &c.stored, cell_match.as_ref(), c.window).unwrap();
+        let backward = register_naive(&c.stored, &c.short, cell_match.as_ref(), c.window).unwrap();
+        let (a, b) = (metric.prepare(&c.short), metric.prepare(&c.stored));
+        let (x, y) = metric.register_pair(&a, &b, c.window).unwrap();
+        prop_assert_eq!(x, forward, "{} forward", metric.label());
+        prop_assert_eq!(y, backward, "{} backward", metric.label());
+    }
+    Ok(())
 }
 
 proptest! {
@@ -183,6 +203,11 @@ proptest! {
         prop_assert!((fast.score - naive.score).abs() <= tolerance, "{:?} vs {:?}", fast, naive);
         // Same summation order: the results are in fact identical.
         prop_assert_eq!(fast, naive);
+    }
+
+    #[test]
+    fn pair_searches_equal_naive_both_ways(c in case()) {
+        check_pair(&c)?;
     }
 
     #[test]

@@ -12,8 +12,11 @@ fn tiers() -> Vec<Tier> {
         if std::arch::is_x86_feature_detected!("popcnt") {
             out.push(Tier::Popcnt);
         }
-        if Tier::detect() == Tier::Avx2 {
+        if matches!(Tier::detect(), Tier::Avx2 | Tier::Avx512) {
             out.push(Tier::Avx2);
+        }
+        if Tier::detect() == Tier::Avx512 {
+            out.push(Tier::Avx512);
         }
     }
     out
@@ -125,11 +128,17 @@ fn every_kernel_variant_equals_naive_on_room_grids() {
                     TernaryGrid::new(x, tau).unwrap(),
                     TernaryGrid::new(y, tau).unwrap(),
                 );
+                let backward = register_naive(y, x, &TernaryMatch { tau }, window).unwrap();
                 for tier in tiers() {
                     assert_eq!(
                         register_with_tier(&tx, &ty, window, tier),
                         naive,
                         "{tier:?}"
+                    );
+                    assert_eq!(
+                        pair_with_tier(&tx, &ty, window, tier),
+                        (naive, backward),
+                        "{tier:?} pair"
                     );
                 }
             }
