@@ -199,20 +199,25 @@ impl SensorModel {
         let row_hi = clip((r_bottom + 1.0).ceil(), geometry.rows);
         let col_lo = clip((c_left - 1.0).floor(), geometry.cols);
         let col_hi = clip((c_right + 1.0).ceil(), geometry.cols);
+        let sector = SectorRows::new(geometry, centre, reading, reach);
         self.beam_cells(
             evidence,
             geometry,
             centre,
             reading,
-            range,
-            arc,
-            (row_lo..row_hi, col_lo..col_hi),
+            (range, arc),
+            row_lo..row_hi,
+            |row| {
+                let (lo, hi) = sector.cols(row);
+                lo.max(col_lo)..hi.min(col_hi)
+            },
         );
     }
 
-    /// The evidence of one beam over the cells of `rows × cols` (cells outside the beam get
-    /// none). [`SensorModel::apply_beam`] passes the sector's bounding box; the reference in the
-    /// tests passes the whole grid and must get the same result.
+    /// The evidence of one beam over the cells of `rows`, each row's columns given by
+    /// `cols_of_row` (cells outside the beam get none). [`SensorModel::apply_beam`] passes the
+    /// sector's bounding box rows with each row's columns cut to the sector (plus a margin); the
+    /// reference in the tests passes the whole grid and must get the same result.
     #[allow(clippy::too_many_arguments)]
     fn beam_cells(
         &self,
@@ -220,9 +225,9 @@ impl SensorModel {
         geometry: &GridGeometry,
         centre: Point2,
         reading: &SonarReading,
-        range: f64,
-        arc: bool,
-        (rows, cols): (std::ops::Range<usize>, std::ops::Range<usize>),
+        (range, arc): (f64, bool),
+        rows: std::ops::Range<usize>,
+        cols_of_row: impl Fn(usize) -> std::ops::Range<usize>,
     ) {
         let eps = self.range_uncertainty_m;
         let r_min = self.min_range_m;
@@ -236,7 +241,7 @@ impl SensorModel {
         let cos_half = half.cos();
         let empty_end = range - eps;
         for row in rows {
-            for col in cols.clone() {
+            for col in cols_of_row(row) {
                 let p = geometry.cell_centre(centre, row, col);
                 let (dx, dy) = (p.x - ox, p.y - oy);
                 let delta = dx.hypot(dy);
@@ -272,6 +277,84 @@ impl SensorModel {
                 evidence[row * geometry.cols + col] += delta_l;
             }
         }
+    }
+}
+
+/// Per grid row, the columns whose cell centres can lie in a beam's sector: the chord of the
+/// row's centre line through the sector (which is convex for a half-cone below 90°: a disk cut by
+/// two half-planes through the origin), widened by a margin far above any rounding of the
+/// per-cell test (`1e-7·(1 + reach)` metres, against errors near `1e-15·reach`) and by one column
+/// each side, so that no cell that the per-cell test accepts is left out.
+struct SectorRows {
+    /// Origin, in metres.
+    ox: f64,
+    oy: f64,
+    /// Unit vectors of the sector's two edges (bearing ∓ half-cone).
+    edge_lo: (f64, f64),
+    edge_hi: (f64, f64),
+    /// Reach plus margin, metres.
+    radius: f64,
+    /// Margin, metres.
+    margin: f64,
+    /// Cell-centre coordinates: column `c` is at `x0 + c·cell_m`, row `r` at `y0 − r·cell_m`.
+    x0: f64,
+    cell_m: f64,
+    cols: usize,
+    centre: Point2,
+    geometry: GridGeometry,
+}
+
+impl SectorRows {
+    fn new(geometry: &GridGeometry, centre: Point2, reading: &SonarReading, reach: f64) -> Self {
+        let (lo, hi) = (
+            reading.bearing_rad - reading.halfcone_rad,
+            reading.bearing_rad + reading.halfcone_rad,
+        );
+        let margin = 1e-7 * (1.0 + reach);
+        Self {
+            ox: reading.origin.x,
+            oy: reading.origin.y,
+            edge_lo: (lo.cos(), lo.sin()),
+            edge_hi: (hi.cos(), hi.sin()),
+            radius: reach + margin,
+            margin,
+            x0: centre.x + (0.5 - geometry.cols as f64 / 2.0) * geometry.cell_m,
+            cell_m: geometry.cell_m,
+            cols: geometry.cols,
+            centre,
+            geometry: *geometry,
+        }
+    }
+
+    /// Columns `[lo, hi)` of `row` that may hold sector cells (empty when `lo ≥ hi`).
+    fn cols(&self, row: usize) -> (usize, usize) {
+        let v = self.geometry.cell_centre(self.centre, row, 0).y - self.oy;
+        let chord_sq = self.radius * self.radius - v * v;
+        if chord_sq < 0.0 {
+            return (0, 0);
+        }
+        let chord = chord_sq.sqrt();
+        let (mut u_lo, mut u_hi) = (-chord, chord);
+        // Inside the lower edge: cross(edge_lo, p) ≥ −margin; inside the upper edge:
+        // cross(p, edge_hi) ≥ −margin; each is `alpha·u + beta ≥ 0` along the row.
+        for (alpha, beta) in [
+            (-self.edge_lo.1, self.margin + self.edge_lo.0 * v),
+            (self.edge_hi.1, self.margin - self.edge_hi.0 * v),
+        ] {
+            if alpha > 0.0 {
+                u_lo = u_lo.max(-beta / alpha);
+            } else if alpha < 0.0 {
+                u_hi = u_hi.min(-beta / alpha);
+            } else if beta < 0.0 {
+                return (0, 0);
+            }
+        }
+        if u_lo > u_hi {
+            return (0, 0);
+        }
+        let to_col = |u: f64| (self.ox + u - self.x0) / self.cell_m;
+        let clip = |c: f64| (c.max(0.0) as usize).min(self.cols);
+        (clip(to_col(u_lo).floor()), clip(to_col(u_hi).floor() + 1.0))
     }
 }
 
@@ -351,9 +434,9 @@ impl SensorModel {
             geometry,
             centre,
             reading,
-            range,
-            arc,
-            (0..geometry.rows, 0..geometry.cols),
+            (range, arc),
+            0..geometry.rows,
+            |_| 0..geometry.cols,
         );
         evidence
     }
@@ -384,7 +467,7 @@ mod tests {
         fn bounded_beam_equals_whole_grid_reference(
             ox in -6.0f64..6.0, oy in -6.0f64..6.0,
             bearing in -7.0f64..7.0,
-            halfcone_deg in 1.0f64..60.0,
+            halfcone_deg in 1.0f64..89.9,
             range in 0.0f64..8.0,
             cell_m in 0.05f64..0.4,
             rows in 1usize..80, cols in 1usize..80,
@@ -403,6 +486,31 @@ mod tests {
                 max_range_m: 6.477,
             };
             let centre = Point2::new(0.3, -0.2);
+            prop_assert_eq!(
+                model.bounded_evidence(&geometry, centre, &reading),
+                model.reference_evidence(&geometry, centre, &reading)
+            );
+        }
+
+        /// The same at the studies' geometry, with beams from inside the grid that cover many
+        /// cells (every sector row's chord cut is exercised).
+        #[test]
+        fn bounded_beam_equals_reference_at_the_default_geometry(
+            ox in -4.8f64..4.8, oy in -4.8f64..4.8,
+            bearing in -7.0f64..7.0,
+            halfcone_deg in prop_oneof![Just(12.5f64), 1.0f64..89.9],
+            range in 0.0f64..6.477,
+        ) {
+            let geometry = GridGeometry::default();
+            let model = SensorModel::default();
+            let reading = SonarReading {
+                origin: Point2::new(ox, oy),
+                bearing_rad: bearing,
+                range_m: range,
+                halfcone_rad: halfcone_deg.to_radians(),
+                max_range_m: 6.477,
+            };
+            let centre = Point2::new(0.1, 0.05);
             prop_assert_eq!(
                 model.bounded_evidence(&geometry, centre, &reading),
                 model.reference_evidence(&geometry, centre, &reading)
