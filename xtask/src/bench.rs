@@ -29,6 +29,10 @@ pub struct Args {
     /// into this folder, for tools/scipy_correlate.py.
     #[arg(long, value_name = "DIR")]
     export_grids: Option<std::path::PathBuf>,
+    /// Instead of the table: recognition against 100, 1 000 and 10 000 stored cases, exhaustive
+    /// against the search that prunes across cases.
+    #[arg(long)]
+    library: bool,
 }
 
 /// Median wall time of `reps` calls of `f`.
@@ -55,6 +59,9 @@ pub fn run(args: Args, root: &Path) -> anyhow::Result<()> {
     if let Some(dir) = &args.export_grids {
         let dataset = build_dataset(&env, &settings, 1995, &Silent)?;
         return crate::export_grids::run(&dataset, dir);
+    }
+    if args.library {
+        return crate::bench_library::run(&env, &settings, 3);
     }
     if args.pairs {
         let dataset = build_dataset(&env, &settings, 1995, &Silent)?;

@@ -30,6 +30,7 @@ pub mod seeds;
 pub mod settings;
 pub mod statistics;
 pub mod study;
+pub mod synthetic_library;
 pub mod toml_file;
 
 pub use error::{HarnessError, Result};

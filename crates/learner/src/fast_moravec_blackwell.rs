@@ -209,7 +209,7 @@ pub fn register_moravec_blackwell(
 ) -> Result<Registration, LearnerError> {
     check_same_geometry(&short.geometry, &stored.geometry)?;
     let search = Search::new(short, stored, window);
-    let best = best_shift(&search, search.rows, search.cols, &[]);
+    let best = best_shift(&search, search.rows, search.cols);
     Ok(registration(&short.geometry, best))
 }
 
@@ -231,7 +231,7 @@ pub fn register_moravec_blackwell_pair(
 ) -> Result<(Registration, Registration), LearnerError> {
     check_same_geometry(&a.geometry, &b.geometry)?;
     let search = Search::new(a, b, window);
-    let (ab, ba) = best_shift_pair(&search, search.rows, search.cols, &[]);
+    let (ab, ba) = best_shift_pair(&search, search.rows, search.cols);
     Ok((registration(&a.geometry, ab), registration(&a.geometry, ba)))
 }
 
@@ -246,8 +246,8 @@ fn registration(geometry: &GridGeometry, best: (f64, i32, i32)) -> Registration 
     }
 }
 
-/// The state of one search.
-struct Search<'a> {
+/// The state of one search: the bounds of one pair of grids.
+pub(crate) struct Search<'a> {
     a: &'a MbGrid,
     b: &'a MbGrid,
     rows: (i32, i32),
@@ -259,6 +259,21 @@ struct Search<'a> {
 }
 
 impl<'a> Search<'a> {
+    /// The window's row and column shifts, inclusive.
+    pub(crate) fn window(&self) -> ((i32, i32), (i32, i32)) {
+        (self.rows, self.cols)
+    }
+
+    /// The bounds of `(a, b)` for a search of the window (errors when the geometries differ).
+    pub(crate) fn checked(
+        a: &'a MbGrid,
+        b: &'a MbGrid,
+        window: RegistrationWindow,
+    ) -> Result<Self, LearnerError> {
+        check_same_geometry(&a.geometry, &b.geometry)?;
+        Ok(Self::new(a, b, window))
+    }
+
     fn new(a: &'a MbGrid, b: &'a MbGrid, window: RegistrationWindow) -> Self {
         let g = a.geometry;
         let (mr, mc) = (*window.row_shifts(&g).end(), *window.col_shifts(&g).end());

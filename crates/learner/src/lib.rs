@@ -53,6 +53,7 @@ mod fast_moravec_blackwell;
 mod fast_ternary;
 mod library;
 pub mod library_format;
+mod library_search;
 mod metric;
 mod moravec_blackwell;
 mod registration;
@@ -68,6 +69,7 @@ pub use fast_moravec_blackwell::{
 pub use fast_ternary::TernaryGrid;
 pub use library::{Case, PlaceLibrary, Recognition};
 pub use library_format::{LIBRARY_FORMAT_VERSION, LIBRARY_MAGIC};
+pub use library_search::{nearest_case, nearest_case_exhaustive};
 pub use metric::{Metric, PreparedGrid};
 pub use moravec_blackwell::{MB_MAX_CERTAINTY, MoravecBlackwellMatch, mb_certainty, mb_term};
 pub use registration::{Registration, RegistrationWindow, check_same_geometry, register_naive};

@@ -161,15 +161,31 @@ impl PlaceLibrary {
             }
         }
         let (case_index, registration) = best.ok_or(LearnerError::EmptyLibrary)?;
+        Ok(self.recognition(case_index, registration))
+    }
+
+    /// [`recognize`](Self::recognize), exactly, by a search that visits cases best bound first
+    /// and stops when no remaining case can beat the best found
+    /// ([`nearest_case`](crate::nearest_case)): much faster for large libraries.
+    pub fn recognize_pruned(&self, grid: &EvidenceGrid) -> Result<Recognition, LearnerError> {
+        let short = self.metric.prepare(grid);
+        let found =
+            crate::library_search::nearest_case(self.metric, self.window, &short, &self.prepared)?;
+        let (case_index, registration) = found.ok_or(LearnerError::EmptyLibrary)?;
+        Ok(self.recognition(case_index, registration))
+    }
+
+    /// The recognition of case `case_index` with its registration.
+    fn recognition(&self, case_index: usize, registration: Registration) -> Recognition {
         let case = &self.cases[case_index];
         let (dx, dy) = registration.shift_m(case.grid.geometry());
-        Ok(Recognition {
+        Recognition {
             place: case.place.clone(),
             score: registration.score,
             case_index,
             registration,
             estimated_position: Point2::new(case.position.x + dx, case.position.y + dy),
-        })
+        }
     }
 
     /// The registration of `grid` against every case, in case order.

@@ -135,8 +135,19 @@ impl Metric {
         }
     }
 
+    /// True when `grid` was prepared by this metric (the right kind, and the same `tau`).
+    pub(crate) fn prepared_for(&self, grid: &PreparedGrid) -> bool {
+        match (self, grid) {
+            (Metric::Ternary { tau }, PreparedGrid::Ternary(t)) => {
+                t.tau().to_bits() == tau.to_bits()
+            }
+            (Metric::MoravecBlackwell, PreparedGrid::MoravecBlackwell(_)) => true,
+            _ => false,
+        }
+    }
+
     /// The error for grids prepared otherwise than this metric prepares them.
-    fn mismatch(&self, short: &PreparedGrid, stored: &PreparedGrid) -> LearnerError {
+    pub(crate) fn mismatch(&self, short: &PreparedGrid, stored: &PreparedGrid) -> LearnerError {
         LearnerError::MetricMismatch(format!(
             "grids prepared as {} and {} registered with {}",
             describe(short),

@@ -47,46 +47,54 @@ pub(crate) trait SetBound {
 /// set's best line bound is one look-up.
 #[derive(Debug, Clone)]
 pub(crate) struct LineMax<T> {
-    /// `max[level][i]`: the largest bound of shifts `i .. i + 2^level` (clipped to the window).
-    max: Vec<Vec<T>>,
+    /// Shifts of the window along the line.
+    len: usize,
+    /// `max[level·len + i]`: the largest bound of shifts `i .. i + 2^level` (clipped to the
+    /// window).
+    max: Vec<T>,
 }
 
 impl<T: Copy + PartialOrd> LineMax<T> {
-    /// The maxima of `bounds` over every aligned-or-not run of `2^level` shifts.
+    /// The maxima of `bounds` over every run of `2^level` shifts.
     pub fn new(bounds: Vec<T>) -> Self {
-        let mut max = Vec::with_capacity(TOP_LEVEL + 1);
-        max.push(bounds);
+        let len = bounds.len();
+        let mut max = bounds;
+        max.reserve(len * TOP_LEVEL);
         for level in 1..=TOP_LEVEL {
-            let prev: &Vec<T> = &max[level - 1];
             let half = 1usize << (level - 1);
-            let next = (0..prev.len())
-                .map(|i| match prev.get(i + half) {
-                    Some(&b) if b > prev[i] => b,
-                    _ => prev[i],
-                })
-                .collect();
-            max.push(next);
+            let prev = (level - 1) * len;
+            for i in 0..len {
+                let here = max[prev + i];
+                let next = if i + half < len {
+                    max[prev + i + half]
+                } else {
+                    here
+                };
+                max.push(if next > here { next } else { here });
+            }
         }
-        Self { max }
+        Self { len, max }
     }
 
     /// The largest bound of shifts `start .. start + 2^level` (indices from the window's first
     /// shift, clipped to the window).
     #[inline]
     pub fn get(&self, start: usize, level: usize) -> T {
-        self.max[level][start]
+        debug_assert!(start < self.len);
+        self.max[level * self.len + start]
     }
 }
 
 /// The best shift `(score, d_row, d_col)` of the window `rows × cols` (inclusive ranges) and
-/// its exact score, with `hints` (shifts likely to score well) scored first.
+/// its exact score.
 pub(crate) fn best_shift<B: SetBound>(
     metric: &B,
     rows: (i32, i32),
     cols: (i32, i32),
-    hints: &[(i32, i32)],
 ) -> (f64, i32, i32) {
-    search(metric, rows, cols, hints, false).0
+    let tree = Tree::new(metric, rows, cols, false, None);
+    let tiles = tree.tiles();
+    tree.run(tiles).0.best
 }
 
 /// Both directions of a symmetric metric over a symmetric window (`rows.0 == −rows.1`,
@@ -96,54 +104,36 @@ pub(crate) fn best_shift_pair<B: SetBound>(
     metric: &B,
     rows: (i32, i32),
     cols: (i32, i32),
-    hints: &[(i32, i32)],
 ) -> ((f64, i32, i32), (f64, i32, i32)) {
     debug_assert!(rows.0 == -rows.1 && cols.0 == -cols.1, "symmetric window");
-    let (forward, (score, r, c)) = search(metric, rows, cols, hints, true);
-    (forward, (score, -r, -c))
+    let tree = Tree::new(metric, rows, cols, true, None);
+    let tiles = tree.tiles();
+    let (forward, backward) = tree.run(tiles);
+    let (score, r, c) = backward.best;
+    (forward.best, (score, -r, -c))
 }
 
-/// The search; the second result is the mirrored incumbent (in `a`'s coordinates), meaningful
-/// only when `mirror`.
-fn search<B: SetBound>(
+/// A score that a search must beat: a shift matters only if it scores more than `score`, or
+/// exactly `score` when not `strict`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Floor {
+    pub score: f64,
+    pub strict: bool,
+}
+
+/// [`best_shift`], but only among shifts that beat `floor`: `None` when no shift does. When
+/// some shift does, the result is exactly [`best_shift`]'s (the best shift beats the floor, and
+/// so do all shifts tied with it).
+pub(crate) fn best_shift_above<B: SetBound>(
     metric: &B,
     rows: (i32, i32),
     cols: (i32, i32),
-    hints: &[(i32, i32)],
-    mirror: bool,
-) -> ((f64, i32, i32), (f64, i32, i32)) {
-    let none = Incumbent {
-        best: (f64::NEG_INFINITY, 0, 0),
-        key: (i64::MAX, i32::MAX, i32::MAX),
-    };
-    let mut tree = Tree {
-        metric,
-        rows,
-        cols,
-        mirror,
-        incumbents: [none, none],
-    };
-    for &(r, c) in hints {
-        if tree.clip(r, c, 1).is_some()
-            && let Some(score) = tree.set_bound(r, c, 0)
-        {
-            tree.visit(score, r, c, 0);
-        }
-    }
-    let side = 1i32 << TOP_LEVEL;
-    let mut tiles = Vec::new();
-    for r0 in (rows.0..=rows.1).step_by(side as usize) {
-        for c0 in (cols.0..=cols.1).step_by(side as usize) {
-            if let Some(bound) = tree.set_bound(r0, c0, TOP_LEVEL) {
-                tiles.push((bound, r0, c0));
-            }
-        }
-    }
-    tree.sort(&mut tiles, side);
-    for (bound, r, c) in tiles {
-        tree.visit(bound, r, c, TOP_LEVEL);
-    }
-    (tree.incumbents[0].best, tree.incumbents[1].best)
+    floor: Floor,
+) -> Option<(f64, i32, i32)> {
+    let tree = Tree::new(metric, rows, cols, false, Some(floor));
+    let tiles = tree.tiles();
+    let (best, _) = tree.run(tiles);
+    (best.key != FLOOR_STRICT && best.key != NO_KEY).then_some(best.best)
 }
 
 /// The best `(score, d_row, d_col)` so far for one direction, with its tie-break key.
@@ -185,7 +175,60 @@ impl Ord for OrdF64 {
     }
 }
 
-impl<B: SetBound> Tree<'_, B> {
+/// The keys of an incumbent standing for a floor rather than a shift: every set loses ties
+/// against a strict floor (`FLOOR_STRICT` is below every key), none against a non-strict one.
+const FLOOR_STRICT: (i64, i32, i32) = (i64::MIN, i32::MIN, i32::MIN);
+
+impl<'m, B: SetBound> Tree<'m, B> {
+    fn new(
+        metric: &'m B,
+        rows: (i32, i32),
+        cols: (i32, i32),
+        mirror: bool,
+        floor: Option<Floor>,
+    ) -> Self {
+        let start = match floor {
+            None => Incumbent {
+                best: (f64::NEG_INFINITY, 0, 0),
+                key: NO_KEY,
+            },
+            Some(f) => Incumbent {
+                best: (f.score, 0, 0),
+                key: if f.strict { FLOOR_STRICT } else { NO_KEY },
+            },
+        };
+        Self {
+            metric,
+            rows,
+            cols,
+            mirror,
+            incumbents: [start, start],
+        }
+    }
+
+    /// The bounds of the top-level sets that can beat the incumbents, best first.
+    fn tiles(&self) -> Vec<(f64, i32, i32)> {
+        let side = 1i32 << TOP_LEVEL;
+        let mut tiles = Vec::new();
+        for r0 in (self.rows.0..=self.rows.1).step_by(side as usize) {
+            for c0 in (self.cols.0..=self.cols.1).step_by(side as usize) {
+                if let Some(bound) = self.set_bound(r0, c0, TOP_LEVEL) {
+                    tiles.push((bound, r0, c0));
+                }
+            }
+        }
+        self.sort(&mut tiles, side);
+        tiles
+    }
+
+    /// Searches the top-level sets `tiles` (best first); the incumbents at the end.
+    fn run(mut self, tiles: Vec<(f64, i32, i32)>) -> (Incumbent, Incumbent) {
+        for (bound, r, c) in tiles {
+            self.visit(bound, r, c, TOP_LEVEL);
+        }
+        (self.incumbents[0], self.incumbents[1])
+    }
+
     /// The window's part of the set `[r0, r0 + side) × [c0, c0 + side)`, inclusive, if any.
     fn clip(&self, r0: i32, c0: i32, side: i32) -> Option<(i32, i32, i32, i32)> {
         let (r_lo, r_hi) = (r0.max(self.rows.0), (r0 + side - 1).min(self.rows.1));

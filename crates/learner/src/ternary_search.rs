@@ -16,9 +16,7 @@
 
 use crate::error::LearnerError;
 use crate::fast_ternary::{LEVELS, PAD, TernaryGrid, funnel};
-use crate::registration::{
-    Registration, RegistrationWindow, check_same_geometry, overlap, overlap_cells,
-};
+use crate::registration::{Registration, RegistrationWindow, check_same_geometry, overlap_cells};
 use crate::shift_tree::{LineMax, Need, SetBound, TOP_LEVEL, best_shift, best_shift_pair};
 
 const _: () = assert!(TOP_LEVEL == LEVELS, "one dilation level per tree level");
@@ -42,14 +40,31 @@ pub fn register_ternary(
     stored: &TernaryGrid,
     window: RegistrationWindow,
 ) -> Result<Registration, LearnerError> {
-    check_same_geometry(&short.geometry, &stored.geometry)?;
-    if short.tau.to_bits() != stored.tau.to_bits() {
+    check_pair(short, stored)?;
+    Ok(register_with_tier(short, stored, window, Tier::detect()))
+}
+
+/// The bounds of `(short, stored)` for a search of the window, after the checks of
+/// [`register_ternary`].
+pub(crate) fn search_bounds<'a>(
+    short: &'a TernaryGrid,
+    stored: &'a TernaryGrid,
+    window: RegistrationWindow,
+) -> Result<Search<'a>, LearnerError> {
+    check_pair(short, stored)?;
+    Ok(Search::new(short, stored, window, Tier::detect()))
+}
+
+/// Errors unless two grids share geometry and threshold.
+fn check_pair(a: &TernaryGrid, b: &TernaryGrid) -> Result<(), LearnerError> {
+    check_same_geometry(&a.geometry, &b.geometry)?;
+    if a.tau.to_bits() != b.tau.to_bits() {
         return Err(LearnerError::MetricMismatch(format!(
             "ternary grids prepared with tau {} and {}",
-            short.tau, stored.tau
+            a.tau, b.tau
         )));
     }
-    Ok(register_with_tier(short, stored, window, Tier::detect()))
+    Ok(())
 }
 
 /// [`register_ternary`] with a given kernel variant (the tests run every variant).
@@ -60,7 +75,7 @@ fn register_with_tier(
     tier: Tier,
 ) -> Registration {
     let search = Search::new(short, stored, window, tier);
-    let best = best_shift(&search, search.rows, search.cols, &[]);
+    let best = best_shift(&search, search.rows, search.cols);
     registration(&short.geometry, best)
 }
 
@@ -78,13 +93,7 @@ pub fn register_ternary_pair(
     b: &TernaryGrid,
     window: RegistrationWindow,
 ) -> Result<(Registration, Registration), LearnerError> {
-    check_same_geometry(&a.geometry, &b.geometry)?;
-    if a.tau.to_bits() != b.tau.to_bits() {
-        return Err(LearnerError::MetricMismatch(format!(
-            "ternary grids prepared with tau {} and {}",
-            a.tau, b.tau
-        )));
-    }
+    check_pair(a, b)?;
     Ok(pair_with_tier(a, b, window, Tier::detect()))
 }
 
@@ -96,7 +105,7 @@ fn pair_with_tier(
     tier: Tier,
 ) -> (Registration, Registration) {
     let search = Search::new(a, b, window, tier);
-    let (ab, ba) = best_shift_pair(&search, search.rows, search.cols, &[]);
+    let (ab, ba) = best_shift_pair(&search, search.rows, search.cols);
     (registration(&a.geometry, ab), registration(&a.geometry, ba))
 }
 
@@ -165,8 +174,8 @@ struct Job {
     level: usize,
 }
 
-/// The state of one search.
-struct Search<'a> {
+/// The state of one search: the bounds of one pair of grids.
+pub(crate) struct Search<'a> {
     a: &'a TernaryGrid,
     b: &'a TernaryGrid,
     /// Row and column shifts of the window, inclusive.
@@ -179,25 +188,36 @@ struct Search<'a> {
 }
 
 /// `Σ min(occA, occB) + min(emptyA, emptyB)` over the overlapping lines, for every shift from
-/// `-m` to `m`.
+/// `-m` to `m` (`m < len`).
+///
+/// Computed line by line of `a`, each adding its term to every shift at once against `b`'s
+/// counts padded with `m` zero lines each side (a count is never negative, so a padding line
+/// adds `min(x, 0) = 0`): plain loops over contiguous slices, no reductions, so that the
+/// caller's CPU features vectorise them.
 #[inline(always)]
 fn line_bounds_kernel(m: i32, a: (&[i32], &[i32]), b: (&[i32], &[i32])) -> Vec<i64> {
     let len = a.0.len();
-    let mut out = Vec::with_capacity(2 * m as usize + 1);
-    // Plain loops (no closures), so that the caller's CPU features apply to every line.
-    for d in -m..=m {
-        let (lo, hi) = overlap(d, len);
-        let j = (lo as i64 + i64::from(d)) as usize;
-        let n = hi - lo;
-        let (a_occ, a_emp) = (&a.0[lo..hi], &a.1[lo..hi]);
-        let (b_occ, b_emp) = (&b.0[j..j + n], &b.1[j..j + n]);
-        let mut sum = 0i32;
-        for i in 0..n {
-            sum += a_occ[i].min(b_occ[i]) + a_emp[i].min(b_emp[i]);
+    let m = m as usize;
+    let width = 2 * m + 1;
+    let pad = |v: &[i32]| {
+        let mut out = vec![0i32; len + 2 * m];
+        out[m..m + len].copy_from_slice(v);
+        out
+    };
+    let (b_occ, b_emp) = (pad(b.0), pad(b.1));
+    let mut sums = vec![0i32; width];
+    for i in 0..len {
+        let (occ, emp) = (a.0[i], a.1[i]);
+        if occ == 0 && emp == 0 {
+            continue;
         }
-        out.push(i64::from(sum));
+        // Line i of `a` meets line i + d of `b`: padded index i + d + m.
+        let (bo, be) = (&b_occ[i..i + width], &b_emp[i..i + width]);
+        for k in 0..width {
+            sums[k] += occ.min(bo[k]) + emp.min(be[k]);
+        }
     }
-    out
+    sums.into_iter().map(i64::from).collect()
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -225,6 +245,11 @@ fn line_bounds(tier: Tier, m: i32, a: (&[i32], &[i32]), b: (&[i32], &[i32])) -> 
 }
 
 impl<'a> Search<'a> {
+    /// The window's row and column shifts, inclusive.
+    pub(crate) fn window(&self) -> ((i32, i32), (i32, i32)) {
+        (self.rows, self.cols)
+    }
+
     fn new(a: &'a TernaryGrid, b: &'a TernaryGrid, window: RegistrationWindow, tier: Tier) -> Self {
         let g = &a.geometry;
         let (mr, mc) = (*window.row_shifts(g).end(), *window.col_shifts(g).end());

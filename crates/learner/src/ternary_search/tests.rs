@@ -1,6 +1,6 @@
 //! Unit tests of the ternary fast path: bounds, kernels and agreement with the naive loop.
 use super::*;
-use crate::registration::register_naive;
+use crate::registration::{overlap, register_naive};
 use crate::ternary::TernaryMatch;
 use placelearn_grid::{EvidenceGrid, GridGeometry, Point2};
 
