@@ -25,6 +25,9 @@ pub struct Args {
     /// thread, per metric, same place and different place.
     #[arg(long)]
     pairs: bool,
+    /// With --pairs: the ternary match only (Moravec/Blackwell takes about a minute).
+    #[arg(long, requires = "pairs")]
+    ternary_only: bool,
     /// Instead of the table: write the office's 36 grids as CSV (ternary classes and log-odds)
     /// into this folder, for tools/scipy_correlate.py.
     #[arg(long, value_name = "DIR")]
@@ -33,6 +36,10 @@ pub struct Args {
     /// against the search that prunes across cases.
     #[arg(long)]
     library: bool,
+    /// Instead of the table: cost curves, time and memory against number of grids (36 … 1152)
+    /// and against grid side (64, 128, 256 cells), with fitted exponents.
+    #[arg(long)]
+    scaling: bool,
 }
 
 /// Median wall time of `reps` calls of `f`.
@@ -60,13 +67,21 @@ pub fn run(args: Args, root: &Path) -> anyhow::Result<()> {
         let dataset = build_dataset(&env, &settings, 1995, &Silent)?;
         return crate::export_grids::run(&dataset, dir);
     }
+    if args.scaling {
+        return crate::bench_scaling::run(&env, &settings);
+    }
     if args.library {
         return crate::bench_library::run(&env, &settings, 3);
     }
     if args.pairs {
         let dataset = build_dataset(&env, &settings, 1995, &Silent)?;
         let window = RegistrationWindow::half_grid(&settings.grid.geometry());
-        return crate::bench_pairs::run(&dataset, window, 3);
+        let metrics: &[Metric] = if args.ternary_only {
+            &[Metric::default()]
+        } else {
+            &[Metric::default(), Metric::MoravecBlackwell]
+        };
+        return crate::bench_pairs::run(&dataset, window, 3, metrics);
     }
     let place = env.place("lower-left-room")?;
     let mut rng = rng_for(1, &[1]);

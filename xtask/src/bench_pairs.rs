@@ -103,13 +103,18 @@ fn pair_search_times(
 /// Prints, for each metric, the distribution of per-pair times and the whole matrix's time on
 /// this thread (one `register` call per ordered pair, and, where the metric has one, the pair
 /// search that registers both directions at once).
-pub fn run(dataset: &Dataset, window: RegistrationWindow, reps: usize) -> anyhow::Result<()> {
+pub fn run(
+    dataset: &Dataset,
+    window: RegistrationWindow,
+    reps: usize,
+    metrics: &[Metric],
+) -> anyhow::Result<()> {
     let n = dataset.grids.len();
     println!(
         "score matrix of {n} grids on one thread (window ±{}×±{}, best of {reps} per pair):",
         window.max_shift_rows, window.max_shift_cols
     );
-    for metric in [Metric::default(), Metric::MoravecBlackwell] {
+    for &metric in metrics {
         let prepared: Vec<_> = dataset
             .grids
             .iter()

@@ -3,6 +3,7 @@
 mod bench;
 mod bench_library;
 mod bench_pairs;
+mod bench_scaling;
 mod export_grids;
 mod reproduce_figures;
 

@@ -142,6 +142,16 @@ impl MbGrid {
         &self.geometry
     }
 
+    /// Bytes held on the heap by this prepared grid (certainties, cell lists, window extremes).
+    pub fn heap_bytes(&self) -> usize {
+        use std::mem::size_of;
+        self.cert.len() * size_of::<f64>()
+            + self.cells.len() * size_of::<(u32, f64)>()
+            + self.first.len() * size_of::<u32>()
+            + (self.row_h.len() + self.col_h.len() + self.h_suffix.len()) * size_of::<f64>()
+            + self.windows.iter().map(Vec::len).sum::<usize>() * size_of::<[f32; 2]>()
+    }
+
     /// Number of cells off the prior.
     pub fn touched_cells(&self) -> usize {
         self.cells.len()

@@ -157,6 +157,19 @@ impl TernaryGrid {
             .sum()
     }
 
+    /// Bytes held on the heap by this prepared grid (its planes and counts).
+    pub fn heap_bytes(&self) -> usize {
+        let planes: usize = self.base.iter().map(Vec::len).sum::<usize>()
+            + self
+                .levels
+                .iter()
+                .flat_map(|l| l.iter().map(Vec::len))
+                .sum::<usize>();
+        let counts =
+            self.row_occ.len() + self.row_emp.len() + self.col_occ.len() + self.col_emp.len();
+        planes * std::mem::size_of::<u64>() + counts * std::mem::size_of::<i32>()
+    }
+
     /// Number of confident-occupied cells.
     pub fn occupied_cells(&self) -> usize {
         self.row_occ.iter().map(|&n| n as usize).sum()

@@ -44,6 +44,14 @@ pub enum PreparedGrid {
 }
 
 impl PreparedGrid {
+    /// Bytes held on the heap by the prepared grid.
+    pub fn heap_bytes(&self) -> usize {
+        match self {
+            PreparedGrid::Ternary(t) => t.heap_bytes(),
+            PreparedGrid::MoravecBlackwell(m) => m.heap_bytes(),
+        }
+    }
+
     /// The geometry of the grid it was prepared from.
     pub fn geometry(&self) -> &GridGeometry {
         match self {
