@@ -14,11 +14,16 @@
 //! rounding of the sums, so pruning never changes the result.
 
 use crate::error::LearnerError;
+use crate::fast_ternary::TernaryGrid;
 use crate::moravec_blackwell::{mb_certainty, mb_term};
 use crate::registration::{
     Registration, RegistrationWindow, check_same_geometry, overlap, overlap_cells,
 };
-use crate::shift_tree::{Need, SetBound, TOP_LEVEL, best_shift, best_shift_pair};
+use crate::shift_tree::{
+    LineMax, Need, SetBound, TOP_LEVEL, best_shift_hinted, best_shift_pair_hinted,
+};
+use crate::ternary::DEFAULT_TAU;
+use crate::ternary_search::register_ternary_pair;
 use placelearn_grid::{EvidenceGrid, GridGeometry};
 use std::sync::OnceLock;
 
@@ -30,7 +35,8 @@ const TANGENTS: usize = 256;
 
 /// A grid prepared for Moravec/Blackwell registration: certainties, the cells off the prior, and
 /// the largest and smallest certainty of every square window of side 2, 4, 8 and 16 (about 50
-/// bytes per cell of the grid padded by 16 rows and columns: 300 KB for a 64 × 64 grid).
+/// bytes per cell of the grid padded by 16 rows and columns: 300 KB for a 64 × 64 grid), and
+/// the grid prepared for the ternary match, whose registration gives the search its first shift.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MbGrid {
     geometry: GridGeometry,
@@ -48,6 +54,9 @@ pub struct MbGrid {
     /// Per level (side `2^(l+1)`): window `[maximum, minimum]`, rounded outward to `f32`, at
     /// `(y + PAD)·(cols + PAD) + x + PAD` for windows starting at `y, x ≥ −PAD`.
     windows: Vec<Vec<[f32; 2]>>,
+    /// The grid prepared for the ternary match (τ = 2/3): its registration, a hundred times
+    /// cheaper, gives the search a good first shift to score.
+    ternary: TernaryGrid,
 }
 
 fn round_up(v: f64) -> f32 {
@@ -134,6 +143,7 @@ impl MbGrid {
             col_h,
             h_suffix,
             windows,
+            ternary: TernaryGrid::build(grid, DEFAULT_TAU),
         }
     }
 
@@ -150,6 +160,7 @@ impl MbGrid {
             + self.first.len() * size_of::<u32>()
             + (self.row_h.len() + self.col_h.len() + self.h_suffix.len()) * size_of::<f64>()
             + self.windows.iter().map(Vec::len).sum::<usize>() * size_of::<[f32; 2]>()
+            + self.ternary.heap_bytes()
     }
 
     /// Number of cells off the prior.
@@ -219,7 +230,12 @@ pub fn register_moravec_blackwell(
 ) -> Result<Registration, LearnerError> {
     check_same_geometry(&short.geometry, &stored.geometry)?;
     let search = Search::new(short, stored, window);
-    let best = best_shift(&search, search.rows, search.cols);
+    let best = best_shift_hinted(
+        &search,
+        search.rows,
+        search.cols,
+        &hint(short, stored, window),
+    );
     Ok(registration(&short.geometry, best))
 }
 
@@ -241,8 +257,17 @@ pub fn register_moravec_blackwell_pair(
 ) -> Result<(Registration, Registration), LearnerError> {
     check_same_geometry(&a.geometry, &b.geometry)?;
     let search = Search::new(a, b, window);
-    let (ab, ba) = best_shift_pair(&search, search.rows, search.cols);
+    let (ab, ba) = best_shift_pair_hinted(&search, search.rows, search.cols, &hint(a, b, window));
     Ok((registration(&a.geometry, ab), registration(&a.geometry, ba)))
+}
+
+/// A shift likely to score well, scored first so that the search starts with a good incumbent
+/// (the result does not depend on it): the ternary match's best shift, found a hundred times
+/// faster; it is most often the Moravec/Blackwell one or near it.
+fn hint(a: &MbGrid, b: &MbGrid, window: RegistrationWindow) -> Vec<(i32, i32)> {
+    register_ternary_pair(&a.ternary, &b.ternary, window)
+        .map(|(r, _)| vec![(r.shift_rows, r.shift_cols)])
+        .unwrap_or_default()
 }
 
 /// The registration of a search's best `(score, d_row, d_col)`.
@@ -262,8 +287,8 @@ pub(crate) struct Search<'a> {
     b: &'a MbGrid,
     rows: (i32, i32),
     cols: (i32, i32),
-    row_bound: Vec<f64>,
-    col_bound: Vec<f64>,
+    row_bound: LineMax<f64>,
+    col_bound: LineMax<f64>,
     margin: f64,
     table: &'static [(f64, f64); TANGENTS],
 }
@@ -293,8 +318,8 @@ impl<'a> Search<'a> {
             b,
             rows: (-mr, mr),
             cols: (-mc, mc),
-            row_bound: line_bounds(mr, &a.row_h, &b.row_h),
-            col_bound: line_bounds(mc, &a.col_h, &b.col_h),
+            row_bound: LineMax::new(line_bounds(mr, &a.row_h, &b.row_h)),
+            col_bound: LineMax::new(line_bounds(mc, &a.col_h, &b.col_h)),
             // Each term lies in [log2(1 − MAX²), 1], |term| < 21; rounding of a sum of n terms
             // (or of n tangent bounds) is below n·ε·Σ|t| ≤ 21·n²·ε. Twice that, plus a constant,
             // is safe.
@@ -376,18 +401,8 @@ impl<'a> Search<'a> {
 impl SetBound for Search<'_> {
     fn bound(&self, r0: i32, c0: i32, level: usize, need: Need) -> Option<f64> {
         let side = 1i32 << level;
-        let rows = (r0.max(self.rows.0) - self.rows.0) as usize
-            ..=((r0 + side - 1).min(self.rows.1) - self.rows.0) as usize;
-        let cols = (c0.max(self.cols.0) - self.cols.0) as usize
-            ..=((c0 + side - 1).min(self.cols.1) - self.cols.0) as usize;
-        let row_max = self.row_bound[rows]
-            .iter()
-            .copied()
-            .fold(f64::NEG_INFINITY, f64::max);
-        let col_max = self.col_bound[cols]
-            .iter()
-            .copied()
-            .fold(f64::NEG_INFINITY, f64::max);
+        let row_max = self.row_bound.get((r0 - self.rows.0) as usize, level);
+        let col_max = self.col_bound.get((c0 - self.cols.0) as usize, level);
         if need.hopeless(row_max.min(col_max) + self.margin) {
             return None;
         }

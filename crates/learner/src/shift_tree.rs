@@ -92,7 +92,19 @@ pub(crate) fn best_shift<B: SetBound>(
     rows: (i32, i32),
     cols: (i32, i32),
 ) -> (f64, i32, i32) {
-    let tree = Tree::new(metric, rows, cols, false, None);
+    best_shift_hinted(metric, rows, cols, &[])
+}
+
+/// [`best_shift`], scoring the shifts `hints` (likely good ones) first, so that the search
+/// starts with a good incumbent; the result is the same.
+pub(crate) fn best_shift_hinted<B: SetBound>(
+    metric: &B,
+    rows: (i32, i32),
+    cols: (i32, i32),
+    hints: &[(i32, i32)],
+) -> (f64, i32, i32) {
+    let mut tree = Tree::new(metric, rows, cols, false, None);
+    tree.score_hints(hints);
     let tiles = tree.tiles();
     tree.run(tiles).0.best
 }
@@ -105,8 +117,20 @@ pub(crate) fn best_shift_pair<B: SetBound>(
     rows: (i32, i32),
     cols: (i32, i32),
 ) -> ((f64, i32, i32), (f64, i32, i32)) {
+    best_shift_pair_hinted(metric, rows, cols, &[])
+}
+
+/// [`best_shift_pair`], scoring the shifts `hints` (likely good ones, in `a`'s coordinates)
+/// first, so that the search starts with a good incumbent; the result is the same.
+pub(crate) fn best_shift_pair_hinted<B: SetBound>(
+    metric: &B,
+    rows: (i32, i32),
+    cols: (i32, i32),
+    hints: &[(i32, i32)],
+) -> ((f64, i32, i32), (f64, i32, i32)) {
     debug_assert!(rows.0 == -rows.1 && cols.0 == -cols.1, "symmetric window");
-    let tree = Tree::new(metric, rows, cols, true, None);
+    let mut tree = Tree::new(metric, rows, cols, true, None);
+    tree.score_hints(hints);
     let tiles = tree.tiles();
     let (forward, backward) = tree.run(tiles);
     let (score, r, c) = backward.best;
@@ -203,6 +227,17 @@ impl<'m, B: SetBound> Tree<'m, B> {
             cols,
             mirror,
             incumbents: [start, start],
+        }
+    }
+
+    /// Scores the single shifts `hints` (those inside the window) as incumbents.
+    fn score_hints(&mut self, hints: &[(i32, i32)]) {
+        for &(r, c) in hints {
+            if self.clip(r, c, 1).is_some()
+                && let Some(score) = self.set_bound(r, c, 0)
+            {
+                self.visit(score, r, c, 0);
+            }
         }
     }
 

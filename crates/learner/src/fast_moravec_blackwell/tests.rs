@@ -85,8 +85,8 @@ fn set_bounds_bound_every_shift_of_the_set_and_are_exact_for_one_shift() {
         b: &b,
         rows: (-20, 20),
         cols: (-25, 25),
-        row_bound: line_bounds(20, &a.row_h, &b.row_h),
-        col_bound: line_bounds(25, &a.col_h, &b.col_h),
+        row_bound: LineMax::new(line_bounds(20, &a.row_h, &b.row_h)),
+        col_bound: LineMax::new(line_bounds(25, &a.col_h, &b.col_h)),
         margin: 1e-9,
         table: tangents(),
     };
