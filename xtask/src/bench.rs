@@ -17,6 +17,25 @@ pub struct Args {
     /// Repetitions of each timed operation (the median is reported).
     #[arg(long, default_value_t = 15)]
     reps: usize,
+    /// Instead of the table: the time of every ordered pair of the office's score matrix on one
+    /// thread, per metric, same place and different place.
+    #[arg(long)]
+    pairs: bool,
+    /// With --pairs: the ternary match only (Moravec/Blackwell takes about a minute).
+    #[arg(long, requires = "pairs")]
+    ternary_only: bool,
+    /// Instead of the table: write the office's 36 grids as CSV (ternary classes and log-odds)
+    /// into this folder, for tools/scipy_correlate.py.
+    #[arg(long, value_name = "DIR")]
+    export_grids: Option<std::path::PathBuf>,
+    /// Instead of the table: recognition against 100, 1 000 and 10 000 stored cases, exhaustive
+    /// against the search that prunes across cases.
+    #[arg(long)]
+    library: bool,
+    /// Instead of the table: cost curves, time and memory against number of grids (36 … 1152)
+    /// and against grid side (64, 128, 256 cells), with fitted exponents.
+    #[arg(long)]
+    scaling: bool,
 }
 
 /// Median wall time of `reps` calls of `f`.
@@ -40,7 +59,28 @@ pub fn run(args: Args, root: &Path) -> anyhow::Result<()> {
     let env = load_environment(&root.join("configs/office.toml"))?;
     let raw = Settings::default();
     let places: Vec<&str> = raw.protocol.places.iter().map(String::as_str).collect();
-    let settings = raw.check(&places)?;
+    let mut one = raw.clone();
+    one.protocol.datasets = 1;
+    let settings = one.check(&places)?;
+    if let Some(dir) = &args.export_grids {
+        let dataset = build_dataset(&env, &settings, 1995, &Silent)?;
+        return crate::export_grids::run(&dataset, dir);
+    }
+    if args.scaling {
+        return crate::bench_scaling::run(&env, &one);
+    }
+    if args.library {
+        return crate::bench_library::run(&env, &one, 3);
+    }
+    if args.pairs {
+        let dataset = build_dataset(&env, &settings, 1995, &Silent)?;
+        let metrics: &[Metric] = if args.ternary_only {
+            &[Metric::default()]
+        } else {
+            &[Metric::default(), Metric::MoravecBlackwell]
+        };
+        return crate::bench_pairs::run(&dataset, settings.window(), 3, metrics);
+    }
     // Grid 0 of the lower-left room, as the experiments draw it.
     let place = env.place_index("lower-left-room")?;
     let plan = ScanPlan::for_grid(&env, &settings, 1995, place, 0)?;

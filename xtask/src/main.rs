@@ -1,6 +1,10 @@
 //! Project chores, run as `cargo xtask <command>`. `main` only dispatches; one module per command.
 
 mod bench;
+mod bench_library;
+mod bench_pairs;
+mod bench_scaling;
+mod export_grids;
 mod reproduce_figures;
 
 use clap::{Parser, Subcommand};

@@ -1,6 +1,6 @@
 //! `cargo xtask reproduce-figures`: the paper's studies at full scale into `results/`, or the
 //! quick version into `results/quick/`; `--check` reruns the quick version in a scratch folder
-//! and fails if any CSV differs from the committed `results/quick/`.
+//! and fails if any CSV or the report differs from the committed `results/quick/`.
 
 use anyhow::{Context, bail};
 use placelearn_harness::progress::TerminalProgress;
@@ -15,7 +15,7 @@ pub struct Args {
     /// Run the reduced version (fewer runs, smaller pools) into results/quick/.
     #[arg(long)]
     quick: bool,
-    /// Rerun the quick version and compare its CSVs with the committed results/quick/.
+    /// Rerun the quick version and compare its CSVs and REPORT.md with the committed results/quick/.
     #[arg(long, conflicts_with = "quick")]
     check: bool,
     /// Recompute conditions that an interrupted earlier run already finished.
@@ -57,7 +57,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let mut differ = Vec::new();
         for entry in std::fs::read_dir(&scratch)? {
             let path = entry?.path();
-            if path.extension().is_some_and(|e| e == "csv") {
+            // Every CSV and the report: both are pure functions of code and seeds (wall
+            // times, which are not, live in timings.csv).
+            let name = path.file_name().map(|n| n.to_string_lossy().into_owned());
+            let compared = path.extension().is_some_and(|e| e == "csv")
+                || name.as_deref() == Some("REPORT.md");
+            if compared && name.as_deref() != Some("timings.csv") {
                 let name = path.file_name().expect("file name");
                 let fresh = std::fs::read(&path)?;
                 let old = std::fs::read(committed.join(name)).with_context(|| {

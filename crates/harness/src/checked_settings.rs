@@ -165,6 +165,15 @@ impl Settings {
         Ok(simulation)
     }
 
+    /// [`check`](Self::check) against the places of `env`.
+    pub fn check_in(
+        &self,
+        env: &placelearn_sim::Environment,
+    ) -> Result<CheckedSettings, SettingsError> {
+        let names: Vec<&str> = env.places().iter().map(|p| p.name.as_str()).collect();
+        self.check(&names)
+    }
+
     /// Checks every value and the consistency of the protocol against the environment's place
     /// names `known_places`.
     pub fn check(&self, known_places: &[&str]) -> Result<CheckedSettings, SettingsError> {

@@ -49,6 +49,7 @@ mod settings_error;
 mod statistics;
 mod study_runner;
 mod study_summary;
+mod synthetic_library;
 mod toml_file;
 mod words;
 
@@ -91,4 +92,5 @@ pub use settings_error::SettingsError;
 pub use statistics::{Estimate, PairedDifference, RunningStats, crossover, t_quantile_975};
 pub use study_runner::{RunOptions, StudyOutcome, StudyResults, StudyRunner, partial_dir};
 pub use study_summary::{ConditionSummary, condition_words, summarise};
+pub use synthetic_library::{MAX_SHIFT_CELLS as SYNTHETIC_MAX_SHIFT_CELLS, perturbed_copies};
 pub use toml_file::{load_toml, parse_toml};

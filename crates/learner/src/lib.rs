@@ -9,7 +9,10 @@
 //!   [`Registration`] much faster: both run an exact branch and bound over the window's shifts,
 //!   bounding whole square sets of shifts at once from dilated and eroded copies of the stored
 //!   grid (see those two functions). [`Metric::prepare`] and [`Metric::register`] dispatch to
-//!   them so that each grid is prepared once.
+//!   them so that each grid is prepared once. Both metrics are symmetric (the score of `(a, b)`
+//!   at shift `t` is that of `(b, a)` at `−t`), so [`register_ternary_pair`],
+//!   [`register_moravec_blackwell_pair`] and [`Metric::register_pair`] return both directions
+//!   from one search.
 //! - Under compass error, registration also searches rotations of the short-term grid about
 //!   its centre ([`RotationWindow`]): [`register_rotated_naive`] is the reference,
 //!   [`Metric::prepare_rotations`] and [`Metric::register_rotated`] the fast exact path (for the
@@ -57,6 +60,7 @@ mod fast_ternary;
 mod library;
 pub mod library_format;
 mod library_rotation;
+mod library_search;
 mod metric;
 mod moravec_blackwell;
 mod nearest_case;
@@ -71,11 +75,14 @@ mod ternary_search;
 
 pub use cell_match::CellMatch;
 pub use error::LearnerError;
-pub use fast_moravec_blackwell::{MbGrid, register_moravec_blackwell};
+pub use fast_moravec_blackwell::{
+    MbGrid, register_moravec_blackwell, register_moravec_blackwell_pair,
+};
 pub use fast_ternary::TernaryGrid;
 pub use library::{Case, PlaceLibrary, Recognition};
 pub use library_format::{LIBRARY_FORMAT_VERSION, LIBRARY_MAGIC};
 pub use library_rotation::RotatedRecognition;
+pub use library_search::{nearest_case, nearest_case_exhaustive};
 pub use metric::{Metric, PreparedGrid};
 pub use moravec_blackwell::{MB_MAX_CERTAINTY, MoravecBlackwellMatch, mb_certainty, mb_term};
 pub use nearest_case::{NearestCase, estimated_position};
@@ -86,4 +93,4 @@ pub use rotation_window::{MAX_ROTATION_STEPS, RotationCandidate, RotationWindow}
 pub use ternary::{
     DEFAULT_TAU, TernaryMatch, classify, classify_with_threshold, log_odds_threshold, validate_tau,
 };
-pub use ternary_search::register_ternary;
+pub use ternary_search::{register_ternary, register_ternary_pair};

@@ -2,12 +2,14 @@
 
 use crate::cell_match::CellMatch;
 use crate::error::LearnerError;
-use crate::fast_moravec_blackwell::{MbGrid, register_moravec_blackwell};
+use crate::fast_moravec_blackwell::{
+    MbGrid, register_moravec_blackwell, register_moravec_blackwell_pair,
+};
 use crate::fast_ternary::TernaryGrid;
 use crate::moravec_blackwell::MoravecBlackwellMatch;
 use crate::registration::{Registration, RegistrationWindow};
 use crate::ternary::{DEFAULT_TAU, TernaryMatch, validate_tau};
-use crate::ternary_search::register_ternary;
+use crate::ternary_search::{register_ternary, register_ternary_pair};
 use placelearn_grid::{EvidenceGrid, GridGeometry};
 
 /// Which cell match scores a pair of grids: the paper's ternary F or, for comparison, the
@@ -40,6 +42,14 @@ pub enum PreparedGrid {
 }
 
 impl PreparedGrid {
+    /// Bytes held on the heap by the prepared grid.
+    pub fn heap_bytes(&self) -> usize {
+        match self {
+            PreparedGrid::Ternary(t) => t.heap_bytes(),
+            PreparedGrid::MoravecBlackwell(m) => m.heap_bytes(),
+        }
+    }
+
     /// The geometry of the grid it was prepared from.
     pub fn geometry(&self) -> &GridGeometry {
         match self {
@@ -100,13 +110,56 @@ impl Metric {
                 PreparedGrid::MoravecBlackwell(a),
                 PreparedGrid::MoravecBlackwell(b),
             ) => register_moravec_blackwell(a, b, window),
-            _ => Err(LearnerError::MetricMismatch(format!(
-                "grids prepared as {} and {} registered with {}",
-                describe(short),
-                describe(stored),
-                self.label()
-            ))),
+            _ => Err(self.mismatch(short, stored)),
         }
+    }
+
+    /// Registers two grids prepared by this metric both ways with one search:
+    /// `(self.register(a, b, window), self.register(b, a, window))`, exactly, for about the cost
+    /// of one (see [`register_ternary_pair`] and [`register_moravec_blackwell_pair`]).
+    ///
+    /// Errors as [`Metric::register`].
+    pub fn register_pair(
+        &self,
+        a: &PreparedGrid,
+        b: &PreparedGrid,
+        window: RegistrationWindow,
+    ) -> Result<(Registration, Registration), LearnerError> {
+        self.validate()?;
+        match (self, a, b) {
+            (Metric::Ternary { tau }, PreparedGrid::Ternary(x), PreparedGrid::Ternary(y))
+                if x.tau().to_bits() == tau.to_bits() && y.tau().to_bits() == tau.to_bits() =>
+            {
+                register_ternary_pair(x, y, window)
+            }
+            (
+                Metric::MoravecBlackwell,
+                PreparedGrid::MoravecBlackwell(x),
+                PreparedGrid::MoravecBlackwell(y),
+            ) => register_moravec_blackwell_pair(x, y, window),
+            _ => Err(self.mismatch(a, b)),
+        }
+    }
+
+    /// True when `grid` was prepared by this metric (the right kind, and the same `tau`).
+    pub(crate) fn prepared_for(&self, grid: &PreparedGrid) -> bool {
+        match (self, grid) {
+            (Metric::Ternary { tau }, PreparedGrid::Ternary(t)) => {
+                t.tau().to_bits() == tau.to_bits()
+            }
+            (Metric::MoravecBlackwell, PreparedGrid::MoravecBlackwell(_)) => true,
+            _ => false,
+        }
+    }
+
+    /// The error for grids prepared otherwise than this metric prepares them.
+    pub(crate) fn mismatch(&self, short: &PreparedGrid, stored: &PreparedGrid) -> LearnerError {
+        LearnerError::MetricMismatch(format!(
+            "grids prepared as {} and {} registered with {}",
+            describe(short),
+            describe(stored),
+            self.label()
+        ))
     }
 
     /// Prepares both grids and registers them (for one-off pairs).
@@ -168,6 +221,11 @@ mod tests {
         let mb = Metric::MoravecBlackwell;
         let err = t.register(&t.prepare(&g), &mb.prepare(&g), w).unwrap_err();
         assert!(matches!(err, LearnerError::MetricMismatch(_)), "{err}");
+        let err = mb
+            .register_pair(&t.prepare(&g), &t.prepare(&g), w)
+            .unwrap_err();
+        assert!(matches!(err, LearnerError::MetricMismatch(_)), "{err}");
+        assert!(t.register_pair(&t.prepare(&g), &t.prepare(&g), w).is_ok());
         let other = Metric::Ternary { tau: 0.5 };
         assert!(
             t.register(&other.prepare(&g), &other.prepare(&g), w)

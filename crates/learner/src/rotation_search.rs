@@ -26,7 +26,7 @@ use crate::registration::{Registration, RegistrationWindow, overlap_cells};
 use crate::rotated_registration::RotatedRegistration;
 use crate::rotation_window::RotationCandidate;
 use crate::shift_tree::{Need, SetBound, TOP_LEVEL, best_shift};
-use crate::ternary_search::pair_bounds;
+use crate::ternary_search::search_bounds;
 
 /// Any score will do: no pruning.
 const NO_PRUNING: Need = Need {
@@ -137,7 +137,7 @@ pub(crate) fn register_rotated_ternary(
     let mut plans = short
         .iter()
         .map(|&(rotation, grid)| {
-            let bounds = pair_bounds(grid, stored, window)?;
+            let bounds = search_bounds(grid, stored, window)?;
             Ok(RotationPlan::new(rotation, bounds, rows, cols))
         })
         .collect::<Result<Vec<_>, LearnerError>>()?;
