@@ -22,6 +22,20 @@ pub enum LearnerError {
     /// Two prepared grids were prepared for different metrics (or thresholds).
     #[error("metric mismatch: {0}")]
     MetricMismatch(String),
+    /// A reading-based method was given a case without sonar readings.
+    #[error("the case has no sonar readings: a reading-based method needs the raw readings")]
+    MissingReadings,
+    /// Two descriptors (or a descriptor and a stored model) differ in size, e.g. in bearing
+    /// bins, rings or sectors.
+    #[error("descriptor mismatch: {0}")]
+    DescriptorMismatch(String),
+    /// No stored case shares a bearing bin with the case to recognise, so none can be compared.
+    #[error("no stored case shares a bearing bin with the case to recognise")]
+    NoComparableCase,
+    /// A numerical method lost the exactness it promises (e.g. an FFT score too far from an
+    /// integer to round safely).
+    #[error("numerical error: {0}")]
+    Numerical(String),
     /// Recognition was asked of a library without cases.
     #[error("the place library is empty: add at least one case before recognising")]
     EmptyLibrary,

@@ -12,6 +12,10 @@
 //!   them so that each grid is prepared once.
 //! - [`PlaceLibrary`] learns by storing cases and recognises by registered score; it saves to and
 //!   loads from a versioned binary format ([`library_format`]).
+//! - [`baselines`]: the methods it is compared with (ELDEN-style means and variances of raw
+//!   readings, Scan Context-style polar descriptors, F by FFT correlation), and the library
+//!   itself, behind one [`PlaceRecognizer`] trait over [`SensedCase`]s; [`RecognizerSpec`]
+//!   names one as configuration.
 //!
 //! Shift `(d_row, d_col)` compares short-term cell `(r, c)` with stored cell
 //! `(r + d_row, c + d_col)`; only overlapping cells count.
@@ -44,6 +48,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod baselines;
 mod cell_match;
 mod error;
 mod fast_moravec_blackwell;
@@ -57,6 +62,7 @@ mod shift_tree;
 mod ternary;
 mod ternary_search;
 
+pub use baselines::{PlaceGuess, PlaceRecognizer, RecognizerSpec, SensedCase};
 pub use cell_match::CellMatch;
 pub use error::LearnerError;
 pub use fast_moravec_blackwell::{MbGrid, register_moravec_blackwell};

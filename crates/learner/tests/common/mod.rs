@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 use placelearn_grid::{EvidenceGrid, GridGeometry, Point2, SensorModel, SonarReading, build_grid};
+use placelearn_learner::SensedCase;
 
 /// An axis-aligned rectangular room, metres.
 #[derive(Debug, Clone, Copy)]
@@ -110,6 +111,20 @@ pub fn dataset(
     noise: f64,
     seed: u64,
 ) -> Vec<(usize, Point2, EvidenceGrid)> {
+    sensed_dataset(geometry, places, per_place, noise, seed)
+        .into_iter()
+        .map(|(place, case)| (place, case.position(), case.grid().clone()))
+        .collect()
+}
+
+/// As [`dataset`], each case with the readings its grid was built from: (place index, case).
+pub fn sensed_dataset(
+    geometry: GridGeometry,
+    places: usize,
+    per_place: usize,
+    noise: f64,
+    seed: u64,
+) -> Vec<(usize, SensedCase)> {
     let mut rng = SplitMix64(seed);
     let mut out = Vec::new();
     for place in 0..places {
@@ -129,7 +144,7 @@ pub fn dataset(
             let readings = room.noisy_readings(robot, noise, &mut rng);
             let grid =
                 build_grid(geometry, 4.0, &SensorModel::default(), robot, &readings).unwrap();
-            out.push((place, robot, grid));
+            out.push((place, SensedCase::new(grid, readings).unwrap()));
         }
     }
     out
@@ -152,4 +167,39 @@ pub fn pattern(geometry: GridGeometry, top: i64, left: i64, h: i64, w: i64) -> E
         }
     }
     EvidenceGrid::from_log_odds(geometry, Point2::new(0.0, 0.0), 4.0, v).unwrap()
+}
+
+/// Four clearly different rooms (2.5 × 2.5, 6 × 3, 3.5 × 6 and 5 × 5 m, 20 m apart), each seen
+/// `per_place` times from within `jitter_m` of its centre with range noise `noise`: (place
+/// index, case), place-major.
+pub fn distinct_rooms(
+    geometry: GridGeometry,
+    per_place: usize,
+    jitter_m: f64,
+    noise: f64,
+    seed: u64,
+) -> Vec<(usize, SensedCase)> {
+    let sizes = [(2.5, 2.5), (6.0, 3.0), (3.5, 6.0), (5.0, 5.0)];
+    let mut rng = SplitMix64(seed);
+    let mut out = Vec::new();
+    for (place, (w, h)) in sizes.into_iter().enumerate() {
+        let x0 = 20.0 * place as f64;
+        let room = Room {
+            x0,
+            y0: 0.0,
+            x1: x0 + w,
+            y1: h,
+        };
+        for _ in 0..per_place {
+            let robot = Point2::new(
+                x0 + w / 2.0 + jitter_m * rng.symmetric(),
+                h / 2.0 + jitter_m * rng.symmetric(),
+            );
+            let readings = room.noisy_readings(robot, noise, &mut rng);
+            let grid =
+                build_grid(geometry, 4.0, &SensorModel::default(), robot, &readings).unwrap();
+            out.push((place, SensedCase::new(grid, readings).unwrap()));
+        }
+    }
+    out
 }

@@ -1,0 +1,34 @@
+//! The paper's method behind the common trait: [`PlaceLibrary`] (F or Moravec/Blackwell,
+//! registered over the window) is a [`PlaceRecognizer`] like every baseline.
+
+use crate::baselines::recognizer::{PlaceGuess, PlaceRecognizer, SensedCase};
+use crate::error::LearnerError;
+use crate::library::PlaceLibrary;
+
+impl PlaceRecognizer for PlaceLibrary {
+    fn label(&self) -> String {
+        format!("evidence-grid({})", self.metric().label())
+    }
+
+    /// Stores the case's grid at the case's position (the readings are not kept).
+    fn store(&mut self, place: &str, case: &SensedCase) -> Result<(), LearnerError> {
+        self.add(place, case.position(), case.grid().clone())
+            .map(|_| ())
+    }
+
+    /// [`PlaceLibrary::recognize`]: score = the registered score, position = the case's
+    /// position plus the registration shift.
+    fn recognize(&self, case: &SensedCase) -> Result<PlaceGuess, LearnerError> {
+        let found = PlaceLibrary::recognize(self, case.grid())?;
+        Ok(PlaceGuess {
+            place: found.place,
+            score: found.score,
+            case_index: Some(found.case_index),
+            estimated_position: Some(found.estimated_position),
+        })
+    }
+
+    fn stored_cases(&self) -> usize {
+        self.len()
+    }
+}

@@ -1,0 +1,194 @@
+//! A place-recognition method as configuration: which method, with which parameters, checked
+//! before any work and built into a [`PlaceRecognizer`].
+//!
+//! In a TOML study file, one table per method, tagged by `kind`:
+//!
+//! ```toml
+//! [[methods]]
+//! kind = "evidence-grid"                        # the paper's case library
+//! metric = { kind = "ternary", tau = 0.6667 }   # or { kind = "moravec-blackwell" }
+//! [[methods]]
+//! kind = "elden"                                # ELDEN-style means and variances
+//! bearing_bins = 16                             # 1 to 360
+//! min_std_m = 0.25                              # 0 < min_std_m ≤ 100
+//! [[methods]]
+//! kind = "elden-nearest"                        # nearest case on raw per-bin ranges
+//! bearing_bins = 16
+//! [[methods]]
+//! kind = "scan-context"
+//! rings = 20                                    # 1 to 256
+//! sectors = 60                                  # 4 to 720, a multiple of 4
+//! # max_radius_m = 4.8                          # absent: the largest disc inside the grid
+//! candidates = 10                               # 1 to 1000000; absent: no prefilter
+//! [[methods]]
+//! kind = "fft-correlation"                      # F by FFT: must equal evidence-grid/ternary
+//! tau = 0.6667                                  # 0 < tau < 1
+//! ```
+//!
+//! Every parameter has a default, so `kind` alone is a complete method.
+
+use crate::baselines::elden::{EldenLibrary, EldenParams};
+use crate::baselines::elden_nearest::{EldenNearestLibrary, EldenNearestParams};
+use crate::baselines::fft_library::FftCorrelationLibrary;
+use crate::baselines::recognizer::PlaceRecognizer;
+use crate::baselines::scan_context::ScanContextParams;
+use crate::baselines::scan_context_library::ScanContextLibrary;
+use crate::error::LearnerError;
+use crate::library::PlaceLibrary;
+use crate::metric::Metric;
+use crate::registration::RegistrationWindow;
+use crate::ternary::{DEFAULT_TAU, validate_tau};
+use serde::{Deserialize, Serialize};
+
+/// The `kind` of every method, in the order of [`RecognizerSpec`]'s variants.
+pub const RECOGNIZER_KINDS: [&str; 5] = [
+    "evidence-grid",
+    "elden",
+    "elden-nearest",
+    "scan-context",
+    "fft-correlation",
+];
+
+/// One place-recognition method and its parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case", tag = "kind", deny_unknown_fields)]
+pub enum RecognizerSpec {
+    /// The paper's evidence-grid case library ([`PlaceLibrary`]) with its cell match.
+    EvidenceGrid {
+        /// The cell match: F (`ternary`, with `tau`) or `moravec-blackwell`.
+        #[serde(default)]
+        metric: Metric,
+    },
+    /// ELDEN-style means and variances per place ([`EldenLibrary`]).
+    Elden(EldenParams),
+    /// Nearest case on raw per-bin ranges ([`EldenNearestLibrary`]).
+    EldenNearest(EldenNearestParams),
+    /// Scan Context-style descriptor with ring-key prefilter ([`ScanContextLibrary`]).
+    ScanContext(ScanContextParams),
+    /// F computed by FFT correlation ([`FftCorrelationLibrary`]).
+    FftCorrelation {
+        /// Confidence threshold of the ternary classes, 0 < tau < 1.
+        #[serde(default = "default_tau")]
+        tau: f32,
+    },
+}
+
+fn default_tau() -> f32 {
+    DEFAULT_TAU
+}
+
+impl RecognizerSpec {
+    /// The method's `kind`, one of [`RECOGNIZER_KINDS`].
+    pub fn kind(&self) -> &'static str {
+        match self {
+            RecognizerSpec::EvidenceGrid { .. } => RECOGNIZER_KINDS[0],
+            RecognizerSpec::Elden(_) => RECOGNIZER_KINDS[1],
+            RecognizerSpec::EldenNearest(_) => RECOGNIZER_KINDS[2],
+            RecognizerSpec::ScanContext(_) => RECOGNIZER_KINDS[3],
+            RecognizerSpec::FftCorrelation { .. } => RECOGNIZER_KINDS[4],
+        }
+    }
+
+    /// Whether the method reads the cases' raw sonar readings (otherwise only their grids).
+    pub fn needs_readings(&self) -> bool {
+        matches!(
+            self,
+            RecognizerSpec::Elden(_) | RecognizerSpec::EldenNearest(_)
+        )
+    }
+
+    /// Checks every parameter; the error names the parameter by its field name and gives the
+    /// allowed range.
+    pub fn validate(&self) -> Result<(), LearnerError> {
+        match self {
+            RecognizerSpec::EvidenceGrid { metric } => metric.validate(),
+            RecognizerSpec::Elden(p) => p.validate(),
+            RecognizerSpec::EldenNearest(p) => p.validate(),
+            RecognizerSpec::ScanContext(p) => p.validate(),
+            RecognizerSpec::FftCorrelation { tau } => validate_tau(*tau),
+        }
+    }
+
+    /// An empty recogniser of this method. `window` is the registration window of the
+    /// grid-registration methods (`evidence-grid`, `fft-correlation`); the others ignore it.
+    ///
+    /// Errors when a parameter is out of range.
+    pub fn build(
+        &self,
+        window: RegistrationWindow,
+    ) -> Result<Box<dyn PlaceRecognizer>, LearnerError> {
+        Ok(match *self {
+            RecognizerSpec::EvidenceGrid { metric } => Box::new(PlaceLibrary::new(metric, window)?),
+            RecognizerSpec::Elden(p) => Box::new(EldenLibrary::new(p)?),
+            RecognizerSpec::EldenNearest(p) => Box::new(EldenNearestLibrary::new(p)?),
+            RecognizerSpec::ScanContext(p) => Box::new(ScanContextLibrary::new(p)?),
+            RecognizerSpec::FftCorrelation { tau } => {
+                Box::new(FftCorrelationLibrary::new(tau, window)?)
+            }
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<RecognizerSpec, String> {
+        toml::from_str(text).map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn every_kind_parses_with_defaults_and_builds() {
+        let window = RegistrationWindow::new(4, 4);
+        for kind in RECOGNIZER_KINDS {
+            let spec = parse(&format!("kind = {kind:?}")).unwrap();
+            assert_eq!(spec.kind(), kind);
+            spec.validate().unwrap();
+            let built = spec.build(window).unwrap();
+            assert_eq!(built.stored_cases(), 0);
+            assert!(built.label().starts_with(kind), "{}", built.label());
+        }
+        assert_eq!(
+            parse("kind = \"scan-context\"\nrings = 10\nsectors = 36").unwrap(),
+            RecognizerSpec::ScanContext(ScanContextParams {
+                rings: 10,
+                sectors: 36,
+                ..Default::default()
+            })
+        );
+        assert_eq!(
+            parse("kind = \"evidence-grid\"\nmetric = { kind = \"moravec-blackwell\" }").unwrap(),
+            RecognizerSpec::EvidenceGrid {
+                metric: Metric::MoravecBlackwell
+            }
+        );
+    }
+
+    #[test]
+    fn unknown_kinds_and_fields_and_bad_values_are_refused() {
+        let err = parse("kind = \"sift\"").unwrap_err();
+        assert!(
+            err.contains("sift") && err.contains("scan-context"),
+            "{err}"
+        );
+        let err = parse("kind = \"elden\"\nbins = 16").unwrap_err();
+        assert!(err.contains("bins"), "{err}");
+        let err = parse("kind = \"fft-correlation\"\nsectors = 4").unwrap_err();
+        assert!(err.contains("sectors"), "{err}");
+        let bad = [
+            ("kind = \"scan-context\"\nsectors = 30", "sectors"),
+            ("kind = \"elden\"\nbearing_bins = 0", "bearing_bins"),
+            (
+                "kind = \"elden-nearest\"\nbearing_bins = 400",
+                "bearing_bins",
+            ),
+            ("kind = \"fft-correlation\"\ntau = 1.0", "tau"),
+        ];
+        for (text, key) in bad {
+            let spec = parse(text).unwrap();
+            let err = spec.validate().unwrap_err().to_string();
+            assert!(err.contains(key), "{text}: {err}");
+            assert!(spec.build(RegistrationWindow::new(1, 1)).is_err());
+        }
+    }
+}
