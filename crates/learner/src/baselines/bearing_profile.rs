@@ -13,7 +13,9 @@
 //! not dragged by a few of them. A no-echo reading counts as the maximum range it reports
 //! (`range_m = max_range_m`): that is the raw value a reading-based system sees. A bin without
 //! any reading (possible with few scans or more bins than sonars) has no value and is left out
-//! of every match and every update.
+//! of every match and every update. All the case's readings count, from every position it was
+//! scanned from (both, for the two-position strategy), as the grid fuses them all: the range is
+//! the raw reading, measured from its transducer, not re-centred on the case position.
 
 use crate::error::{LearnerError, invalid};
 use placelearn_grid::SonarReading;

@@ -1,5 +1,9 @@
 //! The paper's method behind the common trait: [`PlaceLibrary`] (F or Moravec/Blackwell,
 //! registered over the window) is a [`PlaceRecognizer`] like every baseline.
+//!
+//! `PlaceLibrary` keeps its own inherent `recognize(&EvidenceGrid)`, which method calls on a
+//! `PlaceLibrary` value still find first; call the trait's as
+//! `PlaceRecognizer::recognize(&library, &case)` or through a `Box<dyn PlaceRecognizer>`.
 
 use crate::baselines::recognizer::{PlaceGuess, PlaceRecognizer, SensedCase};
 use crate::error::LearnerError;

@@ -21,7 +21,10 @@
 //! the mean, over the sectors where both columns have some occupancy, of the cosine similarity
 //! of the two columns; the distance is `1 −` that mean (1 when no sector pair is engaged), and
 //! the descriptor distance is its minimum over the shifts, ties to the smallest shift. The best
-//! shift is the query's counter-clockwise turn relative to the stored case, in sectors.
+//! shift is the query's counter-clockwise turn relative to the stored case, in sectors. Kim &
+//! Kim search every shift (rotation invariance, for a robot without a compass); here the grids
+//! are already world-aligned by the compass, so `max_turn_sectors` can limit the search to the
+//! compass error (0: no rotation at all).
 //!
 //! **Parameters and why.** Kim & Kim use 20 rings × 60 sectors (6° sectors) out to 80 m of
 //! lidar. Here the defaults keep 20 × 60 and set the radius to the largest disc inside the grid
@@ -48,7 +51,8 @@ pub const DEFAULT_CANDIDATES: usize = 10;
 
 /// Parameters of the Scan Context-style method. In files: `rings` (1 to 256), `sectors` (4 to
 /// 720, a multiple of 4), `max_radius_m` (0 < max_radius_m ≤ 1000; absent = the largest disc
-/// inside the grid) and `candidates` (1 to 1000000; absent = every stored case, no prefilter).
+/// inside the grid), `candidates` (1 to 1000000; absent = every stored case, no prefilter) and
+/// `max_turn_sectors` (0 to sectors / 2; absent = every rotation).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ScanContextParams {
@@ -60,6 +64,9 @@ pub struct ScanContextParams {
     pub max_radius_m: Option<f64>,
     /// Cases nearest by ring key that get the full distance; `None` = every case.
     pub candidates: Option<usize>,
+    /// Largest rotation searched either way, in sectors; `None` = every rotation (Kim & Kim's
+    /// rotation invariance), `Some(0)` = trust the compass (no rotation).
+    pub max_turn_sectors: Option<usize>,
 }
 
 impl Default for ScanContextParams {
@@ -69,6 +76,7 @@ impl Default for ScanContextParams {
             sectors: DEFAULT_SECTORS,
             max_radius_m: None,
             candidates: Some(DEFAULT_CANDIDATES),
+            max_turn_sectors: None,
         }
     }
 }
@@ -99,6 +107,11 @@ impl ScanContextParams {
             && !(1..=1_000_000).contains(&k)
         {
             return Err(invalid("candidates", k, "1 to 1000000"));
+        }
+        if let Some(t) = self.max_turn_sectors
+            && t > self.sectors / 2
+        {
+            return Err(invalid("max_turn_sectors", t, "0 to sectors / 2"));
         }
         Ok(())
     }
@@ -300,6 +313,16 @@ impl ScanContext {
     ///
     /// Errors when the descriptors differ in rings or sectors.
     pub fn distance(&self, stored: &ScanContext) -> Result<(f64, usize), LearnerError> {
+        self.distance_within(stored, self.sectors / 2)
+    }
+
+    /// As [`distance`](Self::distance), over the shifts that turn by at most
+    /// `max_turn_sectors` either way (`min(s, sectors − s) ≤ max_turn_sectors`).
+    pub fn distance_within(
+        &self,
+        stored: &ScanContext,
+        max_turn_sectors: usize,
+    ) -> Result<(f64, usize), LearnerError> {
         if (self.rings, self.sectors) != (stored.rings, stored.sectors) {
             return Err(LearnerError::DescriptorMismatch(format!(
                 "{} rings × {} sectors against {} × {}",
@@ -308,6 +331,9 @@ impl ScanContext {
         }
         let mut best = (f64::INFINITY, 0);
         for shift in 0..self.sectors {
+            if shift.min(self.sectors - shift) > max_turn_sectors {
+                continue;
+            }
             let d = self.distance_at_shift(stored, shift);
             if d < best.0 {
                 best = (d, shift);
@@ -354,6 +380,14 @@ mod tests {
                 "candidates",
                 "1 to 1000000",
             ),
+            (
+                ScanContextParams {
+                    max_turn_sectors: Some(31),
+                    ..ok
+                },
+                "max_turn_sectors",
+                "0 to sectors / 2",
+            ),
         ];
         for (params, key, allowed) in cases {
             let err = params.validate().unwrap_err().to_string();
@@ -373,6 +407,7 @@ mod tests {
             sectors: 8,
             max_radius_m: None,
             candidates: None,
+            max_turn_sectors: None,
         };
         let layout = PolarLayout::new(&params, geometry).unwrap();
         let bin = |r: usize, c: usize| layout.bin_of_cell[r * 8 + c];
@@ -398,6 +433,12 @@ mod tests {
             assert_eq!(turned.distance_at_shift(&sc, turn), 0.0);
             assert_eq!(turned.distance(&sc).unwrap(), (0.0, turn));
         }
+        // Limited turns: the true turn 5 (= −7) is out of reach within ±4.
+        let turned = sc.rotated(5);
+        assert_eq!(turned.distance_within(&sc, 5).unwrap(), (0.0, 5));
+        let (d, shift) = turned.distance_within(&sc, 4).unwrap();
+        assert!(d > 0.0 && (shift <= 4 || shift >= 8), "{d} at {shift}");
+        assert_eq!(sc.distance_within(&sc, 0).unwrap(), (0.0, 0));
         let other = ScanContext::from_columns(5, 8, vec![0.0; 40]);
         assert!(sc.distance(&other).is_err());
         // Nothing engaged: distance 1.

@@ -101,9 +101,14 @@ impl ScanContextLibrary {
     ///
     /// Errors when the library is empty or the descriptor's size differs.
     pub fn best_match(&self, query: &ScanContext) -> Result<ScanContextMatch, LearnerError> {
+        let max_turn = self
+            .params
+            .max_turn_sectors
+            .unwrap_or(self.params.sectors / 2);
         let mut best: Option<ScanContextMatch> = None;
         for case_index in self.candidates(query) {
-            let (distance, shift_sectors) = query.distance(&self.cases[case_index].2)?;
+            let (distance, shift_sectors) =
+                query.distance_within(&self.cases[case_index].2, max_turn)?;
             let better = best.is_none_or(|b| {
                 distance < b.distance || (distance == b.distance && case_index < b.case_index)
             });
@@ -129,8 +134,13 @@ impl PlaceRecognizer for ScanContextLibrary {
             .params
             .candidates
             .map_or("all".to_string(), |k| k.to_string());
+        let turn = self
+            .params
+            .max_turn_sectors
+            .map_or("all".to_string(), |t| t.to_string());
         format!(
-            "scan-context(rings={},sectors={},max_radius_m={radius},candidates={candidates})",
+            "scan-context(rings={},sectors={},max_radius_m={radius},candidates={candidates},\
+             max_turn_sectors={turn})",
             self.params.rings, self.params.sectors
         )
     }

@@ -20,6 +20,7 @@
 //! sectors = 60                                  # 4 to 720, a multiple of 4
 //! # max_radius_m = 4.8                          # absent: the largest disc inside the grid
 //! candidates = 10                               # 1 to 1000000; absent: no prefilter
+//! # max_turn_sectors = 2                        # 0 to sectors/2; absent: every rotation
 //! [[methods]]
 //! kind = "fft-correlation"                      # F by FFT: must equal evidence-grid/ternary
 //! tau = 0.6667                                  # 0 < tau < 1
