@@ -42,7 +42,7 @@ impl Dataset {
 }
 
 /// The robot's scan positions and base heading for grid `index` of place `place_index`.
-fn scan_plan(
+pub(crate) fn scan_plan(
     env: &Environment,
     settings: &Settings,
     seed: u64,

@@ -27,6 +27,7 @@ pub mod reproduce;
 pub mod results_table;
 pub mod score_matrix;
 pub mod seeds;
+pub mod sensed_dataset;
 pub mod settings;
 pub mod statistics;
 pub mod study;

@@ -1,0 +1,201 @@
+//! Datasets for the baseline study (issue 16): every labelled case carries the raw sonar
+//! readings its evidence grid was built from, so grid methods and reading methods see the same
+//! scans. Case `g` of place `p` uses exactly the draws of [`simulate_grid`]
+//! (positions, heading, noise), so its grid is bit for bit the grid of the grid-only dataset
+//! (tested), and a recorded-readings CSV gives the same kind of case.
+
+use crate::dataset::{Dataset, LabelledGrid, scan_plan};
+use crate::error::Result;
+use crate::progress::Progress;
+use crate::readings_csv::RecordedCase;
+use crate::seeds::{STREAM_NOISE, rng_for};
+use crate::settings::Settings;
+use placelearn_grid::{Point2, Pose, build_grid};
+use placelearn_learner::SensedCase;
+use placelearn_sim::Environment;
+use rayon::prelude::*;
+
+#[cfg(doc)]
+use crate::dataset::simulate_grid;
+
+/// One case of a dataset, with its ground truth.
+#[derive(Debug, Clone)]
+pub struct LabelledCase {
+    /// Index into [`SensedDataset::places`].
+    pub place: usize,
+    /// Every position the robot scanned from (one or two); the first is the case's position.
+    pub scan_positions: Vec<Point2>,
+    /// The grid and its readings (world frame).
+    pub case: SensedCase,
+}
+
+/// Labelled cases, `grids_per_place` per place, place-major (the order of [`Dataset`]).
+#[derive(Debug, Clone)]
+pub struct SensedDataset {
+    /// Place names, in protocol order.
+    pub places: Vec<String>,
+    /// The cases: place 0's first, then place 1's, ...
+    pub cases: Vec<LabelledCase>,
+}
+
+impl SensedDataset {
+    /// The grid-only dataset of the same cases (same order), e.g. for a [`crate::ScoreMatrix`]
+    /// or [`crate::protocol::run_protocol`].
+    pub fn grid_dataset(&self) -> Dataset {
+        Dataset {
+            places: self.places.clone(),
+            grids: self
+                .cases
+                .iter()
+                .map(|c| LabelledGrid {
+                    place: c.place,
+                    position: c.case.position(),
+                    scan_positions: c.scan_positions.clone(),
+                    grid: c.case.grid().clone(),
+                })
+                .collect(),
+        }
+    }
+}
+
+/// Simulates one case: the readings of [`simulate_grid`]'s scans and the grid fused from them.
+pub fn simulate_case(
+    env: &Environment,
+    settings: &Settings,
+    seed: u64,
+    place_index: usize,
+    index: usize,
+) -> Result<LabelledCase> {
+    let (positions, heading) = scan_plan(env, settings, seed, place_index, index)?;
+    let mut noise = rng_for(seed, &[STREAM_NOISE, place_index as u64, index as u64]);
+    let mut readings = Vec::new();
+    for p in &positions {
+        for h in settings.strategy.turret_headings(heading) {
+            let pose = Pose {
+                position: *p,
+                heading_rad: h,
+            };
+            readings.extend(
+                settings
+                    .sonar
+                    .scan_ring(env, &settings.robot, pose, &mut noise),
+            );
+        }
+    }
+    let grid = build_grid(
+        settings.grid.geometry(),
+        settings.grid.clamp_log_odds,
+        &settings.sensor_model,
+        positions[0],
+        &readings,
+    )?;
+    Ok(LabelledCase {
+        place: place_index,
+        scan_positions: positions,
+        case: SensedCase::new(grid, readings)?,
+    })
+}
+
+/// Simulates every case in parallel; the result is the same for any thread count.
+pub fn build_sensed_dataset(
+    env: &Environment,
+    settings: &Settings,
+    seed: u64,
+    progress: &dyn Progress,
+) -> Result<SensedDataset> {
+    let per = settings.protocol.grids_per_place;
+    let n = settings.protocol.places.len() * per;
+    progress.begin("simulating cases", n as u64);
+    let cases = (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let c = simulate_case(env, settings, seed, i / per, i % per);
+            progress.advance(1);
+            c
+        })
+        .collect::<Result<Vec<_>>>();
+    progress.end();
+    Ok(SensedDataset {
+        places: settings.protocol.places.clone(),
+        cases: cases?,
+    })
+}
+
+/// A recorded case (readings CSV) as a case: its grid built with the settings' grid and sensor
+/// model, centred on its first scan, and its readings.
+pub fn recorded_sensed_case(settings: &Settings, recorded: &RecordedCase) -> Result<SensedCase> {
+    let grid = build_grid(
+        settings.grid.geometry(),
+        settings.grid.clamp_log_odds,
+        &settings.sensor_model,
+        recorded.first_position,
+        &recorded.readings,
+    )?;
+    Ok(SensedCase::new(grid, recorded.readings.clone())?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dataset::simulate_grid;
+    use crate::environment_file::load_environment;
+    use placelearn_grid::SensingStrategy;
+
+    fn office() -> Environment {
+        load_environment(
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/office.toml"),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn a_case_holds_exactly_the_grid_of_the_grid_dataset_and_its_readings() {
+        let env = office();
+        for strategy in [
+            SensingStrategy::one_position(),
+            SensingStrategy::two_position(),
+        ] {
+            let settings = Settings {
+                strategy,
+                ..Settings::default()
+            };
+            for (place, index) in [(0, 0), (3, 5)] {
+                let case = simulate_case(&env, &settings, 42, place, index).unwrap();
+                let grid = simulate_grid(&env, &settings, 42, place, index).unwrap();
+                assert_eq!(case.case.grid(), &grid.grid);
+                assert_eq!(case.scan_positions, grid.scan_positions);
+                assert_eq!(case.case.position(), grid.position);
+                let expected = strategy.positions * strategy.scans_per_position * 16;
+                assert_eq!(case.case.readings().len(), expected);
+                // The readings are the grid's: fusing them again gives the grid.
+                let again = build_grid(
+                    settings.grid.geometry(),
+                    settings.grid.clamp_log_odds,
+                    &settings.sensor_model,
+                    grid.position,
+                    case.case.readings(),
+                )
+                .unwrap();
+                assert_eq!(&again, case.case.grid());
+            }
+        }
+    }
+
+    #[test]
+    fn recorded_cases_build_the_same_case() {
+        let env = office();
+        let settings = Settings::default();
+        let simulated = simulate_case(&env, &settings, 7, 1, 2).unwrap();
+        let recorded = RecordedCase {
+            case_id: 0,
+            place: Some("lower-right-room".into()),
+            first_position: simulated.case.position(),
+            readings: simulated.case.readings().to_vec(),
+            line: 2,
+        };
+        assert_eq!(
+            recorded_sensed_case(&settings, &recorded).unwrap(),
+            simulated.case
+        );
+    }
+}
