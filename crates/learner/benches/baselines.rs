@@ -3,6 +3,8 @@
 //! 64 × 64 grids of 0.15 m, half-grid window): libraries of 36, 360 and 3600 cases (6, 60 and
 //! 600 per room), each recognition one new case (cycling through six queries, one per room).
 //!
+//! Also the matching step of each method on one pair (`per_pair_64x64`).
+//!
 //! Set `PLACELEARN_BENCH_MAX_CASES` (e.g. 360) to skip the larger libraries.
 
 #[path = "../tests/common/mod.rs"]
@@ -10,7 +12,9 @@ mod common;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use placelearn_grid::GridGeometry;
-use placelearn_learner::baselines::{EldenParams, ScanContextParams};
+use placelearn_learner::baselines::{
+    BearingProfile, EldenParams, PolarLayout, ScanContextParams, TernaryCorrelator,
+};
 use placelearn_learner::{Metric, PlaceRecognizer, RecognizerSpec, RegistrationWindow, SensedCase};
 use std::hint::black_box;
 use std::time::Duration;
@@ -93,5 +97,57 @@ fn recognition_vs_library_size(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, recognition_vs_library_size);
+/// One comparison of a query with one stored case, for each method's matching step (the
+/// query's preparation excluded): F's branch and bound, F by FFT, the Scan Context distance
+/// over all rotations, the RMS distance of two bearing profiles.
+fn per_pair(c: &mut Criterion) {
+    let geometry = GridGeometry::default();
+    let window = RegistrationWindow::half_grid(&geometry);
+    let data = common::sensed_dataset(geometry, 2, 1, 0.15, 1995);
+    let (a, b) = (&data[0].1, &data[1].1);
+    let mut group = c.benchmark_group("per_pair_64x64");
+    group.sample_size(20);
+    group.warm_up_time(Duration::from_millis(500));
+    group.measurement_time(Duration::from_secs(2));
+    let metric = Metric::default();
+    let (pa, pb) = (metric.prepare(a.grid()), metric.prepare(b.grid()));
+    group.bench_function("ternary-branch-and-bound", |bench| {
+        bench.iter(|| metric.register(black_box(&pa), black_box(&pb), window))
+    });
+    let correlator = TernaryCorrelator::new(geometry, 2.0 / 3.0, window).unwrap();
+    let (sa, sb) = (
+        correlator.spectrum(a.grid()).unwrap(),
+        correlator.spectrum(b.grid()).unwrap(),
+    );
+    group.bench_function("ternary-fft", |bench| {
+        bench.iter(|| correlator.register(black_box(&sa), black_box(&sb)))
+    });
+    group.bench_function("ternary-fft-spectrum", |bench| {
+        bench.iter(|| correlator.spectrum(black_box(a.grid())))
+    });
+    let layout = PolarLayout::new(&ScanContextParams::default(), geometry).unwrap();
+    let (da, db) = (
+        layout.describe(a.grid()).unwrap(),
+        layout.describe(b.grid()).unwrap(),
+    );
+    group.bench_function("scan-context-distance", |bench| {
+        bench.iter(|| black_box(&da).distance(black_box(&db)))
+    });
+    group.bench_function("scan-context-describe", |bench| {
+        bench.iter(|| layout.describe(black_box(a.grid())))
+    });
+    let (ea, eb) = (
+        BearingProfile::from_readings(a.readings(), 16).unwrap(),
+        BearingProfile::from_readings(b.readings(), 16).unwrap(),
+    );
+    group.bench_function("bearing-profile-rms", |bench| {
+        bench.iter(|| black_box(&ea).rms_distance_m(black_box(&eb)))
+    });
+    group.bench_function("bearing-profile-from-readings", |bench| {
+        bench.iter(|| BearingProfile::from_readings(black_box(a.readings()), 16))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, per_pair, recognition_vs_library_size);
 criterion_main!(benches);
