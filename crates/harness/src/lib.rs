@@ -19,6 +19,7 @@ pub mod environment_file;
 pub mod error;
 pub mod experiment;
 pub mod figures;
+pub mod method_specs;
 pub mod progress;
 pub mod protocol;
 pub mod readings_csv;

@@ -1,0 +1,161 @@
+//! The `[[methods]]` tables of a baseline study file (issue 16): each parsed into a
+//! [`RecognizerSpec`] and checked, with errors that name the file, the line of the method's
+//! `[[methods]]` header, the method's index and the key.
+//!
+//! A study reads its tables as [`MethodTable`]s (`methods: Vec<MethodTable>` in its serde
+//! struct) and passes them here: deserializing a tagged enum straight from the file would lose
+//! the position of an error inside a method's table (serde buffers tagged content), so each
+//! table keeps its own span and is turned into a spec on its own.
+
+use crate::error::{HarnessError, Result};
+use crate::toml_file::line_column;
+use placelearn_learner::{LearnerError, RecognizerSpec};
+use serde::Deserialize;
+use std::path::Path;
+
+/// One `[[methods]]` table as written, with its place in the file.
+pub type MethodTable = toml::Spanned<toml::Table>;
+
+/// Parses and checks every method table, in order.
+///
+/// Errors (file, line of the table's header, `methods[i]` and the key) when there is no
+/// method, a `kind` is unknown or missing, a key does not belong to the method, a value has
+/// the wrong type or lies outside its allowed range, or two methods are the same.
+pub fn parse_methods(
+    path: &Path,
+    text: &str,
+    tables: &[MethodTable],
+) -> Result<Vec<RecognizerSpec>> {
+    if tables.is_empty() {
+        return Err(HarnessError::config(
+            path,
+            "no [[methods]] table: name at least one method (kind = \"evidence-grid\", ...)",
+        ));
+    }
+    let mut specs: Vec<RecognizerSpec> = Vec::with_capacity(tables.len());
+    for (i, table) in tables.iter().enumerate() {
+        let at = |message: String| {
+            let (line, column) = line_column(text, table.span().start);
+            HarnessError::Toml {
+                path: path.to_path_buf(),
+                line,
+                column,
+                message,
+            }
+        };
+        let spec = RecognizerSpec::deserialize(toml::Value::Table(table.get_ref().clone()))
+            .map_err(|e| at(format!("methods[{i}]: {}", e.message().trim())))?;
+        spec.validate()
+            .map_err(|e| at(validation_message(i, &spec, &e)))?;
+        if let Some(first) = specs.iter().position(|s| *s == spec) {
+            return Err(at(format!(
+                "methods[{i}] repeats methods[{first}] ({}): list each method once",
+                spec.kind()
+            )));
+        }
+        specs.push(spec);
+    }
+    Ok(specs)
+}
+
+/// The message of a parameter error, its key prefixed with the method's place in the file.
+fn validation_message(index: usize, spec: &RecognizerSpec, error: &LearnerError) -> String {
+    match error {
+        LearnerError::InvalidParameter {
+            key,
+            value,
+            allowed,
+        } => {
+            // The evidence-grid's parameters live in its `metric` table (whose own check names
+            // `tau` as the settings key `learner.tau`).
+            let key = match spec {
+                RecognizerSpec::EvidenceGrid { .. } => {
+                    format!("metric.{}", key.trim_start_matches("learner."))
+                }
+                _ => key.to_string(),
+            };
+            format!("invalid methods[{index}].{key} = {value}: allowed range is {allowed}")
+        }
+        other => format!("methods[{index}]: {other}"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(Debug, Deserialize)]
+    struct Study {
+        methods: Vec<MethodTable>,
+    }
+
+    fn parse(text: &str) -> Result<Vec<RecognizerSpec>> {
+        let study: Study = toml::from_str(text).unwrap();
+        parse_methods(Path::new("baselines.toml"), text, &study.methods)
+    }
+
+    const GOOD: &str = "[[methods]]\nkind = \"evidence-grid\"\n\n[[methods]]\nkind = \"elden\"\n";
+
+    #[test]
+    fn methods_parse_in_order() {
+        let specs = parse(GOOD).unwrap();
+        let kinds: Vec<&str> = specs.iter().map(|s| s.kind()).collect();
+        assert_eq!(kinds, ["evidence-grid", "elden"]);
+    }
+
+    #[test]
+    fn errors_name_file_line_method_and_key() {
+        let cases = [
+            (
+                "\n[[methods]]\nkind = \"sift\"\n",
+                7,
+                "methods[2]",
+                "unknown variant `sift`",
+            ),
+            (
+                "\n[[methods]]\nkind = \"elden\"\nbins = 3\n",
+                7,
+                "methods[2]",
+                "`bins`",
+            ),
+            (
+                "\n[[methods]]\nkind = \"scan-context\"\nrings = \"x\"\n",
+                7,
+                "methods[2]",
+                "expected usize",
+            ),
+            (
+                "\n[[methods]]\nkind = \"scan-context\"\nsectors = 30\n",
+                7,
+                "methods[2].sectors = 30",
+                "4 to 720, a multiple of 4",
+            ),
+            (
+                "\n[[methods]]\nkind = \"evidence-grid\"\nmetric = { kind = \"ternary\", tau = 2.0 }\n",
+                7,
+                "methods[2].metric.tau = 2",
+                "0 < tau < 1",
+            ),
+            (
+                "\n[[methods]]\nkind = \"elden\"\n",
+                7,
+                "methods[2] repeats methods[1]",
+                "once",
+            ),
+            ("\n[[methods]]\nrings = 3\n", 7, "methods[2]", "kind"),
+        ];
+        for (extra, line, what, detail) in cases {
+            let text = format!("{GOOD}{extra}");
+            let err = parse(&text).unwrap_err().to_string();
+            assert!(err.starts_with(&format!("baselines.toml:{line}:")), "{err}");
+            assert!(err.contains(what) && err.contains(detail), "{err}");
+        }
+        let err = parse_methods(Path::new("b.toml"), "", &[])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("b.toml") && err.contains("[[methods]]"),
+            "{err}"
+        );
+    }
+}
