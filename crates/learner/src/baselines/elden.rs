@@ -18,7 +18,9 @@
 //! matching only its exact readings; its default, 0.25 m, is the spread of a single reading at
 //! the paper's noise level 0.15 (uniform ±15 %, standard deviation 0.15/√3 ≈ 8.7 % of the range)
 //! at about 3 m, a typical range in the office rooms. The method places the robot nowhere, so
-//! its guesses carry no position estimate.
+//! its guesses carry no position estimate. ELDEN's other attributes — the dead-reckoned
+//! position and the links to recently visited places — are left out: the study's cases come
+//! without odometry or a route, for every method alike.
 
 use crate::baselines::bearing_profile::{BearingProfile, check_same_bins, validate_bearing_bins};
 use crate::baselines::recognizer::{
