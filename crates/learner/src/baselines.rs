@@ -55,7 +55,7 @@ pub use elden::{DEFAULT_BEARING_BINS, DEFAULT_MIN_STD_M, EldenLibrary, EldenPara
 pub use elden_nearest::{EldenNearestLibrary, EldenNearestParams};
 pub use fft_correlation::{ScoreSurface, TernaryCorrelator, TernarySpectrum};
 pub use fft_library::FftCorrelationLibrary;
-pub use recognizer::{PlaceGuess, PlaceRecognizer, SensedCase};
+pub use recognizer::{PairScore, PlaceGuess, PlaceRecognizer, SensedCase};
 pub use scan_context::{
     DEFAULT_CANDIDATES, DEFAULT_RINGS, DEFAULT_SECTORS, PolarLayout, ScanContext, ScanContextParams,
 };

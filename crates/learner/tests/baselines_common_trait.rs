@@ -67,3 +67,65 @@ fn every_method_runs_through_the_trait_and_recognises_distinct_rooms() {
     // F by FFT is the evidence-grid library with F: identical guesses.
     assert_eq!(by_kind[0], by_kind[4]);
 }
+
+#[test]
+fn pairwise_methods_recognise_the_first_highest_of_their_pair_scores() {
+    let geometry = GridGeometry::default();
+    let window = RegistrationWindow::half_grid(&geometry);
+    // Random rooms, the robot anywhere: many wrong answers, so the argmax is exercised.
+    let data = common::sensed_dataset(geometry, 4, 5, 0.15, 12);
+    let specs = [
+        ("kind = \"evidence-grid\"", true),
+        (
+            "kind = \"evidence-grid\"\nmetric = { kind = \"moravec-blackwell\" }",
+            true,
+        ),
+        ("kind = \"fft-correlation\"", true),
+        ("kind = \"elden-nearest\"", true),
+        ("kind = \"scan-context\"\ncandidates = 10", false),
+        (
+            "kind = \"scan-context\"\nmax_turn_sectors = 3\ncandidates = 10",
+            false,
+        ),
+        ("kind = \"elden\"", false),
+    ];
+    let scan_context_all = RecognizerSpec::ScanContext(Default::default());
+    let mut specs: Vec<(RecognizerSpec, bool)> = specs
+        .iter()
+        .map(|(text, pairwise)| (toml::from_str(text).unwrap(), *pairwise))
+        .collect();
+    if let RecognizerSpec::ScanContext(mut p) = scan_context_all {
+        p.candidates = None;
+        specs.push((RecognizerSpec::ScanContext(p), true));
+        p.max_turn_sectors = Some(0);
+        specs.push((RecognizerSpec::ScanContext(p), true));
+    }
+    for (spec, pairwise) in specs {
+        let mut recognizer = spec.build(window).unwrap();
+        let mut labels = Vec::new();
+        for (place, case) in data.iter().step_by(2) {
+            labels.push(format!("room-{place}"));
+            recognizer.store(&labels[labels.len() - 1], case).unwrap();
+        }
+        for (_, case) in data.iter().skip(1).step_by(2) {
+            let guess = recognizer.recognize(case).unwrap();
+            let Some(scores) = recognizer.pair_scores(case) else {
+                assert!(!pairwise, "{spec:?} gives no pair scores");
+                continue;
+            };
+            assert!(pairwise, "{spec:?} gives pair scores");
+            let scores = scores.unwrap();
+            assert_eq!(scores.len(), labels.len());
+            let mut best = 0;
+            for (i, s) in scores.iter().enumerate() {
+                if s.score > scores[best].score {
+                    best = i;
+                }
+            }
+            assert_eq!(guess.case_index, Some(best), "{spec:?}");
+            assert_eq!(guess.place, labels[best], "{spec:?}");
+            assert_eq!(guess.score, scores[best].score, "{spec:?}");
+            assert_eq!(guess.estimated_position, scores[best].estimated_position);
+        }
+    }
+}

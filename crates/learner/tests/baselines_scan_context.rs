@@ -92,13 +92,17 @@ fn the_prefilter_with_every_case_returns_the_exhaustive_nearest_neighbour() {
     let mut differs_with_one = 0;
     for (_, (_, case)) in &test {
         let query = all.describe(case.grid()).unwrap();
-        // The exhaustive answer, computed here: smallest distance, ties to the lower index.
+        // The exhaustive answer, computed here: highest similarity, ties to the lower index.
         let distances: Vec<f64> = all
             .descriptors()
             .map(|stored| query.distance(stored).unwrap().0)
             .collect();
         let exhaustive = (0..n)
-            .min_by(|&a, &b| distances[a].total_cmp(&distances[b]).then(a.cmp(&b)))
+            .min_by(|&a, &b| {
+                (1.0 - distances[b])
+                    .total_cmp(&(1.0 - distances[a]))
+                    .then(a.cmp(&b))
+            })
             .unwrap();
         for lib in [&all, &exactly_all, &more_than_all] {
             let found = lib.best_match(&query).unwrap();

@@ -9,7 +9,7 @@
 use crate::baselines::bearing_profile::{BearingProfile, check_same_bins, validate_bearing_bins};
 use crate::baselines::elden::DEFAULT_BEARING_BINS;
 use crate::baselines::recognizer::{
-    PlaceGuess, PlaceRecognizer, SensedCase, best_index, check_place,
+    PairScore, PlaceGuess, PlaceRecognizer, SensedCase, best_index, check_place,
 };
 use crate::error::LearnerError;
 use placelearn_grid::Point2;
@@ -75,15 +75,7 @@ impl EldenNearestLibrary {
         if self.cases.is_empty() {
             return Err(LearnerError::EmptyLibrary);
         }
-        let scores = self
-            .cases
-            .iter()
-            .map(|(_, _, stored)| {
-                Ok(profile
-                    .rms_distance_m(stored)?
-                    .map_or(f64::NAN, |distance| -distance))
-            })
-            .collect::<Result<Vec<f64>, LearnerError>>()?;
+        let scores = self.scores(profile)?;
         let best = best_index(scores.iter().copied()).ok_or(LearnerError::NoComparableCase)?;
         let (place, position, _) = &self.cases[best];
         Ok(PlaceGuess {
@@ -92,6 +84,20 @@ impl EldenNearestLibrary {
             case_index: Some(best),
             estimated_position: Some(*position),
         })
+    }
+}
+
+impl EldenNearestLibrary {
+    /// `−RMS distance` of `profile` to every stored case, `NaN` where no bin is shared.
+    fn scores(&self, profile: &BearingProfile) -> Result<Vec<f64>, LearnerError> {
+        self.cases
+            .iter()
+            .map(|(_, _, stored)| {
+                Ok(profile
+                    .rms_distance_m(stored)?
+                    .map_or(f64::NAN, |distance| -distance))
+            })
+            .collect()
     }
 }
 
@@ -115,6 +121,23 @@ impl PlaceRecognizer for EldenNearestLibrary {
 
     fn stored_cases(&self) -> usize {
         self.cases.len()
+    }
+
+    /// `−RMS distance` against every case (`NaN` where no bin is shared), with its position.
+    fn pair_scores(&self, case: &SensedCase) -> Option<Result<Vec<PairScore>, LearnerError>> {
+        let scores = || {
+            let profile = BearingProfile::from_readings(case.readings(), self.params.bearing_bins)?;
+            Ok(self
+                .scores(&profile)?
+                .into_iter()
+                .zip(&self.cases)
+                .map(|(score, (_, position, _))| PairScore {
+                    score,
+                    estimated_position: Some(*position),
+                })
+                .collect())
+        };
+        Some(scores())
     }
 }
 

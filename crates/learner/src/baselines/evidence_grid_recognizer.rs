@@ -5,9 +5,10 @@
 //! `PlaceLibrary` value still find first; call the trait's as
 //! `PlaceRecognizer::recognize(&library, &case)` or through a `Box<dyn PlaceRecognizer>`.
 
-use crate::baselines::recognizer::{PlaceGuess, PlaceRecognizer, SensedCase};
+use crate::baselines::recognizer::{PairScore, PlaceGuess, PlaceRecognizer, SensedCase};
 use crate::error::LearnerError;
 use crate::library::PlaceLibrary;
+use placelearn_grid::Point2;
 
 impl PlaceRecognizer for PlaceLibrary {
     fn label(&self) -> String {
@@ -34,5 +35,25 @@ impl PlaceRecognizer for PlaceLibrary {
 
     fn stored_cases(&self) -> usize {
         self.len()
+    }
+
+    /// The registered score against every case, each with its position estimate.
+    fn pair_scores(&self, case: &SensedCase) -> Option<Result<Vec<PairScore>, LearnerError>> {
+        Some(self.register_all(case.grid()).map(|registrations| {
+            registrations
+                .iter()
+                .zip(self.cases())
+                .map(|(reg, stored)| {
+                    let (dx, dy) = reg.shift_m(stored.grid.geometry());
+                    PairScore {
+                        score: reg.score,
+                        estimated_position: Some(Point2::new(
+                            stored.position.x + dx,
+                            stored.position.y + dy,
+                        )),
+                    }
+                })
+                .collect()
+        }))
     }
 }

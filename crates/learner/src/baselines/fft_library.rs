@@ -8,7 +8,9 @@
 //! case's position plus the registration shift.
 
 use crate::baselines::fft_correlation::{TernaryCorrelator, TernarySpectrum};
-use crate::baselines::recognizer::{PlaceGuess, PlaceRecognizer, SensedCase, check_place};
+use crate::baselines::recognizer::{
+    PairScore, PlaceGuess, PlaceRecognizer, SensedCase, best_index, check_place,
+};
 use crate::error::LearnerError;
 use crate::registration::{Registration, RegistrationWindow};
 use crate::ternary::validate_tau;
@@ -68,6 +70,23 @@ impl FftCorrelationLibrary {
             .collect()
     }
 
+    /// Registered score and position estimate against every stored case.
+    fn pair_scores_of(&self, case: &SensedCase) -> Result<Vec<PairScore>, LearnerError> {
+        let geometry = *self.correlator()?.geometry();
+        Ok(self
+            .register_all(case.grid())?
+            .iter()
+            .zip(&self.cases)
+            .map(|(reg, (_, position, _))| {
+                let (dx, dy) = reg.shift_m(&geometry);
+                PairScore {
+                    score: reg.score,
+                    estimated_position: Some(Point2::new(position.x + dx, position.y + dy)),
+                }
+            })
+            .collect())
+    }
+
     fn correlator(&self) -> Result<&TernaryCorrelator, LearnerError> {
         self.correlator.as_ref().ok_or(LearnerError::EmptyLibrary)
     }
@@ -83,22 +102,18 @@ impl PlaceRecognizer for FftCorrelationLibrary {
     }
 
     fn recognize(&self, case: &SensedCase) -> Result<PlaceGuess, LearnerError> {
-        let correlator = self.correlator()?;
-        let mut best: Option<(usize, Registration)> = None;
-        for (index, reg) in self.register_all(case.grid())?.into_iter().enumerate() {
-            if best.is_none_or(|(_, b)| reg.score > b.score) {
-                best = Some((index, reg));
-            }
-        }
-        let (index, reg) = best.ok_or(LearnerError::EmptyLibrary)?;
-        let (place, position, _) = &self.cases[index];
-        let (dx, dy) = reg.shift_m(correlator.geometry());
+        let scores = self.pair_scores_of(case)?;
+        let index = best_index(scores.iter().map(|s| s.score)).ok_or(LearnerError::EmptyLibrary)?;
         Ok(PlaceGuess {
-            place: place.clone(),
-            score: reg.score,
+            place: self.cases[index].0.clone(),
+            score: scores[index].score,
             case_index: Some(index),
-            estimated_position: Some(Point2::new(position.x + dx, position.y + dy)),
+            estimated_position: scores[index].estimated_position,
         })
+    }
+
+    fn pair_scores(&self, case: &SensedCase) -> Option<Result<Vec<PairScore>, LearnerError>> {
+        Some(self.pair_scores_of(case))
     }
 
     fn stored_cases(&self) -> usize {

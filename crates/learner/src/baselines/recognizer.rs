@@ -86,6 +86,29 @@ pub trait PlaceRecognizer: std::fmt::Debug + Send + Sync {
 
     /// Number of cases stored so far.
     fn stored_cases(&self) -> usize;
+
+    /// For nearest-neighbour methods whose score of a stored case depends on that pair alone:
+    /// the score of `case` against every stored case, in storage order, so that
+    /// [`recognize`](Self::recognize) is the first highest of them (a `NaN` score means the pair
+    /// cannot be compared and never wins). A harness can then compute a dataset's pair scores
+    /// once and replay any storage order, as `ScoreMatrix` does for the grid library.
+    ///
+    /// `None` for methods whose answer depends on the whole library: ELDEN-style means (a
+    /// place's model averages its cases) and Scan Context with a ring-key prefilter (the
+    /// candidates depend on the other cases). The default is `None`.
+    fn pair_scores(&self, case: &SensedCase) -> Option<Result<Vec<PairScore>, LearnerError>> {
+        let _ = case;
+        None
+    }
+}
+
+/// The score of a case against one stored case ([`PlaceRecognizer::pair_scores`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PairScore {
+    /// The method's score of the pair; higher is better, `NaN` when they cannot be compared.
+    pub score: f64,
+    /// Where the robot stands if the stored case is the match, when the method says.
+    pub estimated_position: Option<Point2>,
 }
 
 /// Refuses an empty (or all-blank) place name.

@@ -4,13 +4,15 @@
 //! is a linear scan here, which returns the same k nearest).
 //!
 //! Candidates are the `k` smallest squared ring-key distances, ties to the lower case index;
-//! the winner is the candidate with the smallest full distance, ties to the lower case index,
-//! so with `k` at least the library size the answer is the exhaustive nearest neighbour. The
-//! score is the winner's similarity `1 − distance` (in [0, 1], higher is better); the position
+//! the winner is the candidate with the highest similarity `1 − distance` (in [0, 1]), ties to
+//! the lower case index, so with `k` at least the library size the answer is the exhaustive
+//! nearest neighbour. The score is the winner's similarity; the position
 //! estimate is the retrieved case's position (the descriptor registers rotation, not
 //! translation).
 
-use crate::baselines::recognizer::{PlaceGuess, PlaceRecognizer, SensedCase, check_place};
+use crate::baselines::recognizer::{
+    PairScore, PlaceGuess, PlaceRecognizer, SensedCase, check_place,
+};
 use crate::baselines::scan_context::{PolarLayout, ScanContext, ScanContextParams};
 use crate::error::LearnerError;
 use placelearn_grid::{EvidenceGrid, Point2};
@@ -110,7 +112,9 @@ impl ScanContextLibrary {
             let (distance, shift_sectors) =
                 query.distance_within(&self.cases[case_index].2, max_turn)?;
             let better = best.is_none_or(|b| {
-                distance < b.distance || (distance == b.distance && case_index < b.case_index)
+                let (similarity, best_similarity) = (1.0 - distance, 1.0 - b.distance);
+                similarity > best_similarity
+                    || (similarity == best_similarity && case_index < b.case_index)
             });
             if better {
                 best = Some(ScanContextMatch {
@@ -162,5 +166,26 @@ impl PlaceRecognizer for ScanContextLibrary {
 
     fn stored_cases(&self) -> usize {
         self.cases.len()
+    }
+
+    /// The similarity `1 − distance` against every case, when there is no prefilter
+    /// (`candidates` absent); `None` with a prefilter.
+    fn pair_scores(&self, case: &SensedCase) -> Option<Result<Vec<PairScore>, LearnerError>> {
+        self.params.candidates.is_none().then(|| {
+            let query = self.describe(case.grid())?;
+            let max_turn = self
+                .params
+                .max_turn_sectors
+                .unwrap_or(self.params.sectors / 2);
+            self.cases
+                .iter()
+                .map(|(_, position, stored)| {
+                    Ok(PairScore {
+                        score: 1.0 - query.distance_within(stored, max_turn)?.0,
+                        estimated_position: Some(*position),
+                    })
+                })
+                .collect()
+        })
     }
 }
