@@ -2,7 +2,7 @@
 //! check can make). Datasets, score matrices, studies and the protocol take these types, so no
 //! unchecked value reaches the work.
 
-use crate::settings::{LearnerSettings, MetricKind, ProtocolSettings, Settings};
+use crate::settings::{LearnerSettings, ProtocolSettings, Settings};
 use crate::settings_error::{InTable, SettingsError};
 use placelearn_grid::{GridGeometry, SensingStrategy, SensorModel};
 use placelearn_learner::{Metric, RegistrationWindow};
@@ -60,13 +60,24 @@ impl SimulationSettings {
     }
     /// The cell match.
     pub fn metric(&self) -> Metric {
-        match self.learner.metric {
-            MetricKind::Ternary => Metric::Ternary {
-                tau: self.learner.tau,
-            },
-            MetricKind::MoravecBlackwell => Metric::MoravecBlackwell,
-        }
+        Metric::new(self.learner.metric, self.learner.tau)
     }
+    /// The evidence grid of `readings` with these settings' grid and sensor model, centred on
+    /// `centre` (the robot's first position): the one way every grid of the harness is built.
+    pub fn build_grid(
+        &self,
+        centre: placelearn_grid::Point2,
+        readings: &[placelearn_grid::SonarReading],
+    ) -> Result<placelearn_grid::EvidenceGrid, placelearn_grid::GridError> {
+        placelearn_grid::build_grid(
+            self.geometry,
+            self.clamp_log_odds,
+            &self.sensor_model,
+            centre,
+            readings,
+        )
+    }
+
     /// The registration window.
     pub fn window(&self) -> RegistrationWindow {
         match self.learner.max_shift_cells {

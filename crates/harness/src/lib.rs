@@ -32,6 +32,7 @@ pub mod figures;
 mod generated_building_file;
 mod map_environment_file;
 mod measure;
+mod method_specs;
 mod occupancy_map_file;
 mod places_file;
 pub mod progress;
@@ -44,6 +45,7 @@ mod results;
 mod scan_plan;
 mod score_matrix;
 mod seeds;
+mod sensed_dataset;
 mod settings;
 mod settings_error;
 mod statistics;
@@ -73,6 +75,7 @@ pub use map_environment_file::{
     load_map_environment, read_map_environment_file,
 };
 pub use measure::{Measure, NEAREST_BIN_EDGES_M, NEAREST_BINS, nearest_bin};
+pub use method_specs::{MethodTable, parse_methods};
 pub use occupancy_map_file::{MapYaml, load_occupancy_map, parse_map_yaml};
 pub use places_file::{FoundPlaces, find_places, write_automatic_places};
 pub use protocol::{
@@ -87,7 +90,10 @@ pub use results::{
 pub use scan_plan::{ScanPlan, simulate_grid};
 pub use score_matrix::ScoreMatrix;
 pub use seeds::{dataset_seed, derive_seed, rng_for};
-pub use settings::{GridSettings, LearnerSettings, MetricKind, ProtocolSettings, Settings};
+pub use sensed_dataset::{
+    LabelledCase, SensedDataset, build_sensed_dataset, recorded_sensed_case, simulate_case,
+};
+pub use settings::{GridSettings, LearnerSettings, ProtocolSettings, Settings};
 pub use settings_error::SettingsError;
 pub use statistics::{Estimate, PairedDifference, RunningStats, crossover, t_quantile_975};
 pub use study_runner::{RunOptions, StudyOutcome, StudyResults, StudyRunner, partial_dir};

@@ -6,7 +6,7 @@
 use crate::checked_settings::SimulationSettings;
 use crate::error::Result;
 use crate::seeds::{STREAM_NOISE, STREAM_POSITIONS, rng_for};
-use placelearn_grid::{EvidenceGrid, Point2, Pose, SonarReading, build_grid};
+use placelearn_grid::{EvidenceGrid, Point2, Pose, SonarReading};
 use placelearn_sim::{Environment, Place, sample_nearby_position, sample_position};
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
@@ -111,13 +111,7 @@ impl ScanPlan {
         settings: &SimulationSettings,
         readings: &[SonarReading],
     ) -> Result<EvidenceGrid> {
-        Ok(build_grid(
-            settings.geometry(),
-            settings.clamp_log_odds(),
-            settings.sensor_model(),
-            self.positions[0],
-            readings,
-        )?)
+        Ok(settings.build_grid(self.positions[0], readings)?)
     }
 }
 

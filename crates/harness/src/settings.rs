@@ -3,6 +3,7 @@
 //! [`CheckedSettings`](crate::CheckedSettings) that datasets, studies and the protocol take.
 
 use placelearn_grid::{DEFAULT_CLAMP_LOG_ODDS, GridGeometry, SensingStrategy, SensorModel};
+use placelearn_learner::MetricKind;
 use placelearn_sim::{RobotSpec, SonarParams};
 use serde::{Deserialize, Serialize};
 
@@ -43,23 +44,11 @@ impl GridSettings {
     }
 }
 
-/// Which cell match, in files: `learner.metric = "ternary"` (with `learner.tau`) or
-/// `learner.metric = "moravec-blackwell"`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum MetricKind {
-    /// The paper's ternary F.
-    #[default]
-    Ternary,
-    /// Moravec & Blackwell's log match.
-    MoravecBlackwell,
-}
-
 /// The match metric and registration window.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LearnerSettings {
-    /// The cell match.
+    /// The cell match: `"ternary"` (with `tau`) or `"moravec-blackwell"`.
     pub metric: MetricKind,
     /// Confidence threshold of the ternary match, on certainty 2p − 1 (ignored otherwise).
     pub tau: f32,

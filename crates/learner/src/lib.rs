@@ -21,6 +21,10 @@
 //!   [`PlaceLibrary::recognize_rotated`] adds position and heading estimates.
 //! - [`PlaceLibrary`] learns by storing cases and recognises by registered score; it saves to and
 //!   loads from a versioned binary format ([`library_format`]).
+//! - [`baselines`]: the methods it is compared with (ELDEN-style means and variances of raw
+//!   readings, Scan Context-style polar descriptors, F by FFT correlation), and the library
+//!   itself, behind one [`PlaceRecognizer`] trait over [`SensedCase`]s; [`RecognizerSpec`]
+//!   names one as configuration.
 //!
 //! Shift `(d_row, d_col)` compares short-term cell `(r, c)` with stored cell
 //! `(r + d_row, c + d_col)`; only overlapping cells count.
@@ -53,6 +57,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod baselines;
 mod cell_match;
 mod error;
 mod fast_moravec_blackwell;
@@ -73,6 +78,7 @@ mod shift_tree;
 mod ternary;
 mod ternary_search;
 
+pub use baselines::{PlaceGuess, PlaceRecognizer, RecognizerSpec, SensedCase};
 pub use cell_match::CellMatch;
 pub use error::LearnerError;
 pub use fast_moravec_blackwell::{
@@ -83,7 +89,7 @@ pub use library::{Case, PlaceLibrary, Recognition};
 pub use library_format::{LIBRARY_FORMAT_VERSION, LIBRARY_MAGIC};
 pub use library_rotation::RotatedRecognition;
 pub use library_search::{nearest_case, nearest_case_exhaustive};
-pub use metric::{Metric, PreparedGrid};
+pub use metric::{Metric, MetricKind, PreparedGrid};
 pub use moravec_blackwell::{MB_MAX_CERTAINTY, MoravecBlackwellMatch, mb_certainty, mb_term};
 pub use nearest_case::{NearestCase, estimated_position};
 pub use registration::{Registration, RegistrationWindow, check_same_geometry, register_naive};

@@ -32,6 +32,20 @@ impl Default for Metric {
     }
 }
 
+/// Which cell match, without its parameters: in files `"ternary"` or `"moravec-blackwell"`
+/// (the settings key `learner.metric`, a baseline method's `metric`).
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum MetricKind {
+    /// The paper's ternary F.
+    #[default]
+    Ternary,
+    /// Moravec & Blackwell's log match.
+    MoravecBlackwell,
+}
+
 /// A grid prepared once for registration under one [`Metric`].
 #[derive(Debug, Clone, PartialEq)]
 pub enum PreparedGrid {
@@ -60,6 +74,22 @@ impl PreparedGrid {
 }
 
 impl Metric {
+    /// The metric of `kind`; `tau` is the ternary match's threshold (ignored otherwise).
+    pub fn new(kind: MetricKind, tau: f32) -> Self {
+        match kind {
+            MetricKind::Ternary => Metric::Ternary { tau },
+            MetricKind::MoravecBlackwell => Metric::MoravecBlackwell,
+        }
+    }
+
+    /// Its kind.
+    pub fn kind(&self) -> MetricKind {
+        match self {
+            Metric::Ternary { .. } => MetricKind::Ternary,
+            Metric::MoravecBlackwell => MetricKind::MoravecBlackwell,
+        }
+    }
+
     /// Checks the parameters (`learner.tau` in (0, 1)).
     pub fn validate(&self) -> Result<(), LearnerError> {
         match self {

@@ -3,7 +3,7 @@
 use crate::sim_args::{SimArgs, StrategyArg};
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use placelearn_grid::{EvidenceGrid, Point2, build_grid};
+use placelearn_grid::{EvidenceGrid, Point2};
 use placelearn_harness::readings_csv::{RecordedCase, read_readings};
 use placelearn_harness::{
     HarnessError, SimulationSettings, load_environment, simulate_grid, write_atomic,
@@ -55,15 +55,9 @@ pub fn recorded_grid(
     s: &SimulationSettings,
     case: &RecordedCase,
 ) -> Result<EvidenceGrid> {
-    build_grid(
-        s.geometry(),
-        s.clamp_log_odds(),
-        s.sensor_model(),
-        case.first_position,
-        &case.readings,
-    )
-    .map_err(HarnessError::from)
-    .with_context(|| format!("{}:{}: case_id {}", path.display(), case.line, case.case_id))
+    s.build_grid(case.first_position, &case.readings)
+        .map_err(HarnessError::from)
+        .with_context(|| format!("{}:{}: case_id {}", path.display(), case.line, case.case_id))
 }
 
 /// Simulated training cases: `per_place` grids of each named place (every place when `names` is

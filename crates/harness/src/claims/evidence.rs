@@ -8,10 +8,10 @@ use crate::checked_settings::CheckedSettings;
 use crate::experiment::Condition;
 use crate::measure::Measure;
 use crate::results::{CurveRow, curve, dataset_values};
-use crate::settings::MetricKind;
 use crate::statistics::Estimate;
 use crate::study_runner::StudyResults;
 use placelearn_grid::DEFAULT_CLAMP_LOG_ODDS;
+use placelearn_learner::MetricKind;
 
 /// A condition with its rows.
 type Entry<'a> = (&'a Condition, &'a [CurveRow]);
