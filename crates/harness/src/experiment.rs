@@ -97,6 +97,16 @@ fn default_true() -> bool {
     true
 }
 
+/// What a study does with each condition and dataset.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum StudyKind {
+    /// The paper's learning curves: supervised storage of labelled cases, recognition of test
+    /// cases after each stored case (the `protocol` table).
+    #[default]
+    LearningCurves,
+}
+
 /// An experiment file as written.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -108,6 +118,9 @@ pub struct ExperimentFile {
     /// What the study does and which claim of the paper it checks.
     #[serde(default)]
     pub description: String,
+    /// What the study measures (default: the paper's learning curves).
+    #[serde(default)]
+    pub kind: StudyKind,
     /// Environment file, relative to the experiment file.
     pub environment: PathBuf,
     /// Base seed of every random stream of the study.

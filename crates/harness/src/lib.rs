@@ -66,8 +66,8 @@ pub use dataset::{Dataset, LabelledGrid, build_dataset};
 pub use environment_file::{load_environment, place_names};
 pub use error::{HarnessError, Result};
 pub use experiment::{
-    Condition, Experiment, ExperimentFile, FigureKind, FigureSpec, RawCondition, Scale, SweepAxis,
-    expand, value_label, values_match,
+    Condition, Experiment, ExperimentFile, FigureKind, FigureSpec, RawCondition, Scale, StudyKind,
+    SweepAxis, expand, value_label, values_match,
 };
 pub use generated_building_file::{building_toml, write_generated_building};
 pub use map_environment_file::{

@@ -8,7 +8,7 @@ use crate::cache_keys::{DatasetKey, MatrixKey, condition_fingerprint};
 use crate::dataset::{Dataset, build_dataset};
 use crate::environment_file::load_environment;
 use crate::error::{HarnessError, Result};
-use crate::experiment::{Condition, Experiment};
+use crate::experiment::{Condition, Experiment, StudyKind};
 use crate::progress::Progress;
 use crate::progress::Silent;
 use crate::protocol::run_protocol;
@@ -192,9 +192,21 @@ impl StudyRunner {
         Ok((dataset, m))
     }
 
-    /// Computes one condition's rows: the protocol inside each of its datasets, then the rows
-    /// pooled over datasets.
+    /// Computes one condition's rows: the study's measurement inside each of its datasets (by
+    /// the study's kind), then the rows pooled over datasets.
     pub fn run_condition(
+        &mut self,
+        exp: &Experiment,
+        c: &Condition,
+        progress: &dyn Progress,
+    ) -> Result<Vec<CurveRow>> {
+        match exp.file.kind {
+            StudyKind::LearningCurves => self.learning_curves(exp, c, progress),
+        }
+    }
+
+    /// The paper's protocol inside each dataset of a condition, then the pooled rows.
+    fn learning_curves(
         &mut self,
         exp: &Experiment,
         c: &Condition,
