@@ -323,17 +323,12 @@ fn every_subcommand_explains_its_options() {
 #[test]
 fn grid_of_a_place_and_index_is_the_experiments_grid() {
     use placelearn_harness::progress::Silent;
-    use placelearn_harness::{Experiment, Scale, build_dataset, load_environment, place_names};
+    use placelearn_harness::{Experiment, Scale, build_dataset, load_environment};
     let dir = TempDir::new("same-grid");
     // Figure 3's dataset: the default settings, seed 1995, six grids per place.
-    let exp = Experiment::load(
-        &workspace().join("experiments/fig3.toml"),
-        Scale::Full,
-        place_names,
-    )
-    .unwrap();
+    let exp = Experiment::load(&workspace().join("experiments/fig3.toml"), Scale::Full).unwrap();
     let c = &exp.conditions[0];
-    let env = load_environment(&exp.environment_path).unwrap();
+    let env = load_environment(exp.environment.path().unwrap()).unwrap();
     let dataset = build_dataset(&env, &c.settings, exp.file.seed, &Silent).unwrap();
     for (place, index) in [("upper-left-room", 3), ("right-of-table", 5)] {
         let pgm = dir.file(&format!("{place}-{index}.pgm"));

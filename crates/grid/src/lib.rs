@@ -28,6 +28,7 @@
 
 mod believed_frame;
 mod error;
+mod evidence;
 mod evidence_grid;
 pub mod export;
 mod geometry;
@@ -39,6 +40,7 @@ mod strategy;
 
 pub use believed_frame::readings_in_believed_frame;
 pub use error::GridError;
+pub use evidence::Evidence;
 pub use evidence_grid::{
     DEFAULT_CLAMP_LOG_ODDS, EvidenceGrid, log_odds_from_probability, probability_from_log_odds,
 };

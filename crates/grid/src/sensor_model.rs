@@ -114,21 +114,14 @@ impl SensorModel {
         grid: &mut EvidenceGrid,
         readings: &[SonarReading],
     ) -> Result<(), GridError> {
-        for r in readings {
-            check_reading(r)?;
-        }
-        let geometry = *grid.geometry();
-        let centre = grid.centre();
-        let mut evidence = vec![0.0f32; geometry.cells()];
-        for r in readings {
-            self.accumulate(&mut evidence, &geometry, centre, r);
-        }
-        grid.add_evidence(&evidence);
+        let mut evidence = crate::evidence::Evidence::new(*grid.geometry(), grid.centre())?;
+        evidence.add(self, readings)?;
+        grid.add_evidence(evidence.sums());
         Ok(())
     }
 
     /// Adds the log-odds evidence of one (checked) reading to `evidence`.
-    fn accumulate(
+    pub(crate) fn accumulate(
         &self,
         evidence: &mut [f32],
         geometry: &GridGeometry,

@@ -110,7 +110,7 @@ pub fn build_grid(
     readings: &[SonarReading],
 ) -> Result<EvidenceGrid, GridError> {
     model.validate()?;
-    let mut grid = EvidenceGrid::with_clamp(geometry, first_position, clamp_log_odds)?;
-    model.fuse(&mut grid, readings)?;
-    Ok(grid)
+    let mut evidence = crate::evidence::Evidence::new(geometry, first_position)?;
+    evidence.add(model, readings)?;
+    evidence.to_grid(clamp_log_odds)
 }

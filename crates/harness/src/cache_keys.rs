@@ -6,7 +6,6 @@ use crate::checked_settings::{CheckedSettings, SimulationSettings};
 use placelearn_learner::{Metric, RegistrationWindow};
 use serde::Serialize;
 use sha2::{Digest, Sha256};
-use std::path::{Path, PathBuf};
 
 /// The settings that decide what a grid looks like (everything but the learner), serialised.
 #[derive(Serialize)]
@@ -28,24 +27,27 @@ pub(crate) fn canonical<T: Serialize>(value: &T) -> String {
 /// Everything the grids of a dataset depend on.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
 pub struct DatasetKey {
-    /// The environment file.
-    pub environment: PathBuf,
+    /// The environment (see `EnvironmentSource::identity`).
+    pub environment: String,
     /// Canonical text of the grid-making settings.
     pub grid_making: String,
     /// The places, in protocol order.
     pub places: Vec<String>,
     /// Grids per place.
     pub grids_per_place: usize,
-    /// The study seed.
+    /// The scale of the place regions (`f64` bits).
+    pub place_scale_bits: u64,
+    /// The dataset's seed.
     pub seed: u64,
 }
 
 impl DatasetKey {
-    /// The key of the dataset of `settings` in `environment` under `seed`.
-    pub fn new(environment: &Path, settings: &CheckedSettings, seed: u64) -> Self {
+    /// The key of the dataset seeded `seed` of `settings` in the environment identified by
+    /// `environment`.
+    pub fn new(environment: &str, settings: &CheckedSettings, seed: u64) -> Self {
         let s: &SimulationSettings = settings.simulation();
         Self {
-            environment: environment.to_path_buf(),
+            environment: environment.to_string(),
             grid_making: canonical(&GridMaking {
                 robot: s.robot(),
                 sonar: s.sonar(),
@@ -54,8 +56,9 @@ impl DatasetKey {
                 clamp_log_odds: s.clamp_log_odds(),
                 sensor_model: s.sensor_model(),
             }),
-            places: settings.protocol().places.clone(),
+            places: crate::dataset::dataset_places(settings.protocol(), seed),
             grids_per_place: settings.protocol().grids_per_place,
+            place_scale_bits: settings.protocol().place_scale.to_bits(),
             seed,
         }
     }
@@ -107,17 +110,17 @@ impl MatrixKey {
 }
 
 /// Everything a condition's rows depend on, hashed (SHA-256, first 16 hex digits): the
-/// environment file's path and bytes, the checked settings, the seed and this build's version.
+/// environment's identity and bytes, the checked settings, the seed and this build's version.
 /// A rerun after any edit gets another fingerprint, so stale partial results are never reused.
 pub fn condition_fingerprint(
-    environment: &Path,
+    environment: &str,
     environment_bytes: &[u8],
     settings: &CheckedSettings,
     seed: u64,
 ) -> String {
     let mut h = Sha256::new();
     for part in [
-        environment.display().to_string().as_bytes(),
+        environment.as_bytes(),
         environment_bytes,
         canonical(settings).as_bytes(),
         seed.to_string().as_bytes(),
@@ -148,8 +151,8 @@ mod tests {
         let mut b = a.clone();
         b.learner.tau = 0.5;
         let (ka, kb) = (
-            DatasetKey::new(Path::new("e.toml"), &checked(&a), 1),
-            DatasetKey::new(Path::new("e.toml"), &checked(&b), 1),
+            DatasetKey::new("e.toml", &checked(&a), 1),
+            DatasetKey::new("e.toml", &checked(&b), 1),
         );
         assert_eq!(ka, kb);
         assert_ne!(
@@ -159,33 +162,24 @@ mod tests {
         let mut c = a.clone();
         c.sonar.error = 0.3;
         assert_ne!(
-            DatasetKey::new(Path::new("e.toml"), &checked(&a), 1),
-            DatasetKey::new(Path::new("e.toml"), &checked(&c), 1)
+            DatasetKey::new("e.toml", &checked(&a), 1),
+            DatasetKey::new("e.toml", &checked(&c), 1)
         );
     }
 
     #[test]
     fn fingerprints_change_with_any_input_and_are_stable() {
         let s = checked(&Settings::default());
-        let f = condition_fingerprint(Path::new("e.toml"), b"walls", &s, 1);
+        let f = condition_fingerprint("e.toml", b"walls", &s, 1);
         assert_eq!(f.len(), 16);
-        assert_eq!(
-            f,
-            condition_fingerprint(Path::new("e.toml"), b"walls", &s, 1)
-        );
-        assert_ne!(
-            f,
-            condition_fingerprint(Path::new("e.toml"), b"wall", &s, 1)
-        );
-        assert_ne!(
-            f,
-            condition_fingerprint(Path::new("e.toml"), b"walls", &s, 2)
-        );
+        assert_eq!(f, condition_fingerprint("e.toml", b"walls", &s, 1));
+        assert_ne!(f, condition_fingerprint("e.toml", b"wall", &s, 1));
+        assert_ne!(f, condition_fingerprint("e.toml", b"walls", &s, 2));
         let mut other = Settings::default();
         other.protocol.runs = 399;
         assert_ne!(
             f,
-            condition_fingerprint(Path::new("e.toml"), b"walls", &checked(&other), 1)
+            condition_fingerprint("e.toml", b"walls", &checked(&other), 1)
         );
     }
 }

@@ -99,9 +99,14 @@ impl std::ops::Deref for CheckedProtocol {
 }
 
 impl CheckedProtocol {
-    /// Number of places one run discriminates: the subset size, or every place.
+    /// Number of places of a dataset: the place count, or every listed place.
+    pub fn places_per_dataset(&self) -> usize {
+        self.place_count.unwrap_or(self.places.len())
+    }
+
+    /// Number of places one run discriminates: the subset size, or every place of the dataset.
     pub fn places_per_run(&self) -> usize {
-        self.subset_size.unwrap_or(self.places.len())
+        self.subset_size.unwrap_or(self.places_per_dataset())
     }
 }
 
@@ -189,7 +194,11 @@ impl Settings {
     /// names `known_places`.
     pub fn check(&self, known_places: &[&str]) -> Result<CheckedSettings, SettingsError> {
         let simulation = self.check_simulation()?;
-        let p = &self.protocol;
+        let mut p = self.protocol.clone();
+        if p.places.is_empty() && p.place_count.is_some() {
+            // A count of places drawn from every place of the environment.
+            p.places = known_places.iter().map(|s| s.to_string()).collect();
+        }
         if p.places.is_empty() {
             return Err(SettingsError::NoPlaces);
         }
@@ -220,17 +229,32 @@ impl Settings {
             }
         };
         range("datasets", p.datasets, 1, 10_000)?;
+        if let Some(k) = p.place_count {
+            range("place_count", k, 1, p.places.len())?;
+        }
         range("grids_per_place", p.grids_per_place, 1, 10_000)?;
         range("runs", p.runs, 1, 1_000_000)?;
         range("n_train", p.n_train, 1, 1_000_000)?;
         range("n_test", p.n_test, 1, 1_000_000)?;
+        if !(p.place_scale.is_finite() && p.place_scale > 0.0 && p.place_scale <= 1.0) {
+            return Err(SettingsError::invalid(
+                "protocol.place_scale",
+                p.place_scale,
+                "0 < place_scale ≤ 1",
+            ));
+        }
+        let per_dataset = p.place_count.unwrap_or(p.places.len());
         let places_in_pool = match p.subset_size {
             Some(k) => {
-                range("subset_size", k, 1, p.places.len())?;
+                range("subset_size", k, 1, per_dataset)?;
                 k
             }
-            None => p.places.len(),
+            None => per_dataset,
         };
+        if let Some(t) = p.train_per_place {
+            range("train_per_place", t, 1, 100_000)?;
+            p.n_train = t * places_in_pool;
+        }
         let pool = places_in_pool * p.grids_per_place;
         if p.n_train + p.n_test > pool {
             return Err(SettingsError::PoolTooSmall {
@@ -241,7 +265,7 @@ impl Settings {
             });
         }
         let cells = simulation.geometry.cells() as u128;
-        let grids = (p.places.len() * p.grids_per_place) as u128;
+        let grids = (per_dataset * p.grids_per_place) as u128;
         let bytes = grids * cells * 4 + grids * grids * 32;
         if bytes > MAX_DATASET_MIB << 20 {
             return Err(SettingsError::TooLarge {
@@ -253,7 +277,7 @@ impl Settings {
         }
         Ok(CheckedSettings {
             simulation,
-            protocol: CheckedProtocol(p.clone()),
+            protocol: CheckedProtocol(p),
         })
     }
 }

@@ -1,12 +1,15 @@
 //! Datasets: evidence grids of labelled places, simulated with a condition's robot, sonar,
 //! strategy and sensor model along the [`ScanPlan`] of each grid.
 
-use crate::checked_settings::{CheckedSettings, SimulationSettings};
+use crate::checked_settings::{CheckedProtocol, CheckedSettings, SimulationSettings};
 use crate::error::Result;
 use crate::progress::Progress;
-use crate::scan_plan::{ScanPlan, simulate_grid};
+use crate::scan_plan::ScanPlan;
+use crate::seeds::{STREAM_PLACE_CHOICE, rng_for};
+use crate::simulation_cache::SimulationCache;
 use placelearn_grid::{EvidenceGrid, Point2};
 use placelearn_sim::Environment;
+use rand::seq::SliceRandom;
 use rayon::prelude::*;
 
 /// One grid of a dataset, with its ground truth.
@@ -40,20 +43,37 @@ impl Dataset {
     }
 }
 
+/// The places of the dataset seeded `seed`, in order: the protocol's places, or `place_count`
+/// of them drawn at random — the first of one seeded permutation, so that a larger count keeps
+/// the places of a smaller one.
+pub fn dataset_places(protocol: &CheckedProtocol, seed: u64) -> Vec<String> {
+    match protocol.place_count {
+        None => protocol.places.clone(),
+        Some(k) => {
+            let mut order: Vec<&String> = protocol.places.iter().collect();
+            order.shuffle(&mut rng_for(seed, &[STREAM_PLACE_CHOICE]));
+            order.into_iter().take(k).cloned().collect()
+        }
+    }
+}
+
 /// Grid `index` of the environment's place `name`, labelled as place `label` of a dataset.
 fn labelled_grid(
-    env: &Environment,
+    env: (u64, &Environment),
     settings: &SimulationSettings,
     seed: u64,
     (label, name): (usize, &str),
     index: usize,
+    cache: &SimulationCache,
 ) -> Result<LabelledGrid> {
-    let place = env.place_index(name)?;
-    let (ScanPlan { positions, .. }, grid) = simulate_grid(env, settings, seed, place, index)?;
+    let place = env.1.place_index(name)?;
+    let plan = ScanPlan::for_grid(env.1, settings, seed, place, index)?;
+    let mut noise = ScanPlan::noise_for_grid(seed, place, index);
+    let (_, grid) = cache.simulate(env, settings, &plan, &mut noise)?;
     Ok(LabelledGrid {
         place: label,
-        position: positions[0],
-        scan_positions: positions,
+        position: plan.positions[0],
+        scan_positions: plan.positions,
         grid,
     })
 }
@@ -65,22 +85,43 @@ pub fn build_dataset(
     seed: u64,
     progress: &dyn Progress,
 ) -> Result<Dataset> {
+    build_dataset_sharing(env, 0, settings, seed, &SimulationCache::new(), progress)
+}
+
+/// [`build_dataset`] sharing ray casts and first-position evidence with other datasets through
+/// `cache`; `environment_id` identifies the environment's geometry in the cache.
+pub fn build_dataset_sharing(
+    env: &Environment,
+    environment_id: u64,
+    settings: &CheckedSettings,
+    seed: u64,
+    cache: &SimulationCache,
+    progress: &dyn Progress,
+) -> Result<Dataset> {
     let protocol = settings.protocol();
+    let places = dataset_places(protocol, seed);
     let per = protocol.grids_per_place;
-    let n = protocol.places.len() * per;
+    let n = places.len() * per;
     progress.begin("simulating grids", n as u64);
     let grids = (0..n)
         .into_par_iter()
         .map(|i| {
-            let place = (i / per, protocol.places[i / per].as_str());
-            let g = labelled_grid(env, settings.simulation(), seed, place, i % per);
+            let place = (i / per, places[i / per].as_str());
+            let g = labelled_grid(
+                (environment_id, env),
+                settings.simulation(),
+                seed,
+                place,
+                i % per,
+                cache,
+            );
             progress.advance(1);
             g
         })
         .collect::<Result<Vec<_>>>();
     progress.end();
     Ok(Dataset {
-        places: protocol.places.clone(),
+        places,
         grids: grids?,
     })
 }

@@ -3,6 +3,7 @@
 
 use crate::checked_settings::CheckedSettings;
 use crate::claims::Claim;
+use crate::environment_source::EnvironmentSource;
 use crate::error::{HarnessError, Result};
 use crate::measure::Measure;
 use crate::settings::Settings;
@@ -107,6 +108,26 @@ pub enum StudyKind {
     LearningCurves,
 }
 
+/// A comparison the report states for a study: condition `a` against condition `b` (each
+/// picked by its sweep values, as a figure filter), paired by dataset.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContrastSpec {
+    /// What the comparison shows, in words (`noise per reading`).
+    pub name: String,
+    /// The first condition's sweep values.
+    pub a: toml::Table,
+    /// The second condition's sweep values.
+    pub b: toml::Table,
+    /// The measure compared: `accuracy` (after the last stored case) or `accuracy_area`.
+    #[serde(default = "default_contrast_measure")]
+    pub measure: Measure,
+}
+
+fn default_contrast_measure() -> Measure {
+    Measure::AccuracyArea
+}
+
 /// An experiment file as written.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -121,8 +142,9 @@ pub struct ExperimentFile {
     /// What the study measures (default: the paper's learning curves).
     #[serde(default)]
     pub kind: StudyKind,
-    /// Environment file, relative to the experiment file.
-    pub environment: PathBuf,
+    /// The environment: a file relative to the experiment file (`"../configs/office.toml"`, a
+    /// map YAML), or a generated building per dataset (`{ generated = { rooms = 64 } }`).
+    pub environment: EnvironmentSource,
     /// Base seed of every random stream of the study.
     pub seed: u64,
     /// Base settings of every condition.
@@ -149,6 +171,9 @@ pub struct ExperimentFile {
     /// condition when empty.
     #[serde(default)]
     pub baseline: toml::Table,
+    /// The comparisons the report cites for this study (under the claims it explains).
+    #[serde(default)]
+    pub contrasts: Vec<ContrastSpec>,
 }
 
 /// Full scale or the quick version.
@@ -222,8 +247,8 @@ pub struct Experiment {
     pub path: PathBuf,
     /// The file's content.
     pub file: ExperimentFile,
-    /// The environment file, resolved against the experiment file's folder.
-    pub environment_path: PathBuf,
+    /// The environment, its file resolved against the experiment file's folder.
+    pub environment: EnvironmentSource,
     /// Conditions in sweep order.
     pub conditions: Vec<Condition>,
 }
@@ -264,16 +289,19 @@ fn set_key(
 
 impl Experiment {
     /// Reads, parses and checks an experiment file and its environment's place names.
-    pub fn load(
-        path: &Path,
-        scale: Scale,
-        known_places: impl Fn(&Path) -> Result<Vec<String>>,
-    ) -> Result<Self> {
+    pub fn load(path: &Path, scale: Scale) -> Result<Self> {
         let text = read_text(path)?;
         let file: ExperimentFile = parse_toml(path, &text)?;
         let base_dir = path.parent().unwrap_or(Path::new("."));
-        let environment_path = base_dir.join(&file.environment);
-        let places = known_places(&environment_path)?;
+        let environment = file.environment.resolved(base_dir);
+        // The place names of the first dataset's environment (the same names in every generated
+        // building of one description).
+        let places: Vec<String> = environment
+            .load(file.seed, 0)?
+            .places()
+            .iter()
+            .map(|p| p.name.clone())
+            .collect();
         let places: Vec<&str> = places.iter().map(String::as_str).collect();
         let conditions = expand(&file, scale)
             .map_err(|m| HarnessError::config(path, m))?
@@ -313,10 +341,45 @@ impl Experiment {
                 ));
             }
         }
+        let unique = |what: String, filter: &toml::Table| -> Result<()> {
+            if let Some(key) = filter
+                .keys()
+                .find(|k| !file.sweep.iter().any(|a| &a.key == *k))
+            {
+                return Err(HarnessError::config(
+                    path,
+                    format!("{what} names {key:?}, which is not a sweep key"),
+                ));
+            }
+            let n = conditions.iter().filter(|c| c.matches(filter)).count();
+            if n != 1 {
+                return Err(HarnessError::config(
+                    path,
+                    format!("{what} must pick exactly one condition; it picks {n}"),
+                ));
+            }
+            Ok(())
+        };
+        if !file.baseline.is_empty() {
+            unique("baseline".into(), &file.baseline)?;
+        }
+        for (i, c) in file.contrasts.iter().enumerate() {
+            unique(format!("contrasts[{i}].a"), &c.a)?;
+            unique(format!("contrasts[{i}].b"), &c.b)?;
+            if !matches!(c.measure, Measure::Accuracy | Measure::AccuracyArea) {
+                return Err(HarnessError::config(
+                    path,
+                    format!(
+                        "contrasts[{i}].measure = {:?}: allowed \"accuracy\" or \"accuracy_area\"",
+                        c.measure.name()
+                    ),
+                ));
+            }
+        }
         Ok(Self {
             path: path.to_path_buf(),
             file,
-            environment_path,
+            environment,
             conditions,
         })
     }

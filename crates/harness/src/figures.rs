@@ -120,7 +120,7 @@ pub fn draw_office_and_grids(
     let Some((first, _)) = outcomes.first() else {
         return Ok(());
     };
-    let env = runner.environment(&first.environment_path)?;
+    let env = runner.environment(first, 0)?;
     let mut studied: Vec<String> = Vec::new();
     for c in outcomes.iter().flat_map(|(e, _)| &e.conditions) {
         for p in &c.settings.protocol().places {

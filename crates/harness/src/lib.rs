@@ -26,6 +26,7 @@ mod checked_settings;
 pub mod claims;
 mod dataset;
 mod environment_file;
+mod environment_source;
 mod error;
 mod experiment;
 pub mod figures;
@@ -48,6 +49,7 @@ mod seeds;
 mod sensed_dataset;
 mod settings;
 mod settings_error;
+mod simulation_cache;
 mod statistics;
 mod study_runner;
 mod study_summary;
@@ -62,12 +64,13 @@ pub use checked_settings::{
     SimulationSettings,
 };
 pub use claims::{Claim, ClaimCheck, Judgement, Verdict};
-pub use dataset::{Dataset, LabelledGrid, build_dataset};
+pub use dataset::{Dataset, LabelledGrid, build_dataset, build_dataset_sharing, dataset_places};
 pub use environment_file::{load_environment, place_names};
+pub use environment_source::{EnvironmentSource, GeneratedSpec};
 pub use error::{HarnessError, Result};
 pub use experiment::{
-    Condition, Experiment, ExperimentFile, FigureKind, FigureSpec, RawCondition, Scale, StudyKind,
-    SweepAxis, expand, value_label, values_match,
+    Condition, ContrastSpec, Experiment, ExperimentFile, FigureKind, FigureSpec, RawCondition,
+    Scale, StudyKind, SweepAxis, expand, value_label, values_match,
 };
 pub use generated_building_file::{building_toml, write_generated_building};
 pub use map_environment_file::{
@@ -95,6 +98,7 @@ pub use sensed_dataset::{
 };
 pub use settings::{GridSettings, LearnerSettings, ProtocolSettings, Settings};
 pub use settings_error::SettingsError;
+pub use simulation_cache::SimulationCache;
 pub use statistics::{Estimate, PairedDifference, RunningStats, crossover, t_quantile_975};
 pub use study_runner::{RunOptions, StudyOutcome, StudyResults, StudyRunner, partial_dir};
 pub use study_summary::{ConditionSummary, condition_words, summarise};

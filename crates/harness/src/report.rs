@@ -158,13 +158,14 @@ fn departures(md: &mut String, checks: &[ClaimCheck], outcomes: &[(Experiment, S
             let _ = writeln!(md, "  - No study of this run tests a hypothesis about it.");
         }
         for (exp, o) in studies {
-            let _ = writeln!(
-                md,
-                "  - `{}` ({}): {}.",
-                exp.name(),
-                exp.file.title,
-                headline(exp, &o.results)
-            );
+            let _ = writeln!(md, "  - `{}` ({}):", exp.name(), exp.file.title);
+            let lines = headline(exp, &o.results);
+            if lines.is_empty() {
+                let _ = writeln!(md, "    - see its table below.");
+            }
+            for line in lines {
+                let _ = writeln!(md, "    - {line}.");
+            }
         }
     }
 }

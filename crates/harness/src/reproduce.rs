@@ -1,7 +1,6 @@
 //! Reproducing every study of a folder of experiment files: run, then draw figures and write
 //! the report. Shared by `cargo xtask reproduce-figures` and `placelearn run`.
 
-use crate::environment_file::place_names;
 use crate::error::{HarnessError, Result};
 use crate::experiment::{Experiment, Scale};
 use crate::progress::Progress;
@@ -23,7 +22,7 @@ pub fn experiment_files(dir: &Path) -> Result<Vec<PathBuf>> {
 pub fn load_all(dir: &Path, scale: Scale) -> Result<Vec<Experiment>> {
     experiment_files(dir)?
         .iter()
-        .map(|f| Experiment::load(f, scale, place_names))
+        .map(|f| Experiment::load(f, scale))
         .collect()
 }
 

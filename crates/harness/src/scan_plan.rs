@@ -88,21 +88,17 @@ impl ScanPlan {
             .collect()
     }
 
-    /// The readings of every scan of the plan, in scan order, noise drawn from `noise`.
+    /// The readings of every scan of the plan, in scan order, the range error drawn from
+    /// `noise` as the sonar's `noise_scope` says.
     pub fn readings(
         &self,
         env: &Environment,
         settings: &SimulationSettings,
         noise: &mut ChaCha8Rng,
     ) -> Vec<SonarReading> {
-        self.poses(settings)
-            .into_iter()
-            .flat_map(|pose| {
-                settings
-                    .sonar()
-                    .scan_ring(env, settings.robot(), pose, noise)
-            })
-            .collect()
+        settings
+            .sonar()
+            .scan_rings(env, settings.robot(), &self.poses(settings), noise)
     }
 
     /// The evidence grid of `readings` taken along this plan, centred on its first position.

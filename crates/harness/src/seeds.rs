@@ -14,6 +14,8 @@ pub const STREAM_RUNS: u64 = 3;
 pub const STREAM_PLACE_CHECK: u64 = 4;
 /// Stream tag: the seed of each dataset of a study.
 pub const STREAM_DATASET: u64 = 5;
+/// Stream tag: the places a dataset draws when the protocol gives a place count.
+pub const STREAM_PLACE_CHOICE: u64 = 6;
 
 /// The seed of dataset `d` of a study with seed `study_seed`: every grid of the dataset (its
 /// positions, headings and noise) and every partition of its runs derive from it.

@@ -75,8 +75,16 @@ pub struct ProtocolSettings {
     /// derived seed; the runs below happen inside each. Verdicts use the variation between
     /// datasets.
     pub datasets: usize,
-    /// Places whose grids make the dataset, in order.
+    /// Places whose grids make the dataset, in order (may be empty with `place_count`).
     pub places: Vec<String>,
+    /// When set, each dataset uses this many places drawn at random (from its seed) from
+    /// `places`, or from every place of the environment when `places` is empty; a larger count
+    /// keeps the places of a smaller one, so conditions that differ only in the count share
+    /// grids.
+    pub place_count: Option<usize>,
+    /// When set, the training cases per run are this many per place of a run (`n_train` is
+    /// then ignored): the protocol for comparing different numbers of places.
+    pub train_per_place: Option<usize>,
     /// Grids generated per place (the pool).
     pub grids_per_place: usize,
     /// Runs (random partitions and storage orders) per dataset, or per dataset and subset of
@@ -89,6 +97,9 @@ pub struct ProtocolSettings {
     /// When set, every subset of this many of `places` is run separately and the curves are
     /// averaged over subsets (Figure 5).
     pub subset_size: Option<usize>,
+    /// Every place region scaled by this factor about its centroid before positions are drawn
+    /// (1: the regions of the environment file; smaller: places of smaller extent).
+    pub place_scale: f64,
 }
 
 impl Default for ProtocolSettings {
@@ -104,12 +115,15 @@ impl Default for ProtocolSettings {
             ]
             .map(String::from)
             .to_vec(),
+            place_count: None,
+            train_per_place: None,
             datasets: 20,
             grids_per_place: 6,
             runs: 400,
             n_train: 33,
             n_test: 3,
             subset_size: None,
+            place_scale: 1.0,
         }
     }
 }

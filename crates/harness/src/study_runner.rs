@@ -5,8 +5,7 @@
 
 use crate::atomic_file::write_atomic;
 use crate::cache_keys::{DatasetKey, MatrixKey, condition_fingerprint};
-use crate::dataset::{Dataset, build_dataset};
-use crate::environment_file::load_environment;
+use crate::dataset::{Dataset, build_dataset_sharing};
 use crate::error::{HarnessError, Result};
 use crate::experiment::{Condition, Experiment, StudyKind};
 use crate::progress::Progress;
@@ -15,6 +14,7 @@ use crate::protocol::run_protocol;
 use crate::results::{ConditionRows, CurveRow, StudyTable, curve_rows, pooled_rows};
 use crate::score_matrix::ScoreMatrix;
 use crate::seeds::dataset_seed;
+use crate::simulation_cache::SimulationCache;
 use placelearn_sim::Environment;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -82,9 +82,12 @@ pub struct RunOptions {
 /// conditions and studies that need the same ones share them.
 #[derive(Default)]
 pub struct StudyRunner {
-    environments: HashMap<PathBuf, Arc<Environment>>,
+    /// Environments by identity (`EnvironmentSource::identity`) and place scale (`f64` bits).
+    environments: HashMap<(String, u64), Arc<Environment>>,
     datasets: HashMap<DatasetKey, Arc<Dataset>>,
     matrices: HashMap<MatrixKey, Arc<ScoreMatrix>>,
+    /// Ray casts and first-position evidence shared by all datasets.
+    simulation: SimulationCache,
 }
 
 impl std::fmt::Debug for StudyRunner {
@@ -108,26 +111,70 @@ impl StudyRunner {
         Self::default()
     }
 
-    /// The environment of `path`, loaded once.
-    pub fn environment(&mut self, path: &Path) -> Result<Arc<Environment>> {
-        if let Some(e) = self.environments.get(path) {
+    /// Dataset `d`'s environment of a study, loaded (or generated) once.
+    pub fn environment(&mut self, exp: &Experiment, d: usize) -> Result<Arc<Environment>> {
+        self.scaled_environment(exp, d, 1.0)
+    }
+
+    /// Dataset `d`'s environment with its place regions scaled by `place_scale`, built once.
+    fn scaled_environment(
+        &mut self,
+        exp: &Experiment,
+        d: usize,
+        place_scale: f64,
+    ) -> Result<Arc<Environment>> {
+        let key = (
+            exp.environment.identity(exp.file.seed, d),
+            place_scale.to_bits(),
+        );
+        if let Some(e) = self.environments.get(&key) {
             return Ok(e.clone());
         }
-        let env = Arc::new(load_environment(path)?);
-        self.environments.insert(path.to_path_buf(), env.clone());
+        let env = if place_scale == 1.0 {
+            Arc::new(exp.environment.load(exp.file.seed, d)?)
+        } else {
+            Arc::new(self.environment(exp, d)?.with_places_scaled(place_scale))
+        };
+        self.environments.insert(key, env.clone());
         Ok(env)
+    }
+
+    /// The environment dataset `d` of a condition is drawn in: the experiment's (dataset `d`'s
+    /// building, when generated), with the condition's place scale.
+    pub fn condition_environment(
+        &mut self,
+        exp: &Experiment,
+        c: &Condition,
+        d: usize,
+    ) -> Result<Arc<Environment>> {
+        self.scaled_environment(exp, d, c.settings.protocol().place_scale)
     }
 
     /// Checks, before any work, that the robot fits somewhere in every place of every condition
     /// (a place filled by furniture, or too narrow for the robot's disc, would otherwise be found
     /// only when its first grid is simulated).
     pub fn check_places(&mut self, exp: &Experiment) -> Result<()> {
-        let env = self.environment(&exp.environment_path)?;
-        let mut checked: Vec<(String, u64)> = Vec::new();
-        for c in &exp.conditions {
+        let mut checked: Vec<(String, String, u64, u64)> = Vec::new();
+        // A shared environment is checked once; generated buildings, each dataset's.
+        let datasets = |c: &Condition| match exp.environment.is_shared() {
+            true => 1,
+            false => c.settings.protocol().datasets,
+        };
+        for (c, d) in exp
+            .conditions
+            .iter()
+            .flat_map(|c| (0..datasets(c)).map(move |d| (c, d)))
+        {
+            let env = self.condition_environment(exp, c, d)?;
             let robot = *c.settings.robot();
+            let scale = c.settings.protocol().place_scale;
             for name in &c.settings.protocol().places {
-                let key = (name.clone(), robot.radius_m.to_bits());
+                let key = (
+                    exp.environment.identity(exp.file.seed, d),
+                    name.clone(),
+                    robot.radius_m.to_bits(),
+                    scale.to_bits(),
+                );
                 if checked.contains(&key) {
                     continue;
                 }
@@ -138,7 +185,7 @@ impl StudyRunner {
                     HarnessError::config(
                         &exp.path,
                         format!(
-                            "{e} (robot radius {} m); enlarge the place or move the furniture",
+                            "{e} (robot radius {} m, protocol.place_scale = {scale}); enlarge the place, raise protocol.place_scale or move the furniture",
                             robot.radius_m
                         ),
                     )
@@ -158,12 +205,22 @@ impl StudyRunner {
         progress: &dyn Progress,
     ) -> Result<(DatasetKey, Arc<Dataset>)> {
         let seed = dataset_seed(exp.file.seed, d);
-        let key = DatasetKey::new(&exp.environment_path, &c.settings, seed);
+        let identity = exp.environment.identity(exp.file.seed, d);
+        let key = DatasetKey::new(&identity, &c.settings, seed);
         if let Some(d) = self.datasets.get(&key) {
             return Ok((key, d.clone()));
         }
-        let env = self.environment(&exp.environment_path)?;
-        let d = Arc::new(build_dataset(&env, &c.settings, seed, progress)?);
+        let env = self.condition_environment(exp, c, d)?;
+        let environment_id =
+            crate::seeds::derive_seed(0, &identity.bytes().map(u64::from).collect::<Vec<_>>());
+        let d = Arc::new(build_dataset_sharing(
+            &env,
+            environment_id,
+            &c.settings,
+            seed,
+            &self.simulation,
+            progress,
+        )?);
         self.datasets.insert(key.clone(), d.clone());
         Ok((key, d))
     }
@@ -251,13 +308,12 @@ impl StudyRunner {
         if options.force && partial.exists() {
             std::fs::remove_dir_all(&partial).map_err(|e| HarnessError::io(&partial, e))?;
         }
-        let env_bytes = std::fs::read(&exp.environment_path)
-            .map_err(|e| HarnessError::io(&exp.environment_path, e))?;
+        let env_bytes = exp.environment.fingerprint_bytes()?;
         let mut conditions = Vec::with_capacity(exp.conditions.len());
         let (mut resumed, mut computed) = (0, 0);
         for (i, c) in exp.conditions.iter().enumerate() {
             let fingerprint = condition_fingerprint(
-                &exp.environment_path,
+                &exp.environment.to_string(),
                 &env_bytes,
                 &c.settings,
                 exp.file.seed,

@@ -145,34 +145,62 @@ pub fn by_distance(exp: &Experiment, results: &StudyResults) -> Option<String> {
     (!parts.is_empty()).then(|| parts.join("; "))
 }
 
-/// One line for the report's section on departures: the condition whose final accuracy differs
-/// most from the baseline's (paired), or the distance breakdown.
-pub fn headline(exp: &Experiment, results: &StudyResults) -> String {
-    let rows = summarise(exp, results);
-    let base = baseline_index(exp, results);
-    let mut line = match rows
+/// The per-dataset values of the contrast's measure for the condition `filter` picks.
+fn contrast_values(results: &StudyResults, filter: &toml::Table, measure: Measure) -> Vec<f64> {
+    results
+        .conditions
         .iter()
-        .filter_map(|r| r.final_vs_baseline.map(|d| (r, d)))
-        .max_by(|a, b| a.1.estimate.mean.abs().total_cmp(&b.1.estimate.mean.abs()))
-    {
-        Some((r, d)) => format!(
-            "accuracy after the last case {} ({}) against {} ({}): {}",
-            pct_ci(&rows[base].final_accuracy),
-            rows[base].label,
-            pct_ci(&r.final_accuracy),
-            r.label,
-            points(&d)
-        ),
-        None => String::new(),
-    };
-    if let Some(d) = by_distance(exp, results) {
-        if !line.is_empty() {
-            line.push_str("; ");
-        }
-        let _ = write!(
-            line,
-            "accuracy by distance to the nearest same-place case: {d}"
-        );
+        .find(|(c, _)| c.matches(filter))
+        .map(|(c, rows)| per_dataset(rows, measure, c.settings.protocol().n_train))
+        .unwrap_or_default()
+}
+
+/// The study's declared contrasts, each `name: a X against b Y: paired difference`.
+pub fn contrasts(exp: &Experiment, results: &StudyResults) -> Vec<String> {
+    exp.file
+        .contrasts
+        .iter()
+        .filter_map(|spec| {
+            let a = contrast_values(results, &spec.a, spec.measure);
+            let b = contrast_values(results, &spec.b, spec.measure);
+            if !pairable(&a, &b) {
+                return None;
+            }
+            let words = |filter: &toml::Table| {
+                results
+                    .conditions
+                    .iter()
+                    .find(|(c, _)| c.matches(filter))
+                    .map_or(String::new(), |(c, _)| condition_words(c))
+            };
+            Some(format!(
+                "{}: {} {} ({}) against {} ({}): {}",
+                spec.name,
+                match spec.measure {
+                    Measure::Accuracy => "accuracy after the last case".to_string(),
+                    m => m.words(),
+                },
+                pct_ci(&Estimate::of(&a)),
+                words(&spec.a),
+                pct_ci(&Estimate::of(&b)),
+                words(&spec.b),
+                points(&PairedDifference::of(&a, &b))
+            ))
+        })
+        .collect()
+}
+
+/// The numbers the report cites for a study under the claims it explains: its contrasts, and
+/// the accuracy by distance when the study draws it.
+pub fn headline(exp: &Experiment, results: &StudyResults) -> Vec<String> {
+    let mut lines = contrasts(exp, results);
+    let draws_distance = exp
+        .file
+        .figures
+        .iter()
+        .any(|f| f.kind == crate::experiment::FigureKind::ByDistance);
+    if draws_distance && let Some(d) = by_distance(exp, results) {
+        lines.push(format!("accuracy after the last case by the distance to the nearest stored case of the test grid's place: {d}"));
     }
-    line
+    lines
 }

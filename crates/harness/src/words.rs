@@ -31,12 +31,25 @@ pub(crate) fn describe(key: &str, value: &str, scans_per_position: Option<usize>
             }
         }
         ("protocol.subset_size", Some(k)) => format!("{k} places"),
+        ("strategy.scans_per_position", Some(1)) => "1 scan per position".into(),
         ("strategy.scans_per_position", Some(s)) => format!("{s} scans per position"),
         ("sonar.error", _) => format!("sonar error {value}"),
         ("sonar.critical_grazing_deg", _) => format!("critical angle {value}°"),
         ("sonar.rays_per_cone", Some(1)) => "one ray per cone".into(),
         ("sonar.rays_per_cone", Some(n)) => format!("{n} rays per cone"),
         ("grid.clamp_log_odds", _) => format!("log-odds clamp ±{value}"),
+        ("protocol.place_scale", _) => format!("place regions × {value}"),
+        ("sonar.noise_scope", _) => match value {
+            "reading" => "noise per reading".into(),
+            "scan" => "noise per ring scan".into(),
+            "transducer" => "fixed bias per transducer".into(),
+            other => format!("noise per {other}"),
+        },
+        ("sonar.far_echo", _) => match value {
+            "no-echo" => "far echoes dropped".into(),
+            "clamp" => "far echoes clamped".into(),
+            other => format!("far echoes: {other}"),
+        },
         ("grid.cell_m", _) => format!("{value} m cells"),
         ("learner.tau", _) => format!("τ = {value}"),
         ("learner.metric", _) => match value {
@@ -55,6 +68,9 @@ pub(crate) fn axis_title(key: &str) -> String {
         "sonar.error" => "Sonar error parameter".into(),
         "strategy.positions" => "Scan positions per grid".into(),
         "strategy.scans_per_position" => "Ring scans per position".into(),
+        "protocol.place_scale" => "Scale of the place regions (1 = the environment file's)".into(),
+        "sonar.critical_grazing_deg" => "Critical grazing angle (degrees)".into(),
+        "learner.tau" => "Confidence threshold τ".into(),
         other => other.into(),
     }
 }

@@ -3,14 +3,14 @@
 
 mod common;
 
+use placelearn_harness::load_environment;
 use placelearn_harness::{Experiment, Scale};
-use placelearn_harness::{load_environment, place_names};
 use proptest::prelude::*;
 
 fn load_err(body: &str) -> String {
     let dir = common::scratch("config-validation");
     let path = common::write_experiment(&dir, "bad", body);
-    let e = Experiment::load(&path, Scale::Full, place_names)
+    let e = Experiment::load(&path, Scale::Full)
         .unwrap_err()
         .to_string();
     let _ = std::fs::remove_dir_all(dir);
@@ -156,7 +156,7 @@ fn missing_environment_file_is_named() {
         "name = \"e\"\ntitle = \"t\"\nenvironment = \"nowhere.toml\"\nseed = 1\n",
     )
     .unwrap();
-    let e = Experiment::load(&path, Scale::Full, place_names)
+    let e = Experiment::load(&path, Scale::Full)
         .unwrap_err()
         .to_string();
     assert!(e.contains("nowhere.toml"), "{e}");
@@ -189,18 +189,21 @@ proptest! {
         let path = dir.join("fuzz.toml");
         std::fs::write(&path, &bytes).unwrap();
         let _ = load_environment(&path);
-        let _ = Experiment::load(&path, Scale::Full, place_names);
+        let _ = Experiment::load(&path, Scale::Full);
     }
 
     #[test]
     fn truncated_experiment_files_never_panic(cut in 0usize..2000) {
-        let text = std::fs::read_to_string(common::root().join("experiments/fig4.toml")).unwrap();
+        // The environment as an absolute path, so that truncations after it reach the checks.
+        let text = std::fs::read_to_string(common::root().join("experiments/fig4.toml"))
+            .unwrap()
+            .replace("\"../configs/office.toml\"", &format!("{:?}", common::office().display().to_string()));
         let cut = cut.min(text.len());
         let cut = (0..=cut).rev().find(|&i| text.is_char_boundary(i)).unwrap();
         let dir = common::scratch(&format!("trunc-{cut}"));
         let path = dir.join("fig4.toml");
         std::fs::write(&path, &text[..cut]).unwrap();
-        let _ = Experiment::load(&path, Scale::Full, |_p| place_names(&common::office()));
+        let _ = Experiment::load(&path, Scale::Full);
         let _ = std::fs::remove_dir_all(dir);
     }
 
@@ -211,7 +214,7 @@ proptest! {
         let value = if v.is_nan() { "nan".to_string() } else if v.is_infinite() { if v > 0.0 { "inf".into() } else { "-inf".into() } } else { format!("{v:e}") };
         let dir = common::scratch(&format!("odd-{key}"));
         let path = common::write_experiment(&dir, "odd", &format!("[settings.{table}]\n{field} = {value}\n"));
-        let _ = Experiment::load(&path, Scale::Full, place_names);
+        let _ = Experiment::load(&path, Scale::Full);
         let _ = std::fs::remove_dir_all(dir);
     }
 }
@@ -237,7 +240,7 @@ fn place_without_room_for_the_robot_is_refused_before_any_work() {
          [settings.protocol]\nplaces = [\"open\", \"cupboard\"]\ngrids_per_place = 2\nruns = 1\nn_train = 2\nn_test = 1\n",
     )
     .unwrap();
-    let exp = Experiment::load(&path, Scale::Full, place_names).unwrap();
+    let exp = Experiment::load(&path, Scale::Full).unwrap();
     let out = dir.join("out");
     let e = StudyRunner::new()
         .run_study(&exp, &out, RunOptions::default(), &Silent)

@@ -4,10 +4,10 @@
 mod common;
 
 use placelearn_grid::Pose;
+use placelearn_harness::load_environment;
 use placelearn_harness::partial_dir;
 use placelearn_harness::progress::Silent;
 use placelearn_harness::{Experiment, RunOptions, Scale, StudyRunner};
-use placelearn_harness::{load_environment, place_names};
 use placelearn_sim::{RobotSpec, SonarParams};
 use std::path::Path;
 
@@ -32,7 +32,7 @@ fn run_csv(exp: &Experiment, out: &Path, threads: usize) -> String {
 fn csv_is_identical_for_one_and_two_threads_and_reruns() {
     let dir = common::scratch("determinism");
     let path = common::write_experiment(&dir, "tiny", common::TINY_STUDY);
-    let exp = Experiment::load(&path, Scale::Full, place_names).unwrap();
+    let exp = Experiment::load(&path, Scale::Full).unwrap();
     let one = run_csv(&exp, &dir.join("t1"), 1);
     let two = run_csv(&exp, &dir.join("t2"), 2);
     let again = run_csv(&exp, &dir.join("t3"), 2);
@@ -69,7 +69,7 @@ fn interrupt_after_first_condition(
 fn interrupted_sweep_resumes_to_the_same_csv() {
     let dir = common::scratch("resume");
     let path = common::write_experiment(&dir, "tiny", common::TINY_STUDY);
-    let exp = Experiment::load(&path, Scale::Full, place_names).unwrap();
+    let exp = Experiment::load(&path, Scale::Full).unwrap();
     let reference = run_csv(&exp, &dir.join("whole"), 2);
 
     let out = dir.join("interrupted");

@@ -7,8 +7,7 @@ mod common;
 
 use placelearn_harness::progress::Silent;
 use placelearn_harness::{
-    Experiment, Scale, ScoreMatrix, build_dataset, load_environment, partition, place_names,
-    recognition_trace,
+    Experiment, Scale, ScoreMatrix, build_dataset, load_environment, partition, recognition_trace,
 };
 use placelearn_learner::{PlaceLibrary, estimated_position};
 
@@ -16,9 +15,9 @@ use placelearn_learner::{PlaceLibrary, estimated_position};
 fn protocol_and_library_give_the_same_answers() {
     let dir = common::scratch("one-rule");
     let path = common::write_experiment(&dir, "tiny", common::TINY_STUDY);
-    let exp = Experiment::load(&path, Scale::Full, place_names).unwrap();
+    let exp = Experiment::load(&path, Scale::Full).unwrap();
     let c = &exp.conditions[1];
-    let env = load_environment(&exp.environment_path).unwrap();
+    let env = load_environment(exp.environment.path().unwrap()).unwrap();
     let dataset = build_dataset(&env, &c.settings, exp.file.seed, &Silent).unwrap();
     let (metric, window, geometry) = (
         c.settings.metric(),

@@ -8,7 +8,7 @@ mod common;
 use placelearn_harness::progress::Silent;
 use placelearn_harness::{
     CheckedSettings, CurvePoint, Experiment, Measure, RunOptions, Scale, StudyResults, StudyRunner,
-    curve, place_names,
+    curve,
 };
 
 /// The `measure` curve of the first condition of `results` whose settings pass `select`.
@@ -32,7 +32,7 @@ fn area(curve: &[CurvePoint]) -> f64 {
 
 fn run(runner: &mut StudyRunner, name: &str) -> StudyResults {
     let path = common::root().join(format!("experiments/{name}.toml"));
-    let exp = Experiment::load(&path, Scale::Quick, place_names).unwrap();
+    let exp = Experiment::load(&path, Scale::Quick).unwrap();
     let out = common::scratch(&format!("quick-{name}"));
     let o = runner
         .run_study(&exp, &out, RunOptions::default(), &Silent)

@@ -4,18 +4,18 @@
 mod common;
 
 use placelearn_harness::build_dataset;
+use placelearn_harness::load_environment;
 use placelearn_harness::progress::Silent;
 use placelearn_harness::{Experiment, Scale, ScoreMatrix};
-use placelearn_harness::{load_environment, place_names};
 use placelearn_learner::Metric;
 
 #[test]
 fn every_cell_is_the_registration_of_its_ordered_pair() {
     let dir = common::scratch("matrix-pairs");
     let path = common::write_experiment(&dir, "tiny", common::TINY_STUDY);
-    let exp = Experiment::load(&path, Scale::Full, place_names).unwrap();
+    let exp = Experiment::load(&path, Scale::Full).unwrap();
     let c = &exp.conditions[1];
-    let env = load_environment(&exp.environment_path).unwrap();
+    let env = load_environment(exp.environment.path().unwrap()).unwrap();
     let dataset = build_dataset(&env, &c.settings, exp.file.seed, &Silent).unwrap();
     let window = c.settings.window();
     for metric in [Metric::default(), Metric::MoravecBlackwell] {

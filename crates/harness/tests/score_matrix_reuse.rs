@@ -4,7 +4,7 @@ mod common;
 
 use placelearn_harness::progress::Silent;
 use placelearn_harness::{
-    Experiment, Scale, ScoreMatrix, build_dataset, load_environment, place_names, run_protocol,
+    Experiment, Scale, ScoreMatrix, build_dataset, load_environment, run_protocol,
 };
 use std::cell::Cell;
 
@@ -12,9 +12,9 @@ use std::cell::Cell;
 fn matrix_lookup_equals_recomputing_in_each_run() {
     let dir = common::scratch("matrix-reuse");
     let path = common::write_experiment(&dir, "tiny", common::TINY_STUDY);
-    let exp = Experiment::load(&path, Scale::Full, place_names).unwrap();
+    let exp = Experiment::load(&path, Scale::Full).unwrap();
     let c = &exp.conditions[1];
-    let env = load_environment(&exp.environment_path).unwrap();
+    let env = load_environment(exp.environment.path().unwrap()).unwrap();
     let dataset = build_dataset(&env, &c.settings, exp.file.seed, &Silent).unwrap();
     let geometry = c.settings.geometry();
     let metric = c.settings.metric();

@@ -5,10 +5,10 @@
 mod common;
 
 use placelearn_grid::Point2;
+use placelearn_harness::load_environment;
 use placelearn_harness::load_occupancy_map;
 use placelearn_harness::write_automatic_places;
 use placelearn_harness::{Experiment, Scale};
-use placelearn_harness::{load_environment, place_names};
 use placelearn_sim::{
     Environment, MapGeometryOptions, OccupancyMap, RobotSpec, SegmentationParams, UnknownCells,
     sample_position,
@@ -225,10 +225,10 @@ fn an_experiment_can_name_a_bare_map() {
         ),
     )
     .unwrap();
-    let exp = Experiment::load(&path, Scale::Full, place_names).unwrap();
-    assert_eq!(exp.environment_path, willow(FULL));
+    let exp = Experiment::load(&path, Scale::Full).unwrap();
+    assert_eq!(exp.environment.path(), Some(willow(FULL).as_path()));
     // Every place the segmentation found has a collision-free pose for the Nomad.
-    let env = load_environment(&exp.environment_path).unwrap();
+    let env = load_environment(exp.environment.path().unwrap()).unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(3);
     for place in env.places() {
         sample_position(&env, &RobotSpec::nomad_200(), place, &mut rng)

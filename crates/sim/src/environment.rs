@@ -130,6 +130,26 @@ impl Environment {
         &self.places
     }
 
+    /// The same environment with every place region scaled by `factor` about its centroid
+    /// (walls, obstacles and map unchanged): smaller places for studies of place extent.
+    pub fn with_places_scaled(&self, factor: f64) -> Environment {
+        Environment {
+            name: self.name.clone(),
+            walls: self.walls.clone(),
+            obstacles: self.obstacles.clone(),
+            places: self
+                .places
+                .iter()
+                .map(|p| Place {
+                    name: p.name.clone(),
+                    region: p.region.scaled_about_centroid(factor),
+                })
+                .collect(),
+            compound: self.compound.clone(),
+            map: self.map.clone(),
+        }
+    }
+
     /// The place called `name`, or an error listing the known names.
     pub fn place(&self, name: &str) -> Result<&Place, SimError> {
         Ok(&self.places[self.place_index(name)?])

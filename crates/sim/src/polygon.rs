@@ -125,6 +125,38 @@ impl Polygon {
         (lo, hi)
     }
 
+    /// The area centroid (for a polygon of zero area, the mean of the vertices).
+    pub fn centroid(&self) -> Point2 {
+        let n = self.vertices.len();
+        let a = self.signed_area();
+        if a.abs() < 1e-12 {
+            let (sx, sy) = self
+                .vertices
+                .iter()
+                .fold((0.0, 0.0), |(x, y), p| (x + p.x, y + p.y));
+            return Point2::new(sx / n as f64, sy / n as f64);
+        }
+        let (mut cx, mut cy) = (0.0, 0.0);
+        for i in 0..n {
+            let (p, q) = (self.vertices[i], self.vertices[(i + 1) % n]);
+            let cross = p.x * q.y - q.x * p.y;
+            cx += (p.x + q.x) * cross;
+            cy += (p.y + q.y) * cross;
+        }
+        Point2::new(cx / (6.0 * a), cy / (6.0 * a))
+    }
+
+    /// The polygon scaled by `factor` about its centroid (1 leaves it unchanged).
+    pub fn scaled_about_centroid(&self, factor: f64) -> Self {
+        let c = self.centroid();
+        Self::new(
+            self.vertices
+                .iter()
+                .map(|p| Point2::new(c.x + factor * (p.x - c.x), c.y + factor * (p.y - c.y)))
+                .collect(),
+        )
+    }
+
     /// Vertices in counter-clockwise order.
     pub fn counter_clockwise(&self) -> Vec<Point2> {
         let mut v = self.vertices.clone();
@@ -138,6 +170,17 @@ impl Polygon {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn scaling_about_the_centroid_keeps_the_centroid_and_scales_the_area() {
+        let r = Polygon::rectangle(Point2::new(1.0, 2.0), Point2::new(5.0, 4.0));
+        assert_eq!(r.centroid(), Point2::new(3.0, 3.0));
+        let half = r.scaled_about_centroid(0.5);
+        assert!((half.signed_area() - r.signed_area() / 4.0).abs() < 1e-12);
+        assert_eq!(half.centroid(), Point2::new(3.0, 3.0));
+        assert!(half.contains(Point2::new(3.9, 3.4)) && !half.contains(Point2::new(4.1, 3.0)));
+        assert_eq!(r.scaled_about_centroid(1.0), r);
+    }
 
     #[test]
     fn square_contains_centre_not_outside() {

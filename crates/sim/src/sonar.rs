@@ -22,6 +22,30 @@ pub enum ErrorModel {
     Gaussian,
 }
 
+/// Which readings share one draw of the range error.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum NoiseScope {
+    /// Every reading draws its own error (independent noise): the default.
+    #[default]
+    Reading,
+    /// One draw per ring scan, shared by its sonars (e.g. a supply or timing error).
+    Scan,
+    /// One draw per transducer for the whole grid: a fixed bias of each sonar.
+    Transducer,
+}
+
+/// What a noisy echo whose range lands beyond the maximum range reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum FarEcho {
+    /// The maximum range, i.e. "no echo" (the Nomad's behaviour): the default.
+    #[default]
+    NoEcho,
+    /// The largest range that still is an echo: one inch below the maximum.
+    Clamp,
+}
+
 /// The simulator's sonar parameters, named as in the paper (`halfcone`, `critical`, `error`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -35,6 +59,10 @@ pub struct SonarParams {
     pub error: f64,
     /// Distribution of the range error.
     pub error_model: ErrorModel,
+    /// Which readings share one draw of the error.
+    pub noise_scope: NoiseScope,
+    /// What a noisy echo beyond the maximum range reports.
+    pub far_echo: FarEcho,
     /// Rays cast evenly over `[−halfcone, +halfcone]` per reading (odd keeps one on the axis).
     pub rays_per_cone: usize,
     /// Shortest reportable range, metres.
@@ -52,6 +80,8 @@ impl Default for SonarParams {
             critical_grazing_deg: 30.0,
             error: 0.15,
             error_model: ErrorModel::Uniform,
+            noise_scope: NoiseScope::Reading,
+            far_echo: FarEcho::NoEcho,
             rays_per_cone: 11,
             min_range_m: 0.15,
             max_range_m: 255.0 * INCH_M,
@@ -133,31 +163,50 @@ impl SonarParams {
         nearest
     }
 
-    /// Applies noise, range limits and quantisation to a true range; `None` (no echo) gives the
-    /// maximum range.
-    pub fn measured_range<R: Rng + ?Sized>(&self, true_range: Option<f64>, rng: &mut R) -> f64 {
-        let Some(r) = true_range else {
-            return self.max_range_m;
-        };
-        let factor = match self.error_model {
+    /// One draw of the multiplicative range error: `1 + U(−error, +error)` (or `1 + N(0,
+    /// error²)`); exactly 1 without drawing when the error is 0.
+    pub fn noise_factor<R: Rng + ?Sized>(&self, rng: &mut R) -> f64 {
+        match self.error_model {
             ErrorModel::Uniform if self.error > 0.0 => {
                 1.0 + rng.random_range(-self.error..=self.error)
             }
             ErrorModel::Gaussian if self.error > 0.0 => 1.0 + self.error * standard_normal(rng),
             _ => 1.0,
+        }
+    }
+
+    /// The range reported for a true range scaled by an error `factor`: range limits, inch
+    /// quantisation and the far-echo rule; `None` (no echo) gives the maximum range.
+    pub fn reported_range(&self, true_range: Option<f64>, factor: f64) -> f64 {
+        let Some(r) = true_range else {
+            return self.max_range_m;
         };
         let mut range = (r * factor).max(self.min_range_m);
         if self.quantise_inches {
             range = (range / INCH_M).round() * INCH_M;
         }
         if range >= self.max_range_m {
-            self.max_range_m
+            match self.far_echo {
+                FarEcho::NoEcho => self.max_range_m,
+                FarEcho::Clamp => (self.max_range_m - INCH_M).max(self.min_range_m),
+            }
         } else {
             range.max(self.min_range_m)
         }
     }
 
-    /// One scan of the whole ring at `pose`: one reading per sonar, in sensor order.
+    /// Applies noise, range limits and quantisation to a true range, drawing the error from
+    /// `rng` (only for an echo); `None` (no echo) gives the maximum range.
+    pub fn measured_range<R: Rng + ?Sized>(&self, true_range: Option<f64>, rng: &mut R) -> f64 {
+        match true_range {
+            Some(_) => self.reported_range(true_range, self.noise_factor(rng)),
+            None => self.max_range_m,
+        }
+    }
+
+    /// One scan of the whole ring at `pose`: one reading per sonar, in sensor order, each with
+    /// its own error draw (whatever `noise_scope` says: for the other scopes use
+    /// [`SonarParams::scan_rings`]).
     pub fn scan_ring<R: Rng + ?Sized>(
         &self,
         env: &Environment,
@@ -165,19 +214,99 @@ impl SonarParams {
         pose: Pose,
         rng: &mut R,
     ) -> Vec<SonarReading> {
-        (0..robot.sonar_count)
-            .map(|i| {
-                let (origin, bearing) = robot.sonar_mount(pose, i);
-                let range = self.measured_range(self.true_range(env, origin, bearing), rng);
-                SonarReading {
-                    origin,
-                    bearing_rad: bearing,
-                    range_m: range,
-                    halfcone_rad: self.halfcone_deg.to_radians(),
-                    max_range_m: self.max_range_m,
-                }
+        let true_ranges = self.true_ranges(env, robot, &[pose]);
+        let mut readings = Vec::with_capacity(true_ranges.len());
+        for (i, &r) in true_ranges.iter().enumerate() {
+            readings.push(self.reading(robot, pose, i, self.measured_range(r, rng)));
+        }
+        readings
+    }
+
+    /// The ring scans of one grid at `poses`, in order, with the range error drawn from `rng`
+    /// as `noise_scope` says: per reading (as [`SonarParams::scan_ring`]), once per scan, or once
+    /// per transducer for all the scans.
+    pub fn scan_rings<R: Rng + ?Sized>(
+        &self,
+        env: &Environment,
+        robot: &RobotSpec,
+        poses: &[Pose],
+        rng: &mut R,
+    ) -> Vec<SonarReading> {
+        let true_ranges = self.true_ranges(env, robot, poses);
+        self.readings_from_true_ranges(robot, poses, &true_ranges, rng)
+    }
+
+    /// The noise-free range of every sonar of every scan at `poses` (scan-major): what does not
+    /// depend on the noise, so it can be computed once for several noise settings.
+    pub fn true_ranges(
+        &self,
+        env: &Environment,
+        robot: &RobotSpec,
+        poses: &[Pose],
+    ) -> Vec<Option<f64>> {
+        poses
+            .iter()
+            .flat_map(|&pose| {
+                (0..robot.sonar_count).map(move |i| {
+                    let (origin, bearing) = robot.sonar_mount(pose, i);
+                    self.true_range(env, origin, bearing)
+                })
             })
             .collect()
+    }
+
+    /// The readings of the scans at `poses` given their true ranges ([`SonarParams::true_ranges`]),
+    /// the range error drawn from `rng` as `noise_scope` says; [`SonarParams::scan_rings`] is
+    /// the two in one.
+    ///
+    /// # Panics
+    ///
+    /// When `true_ranges` does not hold one range per sonar per pose.
+    pub fn readings_from_true_ranges<R: Rng + ?Sized>(
+        &self,
+        robot: &RobotSpec,
+        poses: &[Pose],
+        true_ranges: &[Option<f64>],
+        rng: &mut R,
+    ) -> Vec<SonarReading> {
+        let n = robot.sonar_count;
+        assert_eq!(
+            true_ranges.len(),
+            poses.len() * n,
+            "one true range per reading"
+        );
+        let per_transducer: Vec<f64> = match self.noise_scope {
+            NoiseScope::Transducer => (0..n).map(|_| self.noise_factor(rng)).collect(),
+            _ => Vec::new(),
+        };
+        let mut readings = Vec::with_capacity(true_ranges.len());
+        for (&pose, ranges) in poses.iter().zip(true_ranges.chunks(n)) {
+            let scan_factor = match self.noise_scope {
+                NoiseScope::Scan => self.noise_factor(rng),
+                _ => 1.0,
+            };
+            for (i, &r) in ranges.iter().enumerate() {
+                let range = match self.noise_scope {
+                    NoiseScope::Reading => self.measured_range(r, rng),
+                    NoiseScope::Scan => self.reported_range(r, scan_factor),
+                    NoiseScope::Transducer => self.reported_range(r, per_transducer[i]),
+                };
+                readings.push(self.reading(robot, pose, i, range));
+            }
+        }
+        readings
+    }
+
+    /// The reading of sonar `i` of the robot at `pose` reporting `range_m`.
+    fn reading(&self, robot: &RobotSpec, pose: Pose, i: usize, range_m: f64) -> SonarReading {
+        let (origin, bearing) = robot.sonar_mount(pose, i);
+        SonarReading {
+            origin,
+            bearing_rad: bearing,
+            range_m,
+            halfcone_rad: self.halfcone_deg.to_radians(),
+            max_range_m: self.max_range_m,
+        }
     }
 }
 

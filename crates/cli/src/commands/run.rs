@@ -3,7 +3,7 @@
 use anyhow::Result;
 use clap::Args;
 use placelearn_harness::progress::TerminalProgress;
-use placelearn_harness::{Experiment, RunOptions, Scale, StudyRunner, place_names, run_experiment};
+use placelearn_harness::{Experiment, RunOptions, Scale, StudyRunner, run_experiment};
 use std::path::PathBuf;
 
 /// Options of `run`.
@@ -29,7 +29,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
     } else {
         Scale::Full
     };
-    let exp = Experiment::load(&args.experiment, scale, place_names)?;
+    let exp = Experiment::load(&args.experiment, scale)?;
     let mut runner = StudyRunner::new();
     let options = RunOptions {
         force: args.force,

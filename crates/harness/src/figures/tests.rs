@@ -101,7 +101,7 @@ fn study(figures: &str) -> (Experiment, StudyResults) {
     let exp = Experiment {
         path: PathBuf::from("syn.toml"),
         file,
-        environment_path: PathBuf::from("e.toml"),
+        environment: crate::EnvironmentSource::File(PathBuf::from("e.toml")),
         conditions: conditions.iter().map(|(c, _)| c.clone()).collect(),
     };
     let results = StudyResults {

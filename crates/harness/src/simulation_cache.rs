@@ -1,0 +1,229 @@
+//! Work that conditions of a study can share when they simulate the same scans: the noise-free
+//! ranges of a scan position (the ray casts do not depend on the sonar error, so every noise
+//! level of a study casts them once), and the summed evidence of a grid's first scan position
+//! (a two-position grid starts with exactly the readings of the one-position grid of the same
+//! draws, so it only adds its second position).
+//!
+//! Both caches are keyed by content (SHA-256 of everything the value depends on), never by a
+//! judgement of which settings matter, and a cached grid is bit for bit the grid of the direct
+//! path ([`ScanPlan::readings`] and [`ScanPlan::grid`]; tested).
+
+use crate::checked_settings::SimulationSettings;
+use crate::error::Result;
+use crate::scan_plan::ScanPlan;
+use placelearn_grid::{Evidence, EvidenceGrid, Pose, SonarReading};
+use placelearn_sim::Environment;
+use rand_chacha::ChaCha8Rng;
+use sha2::{Digest, Sha256};
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
+
+type Key = [u8; 32];
+
+/// Shared noise-free ranges and first-position evidence; safe to use from many threads.
+#[derive(Debug, Default)]
+pub struct SimulationCache {
+    ranges: Mutex<HashMap<Key, Arc<Vec<Option<f64>>>>>,
+    evidence: Mutex<HashMap<Key, Arc<Evidence>>>,
+}
+
+/// SHA-256 of a sequence of 64-bit words.
+fn digest(words: impl IntoIterator<Item = u64>) -> Key {
+    let mut h = Sha256::new();
+    for w in words {
+        h.update(w.to_le_bytes());
+    }
+    h.finalize().into()
+}
+
+fn pose_words(poses: &[Pose]) -> impl Iterator<Item = u64> + '_ {
+    poses.iter().flat_map(|p| {
+        [
+            p.position.x.to_bits(),
+            p.position.y.to_bits(),
+            p.heading_rad.to_bits(),
+        ]
+    })
+}
+
+fn reading_words(readings: &[SonarReading]) -> impl Iterator<Item = u64> + '_ {
+    readings.iter().flat_map(|r| {
+        [
+            r.origin.x.to_bits(),
+            r.origin.y.to_bits(),
+            r.bearing_rad.to_bits(),
+            r.range_m.to_bits(),
+            r.halfcone_rad.to_bits(),
+            r.max_range_m.to_bits(),
+        ]
+    })
+}
+
+impl SimulationCache {
+    /// An empty cache.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The noise-free ranges of the scans at `poses` in the environment identified by
+    /// `environment_id` (the caller's: equal ids must mean equal geometry), cast once.
+    fn true_ranges(
+        &self,
+        (environment_id, env): (u64, &Environment),
+        settings: &SimulationSettings,
+        poses: &[Pose],
+    ) -> Arc<Vec<Option<f64>>> {
+        let (sonar, robot) = (settings.sonar(), settings.robot());
+        let key = digest(
+            [
+                environment_id,
+                sonar.halfcone_deg.to_bits(),
+                sonar.critical_grazing_deg.to_bits(),
+                sonar.rays_per_cone as u64,
+                sonar.max_range_m.to_bits(),
+                robot.sonar_count as u64,
+                robot.ring_radius_m.to_bits(),
+            ]
+            .into_iter()
+            .chain(pose_words(poses)),
+        );
+        if let Some(r) = self.ranges.lock().expect("cache lock").get(&key) {
+            return r.clone();
+        }
+        let ranges = Arc::new(sonar.true_ranges(env, robot, poses));
+        self.ranges
+            .lock()
+            .expect("cache lock")
+            .insert(key, ranges.clone());
+        ranges
+    }
+
+    /// The readings of `plan` (noise from `noise`) and its grid: the same as
+    /// [`ScanPlan::readings`] followed by [`ScanPlan::grid`], with the ray casts and the first
+    /// position's evidence shared through the cache.
+    pub fn simulate(
+        &self,
+        env: (u64, &Environment),
+        settings: &SimulationSettings,
+        plan: &ScanPlan,
+        noise: &mut ChaCha8Rng,
+    ) -> Result<(Vec<SonarReading>, EvidenceGrid)> {
+        let poses = plan.poses(settings);
+        let per_position = settings.strategy().scans_per_position;
+        let mut true_ranges = Vec::with_capacity(poses.len() * settings.robot().sonar_count);
+        for chunk in poses.chunks(per_position) {
+            true_ranges.extend(self.true_ranges(env, settings, chunk).iter().copied());
+        }
+        let readings = settings.sonar().readings_from_true_ranges(
+            settings.robot(),
+            &poses,
+            &true_ranges,
+            noise,
+        );
+        let first = per_position * settings.robot().sonar_count;
+        let evidence = self.first_evidence(settings, plan, &readings[..first])?;
+        let mut evidence = (*evidence).clone();
+        evidence.add(settings.sensor_model(), &readings[first..])?;
+        let grid = evidence.to_grid(settings.clamp_log_odds())?;
+        Ok((readings, grid))
+    }
+
+    /// The evidence of a plan's first-position readings, summed once.
+    fn first_evidence(
+        &self,
+        settings: &SimulationSettings,
+        plan: &ScanPlan,
+        readings: &[SonarReading],
+    ) -> Result<Arc<Evidence>> {
+        let g = settings.geometry();
+        let model = settings.sensor_model();
+        let key = digest(
+            [
+                g.rows as u64,
+                g.cols as u64,
+                g.cell_m.to_bits(),
+                plan.positions[0].x.to_bits(),
+                plan.positions[0].y.to_bits(),
+                model.k_empty.to_bits(),
+                model.k_occupied.to_bits(),
+                model.range_uncertainty_m.to_bits(),
+                model.min_range_m.to_bits(),
+                match model.no_echo {
+                    placelearn_grid::NoEchoPolicy::Ignore => u64::MAX,
+                    placelearn_grid::NoEchoPolicy::ClearTo { range_m } => range_m.to_bits(),
+                },
+            ]
+            .into_iter()
+            .chain(reading_words(readings)),
+        );
+        if let Some(e) = self.evidence.lock().expect("cache lock").get(&key) {
+            return Ok(e.clone());
+        }
+        let mut evidence = Evidence::new(g, plan.positions[0])?;
+        evidence.add(model, readings)?;
+        let evidence = Arc::new(evidence);
+        self.evidence
+            .lock()
+            .expect("cache lock")
+            .insert(key, evidence.clone());
+        Ok(evidence)
+    }
+
+    /// Forgets everything (between studies, to bound memory).
+    pub fn clear(&self) {
+        self.ranges.lock().expect("cache lock").clear();
+        self.evidence.lock().expect("cache lock").clear();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::environment_file::load_environment;
+    use crate::settings::Settings;
+    use placelearn_sim::NoiseScope;
+
+    fn office() -> Environment {
+        load_environment(
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/office.toml"),
+        )
+        .unwrap()
+    }
+
+    /// Cached simulation is bit for bit the direct path, for every noise level, scope and
+    /// strategy, in an order where every cache entry is reused.
+    #[test]
+    fn cached_grids_equal_direct_grids() {
+        let env = office();
+        let cache = SimulationCache::new();
+        for positions in [1, 2] {
+            for error in [0.0, 0.15, 0.45] {
+                for scope in [
+                    NoiseScope::Reading,
+                    NoiseScope::Scan,
+                    NoiseScope::Transducer,
+                ] {
+                    let mut raw = Settings::default();
+                    raw.strategy.positions = positions;
+                    raw.strategy.scans_per_position = 9;
+                    raw.sonar.error = error;
+                    raw.sonar.noise_scope = scope;
+                    let s = raw.check_simulation().unwrap();
+                    for (place, index) in [(0, 0), (3, 2)] {
+                        let plan = ScanPlan::for_grid(&env, &s, 11, place, index).unwrap();
+                        let mut noise = ScanPlan::noise_for_grid(11, place, index);
+                        let direct_readings = plan.readings(&env, &s, &mut noise);
+                        let direct = plan.grid(&s, &direct_readings).unwrap();
+                        let mut noise = ScanPlan::noise_for_grid(11, place, index);
+                        let (readings, grid) =
+                            cache.simulate((1, &env), &s, &plan, &mut noise).unwrap();
+                        assert_eq!(readings, direct_readings);
+                        assert_eq!(grid, direct, "{positions} {error} {scope:?}");
+                    }
+                }
+            }
+        }
+        // Ray casts were shared between noise levels and strategies.
+        assert!(cache.ranges.lock().unwrap().len() < 2 * 2 * 3 * 3);
+    }
+}
