@@ -14,6 +14,7 @@ mod csv_plot;
 mod curves;
 mod environment;
 mod grids;
+mod map_layers;
 mod room_overlay;
 mod select;
 mod sweep;

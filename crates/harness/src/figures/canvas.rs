@@ -197,25 +197,3 @@ pub(crate) fn frame<DB: DrawingBackend, CT: CoordTranslate>(
     ))
     .map_err(msg)
 }
-
-/// Splits `text` into lines of at most `max_px` pixels at `size` (words separated by spaces).
-pub(crate) fn wrap<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    words: &str,
-    size: f64,
-    max_px: u32,
-) -> Vec<String> {
-    let style = text(size);
-    let width = |s: &str| area.estimate_text_size(s, &style).map_or(0, |(w, _)| w);
-    let mut lines: Vec<String> = Vec::new();
-    for word in words.split_whitespace() {
-        match lines.last_mut() {
-            Some(last) if width(&format!("{last} {word}")) <= max_px => {
-                last.push(' ');
-                last.push_str(word);
-            }
-            _ => lines.push(word.to_string()),
-        }
-    }
-    lines
-}

@@ -1,7 +1,8 @@
 //! Maps of an environment (Figure 1): walls, furniture, place regions with their names, and
 //! optionally robot poses with their sonar cones, in metres with equal aspect ratio.
 
-use super::canvas::{Figure, centred, colour, msg, text, title_band, wrap, write_figure};
+use super::canvas::{Figure, centred, colour, msg, text, title_band, write_figure};
+use super::map_layers::{draw_map_pixels, label_anchor, px_per_m, wrap_name};
 use crate::error::Result;
 use placelearn_grid::Point2;
 use placelearn_sim::{Environment, RobotSpec};
@@ -9,8 +10,17 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
 
-/// Width of an environment map in pixels; the height follows from the aspect ratio.
+/// Width of an environment map in pixels for an environment up to about 34 m wide (the office);
+/// the height follows from the aspect ratio.
 const MAP_WIDTH: u32 = 900;
+/// A wider environment (a building, a real map) is drawn at this scale at least, pixels per
+/// metre, so that the names of 3 m rooms fit...
+const MIN_PX_PER_M: f64 = 24.0;
+/// ...as long as the plot is at most this wide, pixels.
+const MAX_PLOT_W: f64 = 1600.0;
+/// The plot is at most this high, pixels; a taller environment is drawn narrower (metres stay
+/// square).
+const MAX_PLOT_H: f64 = 6000.0;
 /// Pixels around the plot: title band, margins, axis label areas.
 const TITLE_H: u32 = 40;
 /// Extra band under the title for the note on grey places.
@@ -61,9 +71,15 @@ impl<'a> EnvironmentMap<'a> {
             Point2::new(lo.x - PAD_M, lo.y - PAD_M),
             Point2::new(hi.x + PAD_M, hi.y + PAD_M),
         );
-        let plot_w = MAP_WIDTH - MARGIN_LEFT - MARGIN_RIGHT - Y_LABEL_W;
-        let aspect = (view.1.y - view.0.y) / (view.1.x - view.0.x);
-        let plot_h = (plot_w as f64 * aspect).round().clamp(50.0, 4000.0) as u32;
+        let fixed_w = MARGIN_LEFT + MARGIN_RIGHT + Y_LABEL_W;
+        let span = (view.1.x - view.0.x, view.1.y - view.0.y);
+        let scale = px_per_m(
+            span,
+            f64::from(MAP_WIDTH - fixed_w),
+            (MIN_PX_PER_M, MAX_PLOT_W, MAX_PLOT_H),
+        );
+        let plot_w = (span.0 * scale).round().max(50.0) as u32;
+        let plot_h = (span.1 * scale).round().max(50.0) as u32;
         let greyed = !studied.is_empty() && env.places().iter().any(|p| !studied.contains(&p.name));
         let note_h = if greyed { NOTE_H } else { 0 };
         let height = TITLE_H + note_h + MARGIN_TOP + plot_h + X_LABEL_H + MARGIN_BOTTOM;
@@ -75,7 +91,7 @@ impl<'a> EnvironmentMap<'a> {
             studied,
             greyed,
             view,
-            size: (MAP_WIDTH, height),
+            size: (plot_w + fixed_w, height),
         }
     }
 }
@@ -148,7 +164,11 @@ impl Figure for EnvironmentMap<'_> {
             let b = chart.backend_coord(&(1.0, 0.0));
             (b.0 - a.0).abs().max(1) as f64
         };
-        // Place regions underneath everything else; places no study uses in grey.
+        // The pixels of the map the walls were traced from, underneath everything else.
+        if let Some((map, unknown)) = self.env.occupancy_map() {
+            draw_map_pixels(&mut chart, map, unknown)?;
+        }
+        // Then place regions; places no study uses in grey.
         let mut hue = 0;
         let mut tints = Vec::new();
         for place in self.env.places() {
@@ -177,9 +197,15 @@ impl Figure for EnvironmentMap<'_> {
                 RGBColor(90, 90, 90).stroke_width(1),
             )?;
         }
+        // Walls traced from a map's pixels are drawn thinner: the pixels show beneath them.
+        let wall_px = if self.env.occupancy_map().is_some() {
+            2
+        } else {
+            4
+        };
         chart
             .draw_series(self.env.walls().iter().map(|(a, b)| {
-                PathElement::new(vec![(a.x, a.y), (b.x, b.y)], BLACK.stroke_width(4))
+                PathElement::new(vec![(a.x, a.y), (b.x, b.y)], BLACK.stroke_width(wall_px))
             }))
             .map_err(msg)?;
         let plot = chart.plotting_area().strip_coord_spec();
@@ -196,14 +222,13 @@ impl Figure for EnvironmentMap<'_> {
             .collect();
         let mut labels = Vec::new();
         let mut label = |name: &str,
-                         min: Point2,
-                         max: Point2,
+                         (min, max): (Point2, Point2),
+                         anchor: Point2,
                          size: f64,
                          ink: RGBAColor,
                          avoid: bool| {
             let width_px = ((max.x - min.x) * px_per_m) as u32;
-            let words = name.replace('-', " ");
-            let lines = wrap(&plot, &words, size, width_px.saturating_sub(6).max(20));
+            let lines = wrap_name(&plot, name, size, width_px.saturating_sub(6).max(20));
             let mut style = centred(size);
             style.color = ink.to_backend_color();
             let widest = lines
@@ -217,8 +242,7 @@ impl Figure for EnvironmentMap<'_> {
                 widest as f64 / px_per_m / 2.0,
                 step as f64 * lines.len() as f64 / px_per_m / 2.0,
             );
-            let cx = (min.x + max.x) / 2.0;
-            let cy = (min.y + max.y) / 2.0;
+            let (cx, cy) = (anchor.x, anchor.y);
             let free = |y: f64| {
                 !furniture.iter().any(|(a, b)| {
                     cx - half_w < b.x && cx + half_w > a.x && y - half_h < b.y && y + half_h > a.y
@@ -240,13 +264,16 @@ impl Figure for EnvironmentMap<'_> {
             }
         };
         for (place, &ink) in self.env.places().iter().zip(&tints) {
-            let (min, max) = place.region.bounds();
-            label(&place.name, min, max, 14.0, ink, true);
+            let region = &place.region;
+            let bounds = region.bounds();
+            let anchor = label_anchor(region.vertices(), bounds, |p| region.contains(p));
+            label(&place.name, bounds, anchor, 14.0, ink, true);
         }
         for o in self.env.obstacles() {
             if o.name.contains("octagonal") {
                 let (min, max) = o.polygon.bounds();
-                label(&o.name, min, max, 13.0, BLACK.to_rgba(), false);
+                let centre = Point2::new((min.x + max.x) / 2.0, (min.y + max.y) / 2.0);
+                label(&o.name, (min, max), centre, 13.0, BLACK.to_rgba(), false);
             }
         }
         chart.draw_series(labels).map_err(msg)?;

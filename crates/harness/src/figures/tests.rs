@@ -183,7 +183,7 @@ fn office_map_is_drawn_with_equal_aspect() {
         "{plot_w}×{plot_h}"
     );
     let svg = std::fs::read_to_string(dir.join("fig1.svg")).unwrap();
-    assert!(svg.contains("octagonal") && svg.contains("upper left"));
+    assert!(svg.contains("octagonal") && svg.contains("upper-left-"));
     let poses = [(Point2::new(2.5, 10.0), 0.3)];
     render_environment(&env, &poses, Some((0.22, 6.5, 16)), &dir.join("scan.svg")).unwrap();
     assert!(std::fs::metadata(dir.join("scan.svg")).unwrap().len() > 1000);
