@@ -43,8 +43,8 @@ pub fn find_places(
     })
 }
 
-/// `target` relative to the folder `from` when both resolve on disk, else `target` made
-/// absolute (or as given).
+/// `target` relative to the folder `from` when both resolve on disk and share a folder below the
+/// root, else `target` made absolute (or as given).
 fn relative_to(target: &Path, from: &Path) -> PathBuf {
     let (Ok(t), Ok(f)) = (target.canonicalize(), from.canonicalize()) else {
         return std::path::absolute(target).unwrap_or_else(|_| target.to_path_buf());
@@ -52,6 +52,10 @@ fn relative_to(target: &Path, from: &Path) -> PathBuf {
     let (tc, fc): (Vec<Component>, Vec<Component>) =
         (t.components().collect(), f.components().collect());
     let common = tc.iter().zip(&fc).take_while(|(a, b)| a == b).count();
+    // Sharing no folder but the root (or drive): the absolute path reads better than ../../..
+    if common <= 1 {
+        return t;
+    }
     let mut out = PathBuf::new();
     for _ in common..fc.len() {
         out.push("..");

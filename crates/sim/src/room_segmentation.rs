@@ -32,7 +32,7 @@ pub struct SegmentationParams {
     /// The widest gap, metres, that separates two rooms (0.3 to 5; default 1.0: office doors are
     /// 0.8–1.0 m and a corridor narrower than this would be cut at every constriction).
     pub door_width_m: f64,
-    /// Rooms smaller than this, square metres, merge into a neighbour (0 to 10 000; default 2,
+    /// Rooms smaller than this, square metres, merge into a neighbour (0 to 10 000; default 4,
     /// a little more than a large closet).
     pub min_room_area_m2: f64,
     /// Whether unknown pixels are solid (default) or free space.
