@@ -1,14 +1,17 @@
 //! `placelearn`: the command-line tool of the reproduction of Langley & Pfleger (1995) — draw an
-//! environment, simulate scans and grids, train and use a place library, run and plot studies.
+//! environment, simulate scans and grids, train and use a place library, run and plot studies,
+//! find the rooms of a real map, generate buildings.
 //! `main` only parses and dispatches; each subcommand is a module of `commands`.
 
 mod commands;
 mod error_line;
+mod output_path;
+mod place_lookup;
 mod sim_args;
 mod site;
 
 use clap::{Parser, Subcommand};
-use commands::{grid, plot, recognize, render, run, scan, train};
+use commands::{generate, grid, places, plot, recognize, render, run, scan, train};
 use error_line::{clap_line, error_line};
 use std::process::ExitCode;
 
@@ -42,6 +45,12 @@ enum Command {
     Run(run::RunArgs),
     /// Plot a results CSV
     Plot(plot::PlotArgs),
+    /// Find the rooms of a ROS map_server map automatically (doors are the narrow gaps); write
+    /// them as an environment TOML that names the map, and a PNG overlay
+    Places(places::PlacesArgs),
+    /// Generate an office floor with a given number of rooms, deterministic for a seed; write it
+    /// as an environment TOML, optionally drawn
+    Generate(generate::GenerateArgs),
 }
 
 fn main() -> ExitCode {
@@ -68,6 +77,8 @@ fn main() -> ExitCode {
         Command::Recognize(a) => recognize::run(a),
         Command::Run(a) => run::run(a),
         Command::Plot(a) => plot::run(a),
+        Command::Places(a) => places::run(a),
+        Command::Generate(a) => generate::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

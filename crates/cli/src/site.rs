@@ -2,12 +2,14 @@
 //! of a place, whose scan plan is the experiments' grid of that index (the harness's
 //! [`ScanPlan`]).
 
+use crate::place_lookup::place_index;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use placelearn_grid::{EvidenceGrid, Point2, Pose};
 use placelearn_harness::{ScanPlan, SimulationSettings, rng_for};
 use placelearn_sim::Environment;
 use rand_chacha::ChaCha8Rng;
+use std::path::Path;
 
 /// Stream tag of the random choices made for a pose given on the command line.
 const STREAM_CLI_POSE: u64 = 0x434c_4900;
@@ -61,11 +63,16 @@ pub enum Site {
 }
 
 impl SiteArgs {
-    /// The site, checked against the environment and the robot's body.
-    pub fn resolve(&self, env: &Environment, settings: &SimulationSettings) -> Result<Site> {
+    /// The site, checked against the environment (read from `env_path`) and the robot's body.
+    pub fn resolve(
+        &self,
+        env: &Environment,
+        env_path: &Path,
+        settings: &SimulationSettings,
+    ) -> Result<Site> {
         if let Some(name) = &self.place {
             return Ok(Site::Place {
-                place: env.place_index(name)?,
+                place: place_index(env, env_path, name)?,
                 index: self.index,
             });
         }

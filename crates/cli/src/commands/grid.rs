@@ -12,7 +12,9 @@ use std::path::PathBuf;
 /// Options of `grid`.
 #[derive(Debug, Args)]
 pub struct GridArgs {
-    /// Environment file (TOML), e.g. configs/office.toml
+    /// Environment: a TOML file (configs/office.toml, one written by `placelearn generate` or
+    /// `placelearn places`, or one naming a map), or a bare ROS map_server map
+    /// (configs/maps/willow-full-0.10.yaml; its places are found automatically: room-1, …)
     pub environment: PathBuf,
     #[command(flatten)]
     pub site: SiteArgs,
@@ -49,7 +51,7 @@ pub fn run(args: &GridArgs) -> Result<()> {
         );
     }
     let env = load_environment(&args.environment)?;
-    let site = args.site.resolve(&env, &settings)?;
+    let site = args.site.resolve(&env, &args.environment, &settings)?;
     let (grid, positions) = simulate_site(&env, &settings, args.sim.seed, &site)?;
     let pgm = &args.output;
     let yaml = pgm.with_extension("yaml");

@@ -1,6 +1,8 @@
 //! One module per subcommand: its clap arguments and its `run`.
 
+pub mod generate;
 pub mod grid;
+pub mod places;
 pub mod plot;
 pub mod recognize;
 pub mod render;

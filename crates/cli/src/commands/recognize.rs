@@ -27,7 +27,8 @@ pub struct RecognizeArgs {
     /// size and position; without it the library's cell size and a centre at (0, 0) are assumed)
     #[arg(long, value_name = "FILE.pgm")]
     pub pgm: Option<PathBuf>,
-    /// Simulate a new grid in this environment file at the pose of --x/--y or --place
+    /// Simulate a new grid in this environment (a TOML file or a map_server .yaml) at the pose
+    /// of --x/--y or --place
     #[arg(long, value_name = "FILE")]
     pub environment: Option<PathBuf>,
     #[command(flatten)]
@@ -150,7 +151,7 @@ pub fn run(args: &RecognizeArgs) -> Result<()> {
         bail!("give --readings CSV, --pgm FILE or --environment FILE with a pose");
     };
     let env = load_environment(env_path)?;
-    let site = args.site.resolve(&env, &settings)?;
+    let site = args.site.resolve(&env, env_path, &settings)?;
     let (grid, positions) = simulate_site(&env, &settings, args.sim.seed, &site)?;
     let r = recognise(&grid)?;
     println!("{}", line(&r));

@@ -1,5 +1,6 @@
 //! `placelearn render`: draw an environment with its places, robot poses and sonar cones.
 
+use crate::place_lookup::place_index;
 use crate::sim_args::SimArgs;
 use anyhow::{Result, bail};
 use clap::Args;
@@ -16,7 +17,9 @@ const STREAM_RENDER: u64 = 0x5245_4e44;
 /// Options of `render`.
 #[derive(Debug, Args)]
 pub struct RenderArgs {
-    /// Environment file (TOML), e.g. configs/office.toml
+    /// Environment: a TOML file (configs/office.toml, one written by `placelearn generate` or
+    /// `placelearn places`, or one naming a map), or a bare ROS map_server map
+    /// (configs/maps/willow-full-0.10.yaml; its places are found automatically: room-1, …)
     pub environment: PathBuf,
     /// Output image; PNG or SVG by its extension (.png, .svg)
     #[arg(short, long, value_name = "FILE")]
@@ -66,7 +69,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     }
     let mut poses = args.pose.clone();
     for (k, name) in args.place.iter().enumerate() {
-        let place = env.place(name)?;
+        let place = &env.places()[place_index(&env, &args.environment, name)?];
         let mut rng = rng_for(args.sim.seed, &[STREAM_RENDER, k as u64]);
         for _ in 0..args.samples {
             let p = sample_position(&env, settings.robot(), place, &mut rng)?;

@@ -11,7 +11,9 @@ use std::path::PathBuf;
 /// Options of `scan`.
 #[derive(Debug, Args)]
 pub struct ScanArgs {
-    /// Environment file (TOML), e.g. configs/office.toml
+    /// Environment: a TOML file (configs/office.toml, one written by `placelearn generate` or
+    /// `placelearn places`, or one naming a map), or a bare ROS map_server map
+    /// (configs/maps/willow-full-0.10.yaml; its places are found automatically: room-1, …)
     pub environment: PathBuf,
     #[command(flatten)]
     pub site: SiteArgs,
@@ -53,7 +55,7 @@ pub fn run(args: &ScanArgs) -> Result<()> {
             error: Box::new(error),
         })?;
     let env = load_environment(&args.environment)?;
-    let site = args.site.resolve(&env, &settings)?;
+    let site = args.site.resolve(&env, &args.environment, &settings)?;
     let mut rows = match (&args.csv, args.append) {
         (Some(path), true) if path.exists() => read_rows(path, settings.robot(), settings.sonar())?,
         _ => Vec::new(),

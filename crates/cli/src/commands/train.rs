@@ -1,5 +1,6 @@
 //! `placelearn train`: build a place library from simulated labelled grids or recorded readings.
 
+use crate::place_lookup::place_index;
 use crate::sim_args::{SimArgs, StrategyArg};
 use anyhow::{Context, Result, bail};
 use clap::Args;
@@ -15,7 +16,8 @@ use std::path::{Path, PathBuf};
 /// Options of `train`.
 #[derive(Debug, Args)]
 pub struct TrainArgs {
-    /// Environment file (TOML) to simulate training grids in (not with --readings)
+    /// Environment to simulate training grids in (not with --readings): a TOML file or a bare
+    /// ROS map_server map (.yaml; its places are found automatically: room-1, …)
     #[arg(required_unless_present = "readings", conflicts_with = "readings")]
     pub environment: Option<PathBuf>,
     /// Train from recorded readings instead: a CSV file in the recorded-readings format
@@ -78,8 +80,8 @@ fn simulated_cases(
     } else {
         names
             .iter()
-            .map(|n| env.place_index(n))
-            .collect::<Result<_, _>>()?
+            .map(|n| place_index(&env, env_path, n))
+            .collect::<Result<_>>()?
     };
     if places.is_empty() {
         bail!(

@@ -1,0 +1,129 @@
+//! `placelearn places`: find the rooms of a ROS map_server map automatically and write them as
+//! an environment TOML that names the map, with a PNG overlay of the rooms on the map.
+
+use crate::output_path::{as_flag, as_named_flag, check_extension, check_image_extension};
+use anyhow::{Result, bail};
+use clap::{Args, ValueEnum};
+use placelearn_harness::{load_environment, write_automatic_places};
+use placelearn_sim::{MapGeometryOptions, SegmentationParams, UnknownCells};
+use std::path::PathBuf;
+
+/// What unknown pixels of the map are.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum UnknownArg {
+    /// Solid: rooms stop at unexplored space, and so do the traced walls
+    Obstacle,
+    /// Free space
+    Free,
+}
+
+impl From<UnknownArg> for UnknownCells {
+    fn from(u: UnknownArg) -> Self {
+        match u {
+            UnknownArg::Obstacle => UnknownCells::Obstacle,
+            UnknownArg::Free => UnknownCells::Free,
+        }
+    }
+}
+
+/// Options of `places`.
+#[derive(Debug, Args)]
+pub struct PlacesArgs {
+    /// The map: a ROS map_server YAML (image, resolution, origin, negate, occupied_thresh,
+    /// free_thresh) whose PGM or PNG image lies beside it, e.g. configs/maps/willow-full-0.10.yaml
+    pub map: PathBuf,
+    /// Output environment file (.toml): names the map by a path relative to its own folder and
+    /// lists one place per room (room-1, room-2, … numbered north-west first); usable wherever
+    /// an environment file is (`environment = "places.toml"`)
+    #[arg(short, long, value_name = "FILE.toml")]
+    pub output: PathBuf,
+    /// The map with the rooms tinted and numbered, PNG (or SVG) [default: the --output file with
+    /// the extension .png]
+    #[arg(long, value_name = "FILE.png")]
+    pub overlay: Option<PathBuf>,
+    /// The widest gap that separates two rooms, metres, 0.3 to 5: free space narrower than this
+    /// (a door) splits the rooms it joins
+    #[arg(long, value_name = "W", allow_negative_numbers = true, default_value_t = SegmentationParams::default().door_width_m)]
+    pub door_width_m: f64,
+    /// Rooms smaller than this, square metres, 0 to 10000, merge into the neighbour they share
+    /// the longest border with (or are dropped when they touch none)
+    #[arg(long, value_name = "A", allow_negative_numbers = true, default_value_t = SegmentationParams::default().min_room_area_m2)]
+    pub min_room_area_m2: f64,
+    /// What unknown pixels are: obstacle (walls are often only the edge between free and
+    /// unknown) or free
+    #[arg(long, value_enum, default_value_t = UnknownArg::Obstacle)]
+    pub unknown: UnknownArg,
+    /// Douglas–Peucker tolerance of the room outlines (and of the walls traced when the file is
+    /// loaded), pixels, 0 to 5 (0 keeps the exact pixel outline)
+    #[arg(long, value_name = "T", allow_negative_numbers = true, default_value_t = MapGeometryOptions::default().simplify_tolerance_px)]
+    pub tolerance_px: f64,
+}
+
+/// Runs `places`.
+pub fn run(args: &PlacesArgs) -> Result<()> {
+    check_extension(&args.output, "--output", &["toml"])?;
+    let overlay = args
+        .overlay
+        .clone()
+        .unwrap_or_else(|| args.output.with_extension("png"));
+    check_image_extension(&overlay, "--overlay")?;
+    if overlay == args.output {
+        bail!(
+            "--overlay {} is the --output file: give another file name",
+            overlay.display()
+        );
+    }
+    let params = SegmentationParams {
+        door_width_m: args.door_width_m,
+        min_room_area_m2: args.min_room_area_m2,
+        unknown: args.unknown.into(),
+    };
+    params.validate().map_err(as_flag)?;
+    MapGeometryOptions {
+        unknown: params.unknown,
+        simplify_tolerance_px: args.tolerance_px,
+    }
+    .validate()
+    .map_err(|e| as_named_flag(e, "--tolerance-px"))?;
+    let found = write_automatic_places(
+        &args.map,
+        &params,
+        args.tolerance_px,
+        &args.output,
+        &overlay,
+    )?;
+    // The file just written must load as an environment: walls traced, every place valid.
+    let env = load_environment(&args.output)?;
+    let areas: Vec<f64> = found.segmentation.rooms.iter().map(|r| r.area_m2).collect();
+    let (smallest, largest) = areas.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &a| {
+        (lo.min(a), hi.max(a))
+    });
+    let free_m2 = found
+        .map
+        .cells()
+        .iter()
+        .filter(|&&o| !params.unknown.is_solid(o))
+        .count() as f64
+        * found.map.resolution()
+        * found.map.resolution();
+    let in_rooms_m2: f64 = areas.iter().sum();
+    let sizes = if areas.is_empty() {
+        String::new()
+    } else {
+        format!(
+            ", {smallest:.1} to {largest:.1} m², covering {in_rooms_m2:.0} of {free_m2:.0} m² of free space"
+        )
+    };
+    println!(
+        "found {} rooms in {} (door width {} m, minimum room {} m²{sizes}); wrote {} ({} places, {} wall segments) and {}",
+        found.segmentation.rooms.len(),
+        args.map.display(),
+        params.door_width_m,
+        params.min_room_area_m2,
+        args.output.display(),
+        env.places().len(),
+        env.walls().len(),
+        overlay.display()
+    );
+    Ok(())
+}
