@@ -1,22 +1,10 @@
 //! Runs the built `placelearn` binary on real files: every subcommand's outputs exist and make
 //! sense, and bad input gives a one-line error and a non-zero exit code, never a panic.
 
+#[macro_use]
 mod common;
 
-use common::{TempDir, office, workspace};
-use std::process::Command;
-
-/// Command-line arguments from a template: whitespace-separated words, each `{}` replaced by the
-/// next value (so values may contain spaces).
-macro_rules! args {
-    ($template:expr $(, $value:expr)* $(,)?) => {{
-        let mut values = vec![$(($value).to_string()),*].into_iter();
-        $template
-            .split_whitespace()
-            .map(|w| if w == "{}" { values.next().expect("a value per {}") } else { w.to_string() })
-            .collect::<Vec<String>>()
-    }};
-}
+use common::{TempDir, fails, office, ok, placelearn, png_size, workspace};
 
 const OFFICE_PLACES: [&str; 8] = [
     "lower-left-room",
@@ -28,49 +16,6 @@ const OFFICE_PLACES: [&str; 8] = [
     "middle-left-room",
     "upper-right-room",
 ];
-
-/// Exit code, standard output and standard error of one run.
-fn placelearn(args: &[String]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_placelearn"))
-        .args(args)
-        .output()
-        .expect("run placelearn");
-    let text = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
-    (
-        out.status.code().unwrap_or(-1),
-        text(&out.stdout),
-        text(&out.stderr),
-    )
-}
-
-/// Runs and expects success; returns standard output.
-fn ok(args: Vec<String>) -> String {
-    let (code, stdout, stderr) = placelearn(&args);
-    assert_eq!(code, 0, "{args:?}\nstdout: {stdout}\nstderr: {stderr}");
-    stdout
-}
-
-/// Runs and expects a one-line error and no panic; returns it.
-fn fails(args: Vec<String>) -> String {
-    let (code, stdout, stderr) = placelearn(&args);
-    assert_ne!(code, 0, "{args:?} should fail: {stdout}");
-    assert!(!stderr.contains("panicked"), "{stderr}");
-    assert_eq!(
-        stderr.trim_end().lines().count(),
-        1,
-        "not one line: {stderr}"
-    );
-    assert!(stderr.starts_with("error: "), "{stderr}");
-    stderr
-}
-
-/// Width and height of a PNG from its IHDR chunk.
-fn png_size(path: &str) -> (u32, u32) {
-    let b = std::fs::read(path).unwrap();
-    assert_eq!(&b[..8], b"\x89PNG\r\n\x1a\n", "{path} is not a PNG");
-    let be = |i: usize| u32::from_be_bytes(b[i..i + 4].try_into().unwrap());
-    (be(16), be(20))
-}
 
 /// The place names of `recognize` output lines (`... place <name>  score ...`).
 fn recognised_places(stdout: &str) -> Vec<String> {
