@@ -64,6 +64,20 @@ impl DatasetKey {
     }
 }
 
+impl DatasetKey {
+    /// Whether this dataset is the first places of `other`'s (all else equal): its grids are
+    /// then the first grids of `other` (place-major), because grid `i` of a place depends only
+    /// on the place, `i` and the seed.
+    pub fn is_prefix_of(&self, other: &DatasetKey) -> bool {
+        self.places.len() <= other.places.len()
+            && other.places.starts_with(&self.places)
+            && DatasetKey {
+                places: other.places.clone(),
+                ..self.clone()
+            } == *other
+    }
+}
+
 /// The cell match of a score matrix, exactly (the threshold by its bits).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum MetricKey {

@@ -38,6 +38,10 @@ pub enum Claim {
     /// The cases needed for 90% grow roughly linearly with the places.
     #[serde(rename = "5b")]
     CrossoverLinear,
+    /// The prediction: a fixed number of training cases per place, independent of the number
+    /// of places (to be tested on larger environments).
+    #[serde(rename = "5c")]
+    CasesPerPlaceConstant,
     /// The ternary match F fares much better than the Moravec/Blackwell match.
     #[serde(rename = "6")]
     TernaryBeatsMoravecBlackwell,
@@ -45,7 +49,7 @@ pub enum Claim {
 
 impl Claim {
     /// Every claim, in the report's order.
-    pub const ALL: [Claim; 9] = [
+    pub const ALL: [Claim; 10] = [
         Claim::AccuracyRises,
         Claim::ErrorsRemain,
         Claim::PositionErrorFalls,
@@ -54,6 +58,7 @@ impl Claim {
         Claim::NoiseLowersAsymptote,
         Claim::MorePlacesSlower,
         Claim::CrossoverLinear,
+        Claim::CasesPerPlaceConstant,
         Claim::TernaryBeatsMoravecBlackwell,
     ];
 
@@ -68,6 +73,7 @@ impl Claim {
             Claim::NoiseLowersAsymptote => "4c",
             Claim::MorePlacesSlower => "5a",
             Claim::CrossoverLinear => "5b",
+            Claim::CasesPerPlaceConstant => "5c",
             Claim::TernaryBeatsMoravecBlackwell => "6",
         }
     }
@@ -92,6 +98,9 @@ impl Claim {
             Claim::MorePlacesSlower => "More places slow learning.",
             Claim::CrossoverLinear => {
                 "The cases needed for 90% accuracy grow roughly linearly with the number of places (clearly linear for two-position)."
+            }
+            Claim::CasesPerPlaceConstant => {
+                "Prediction: a fixed number of training cases per place is needed, independent of the number of places (to be tested on larger environments)."
             }
             Claim::TernaryBeatsMoravecBlackwell => {
                 "The ternary match F fares much better than the Moravec/Blackwell match."

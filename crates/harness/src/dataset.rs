@@ -35,6 +35,24 @@ pub struct Dataset {
 }
 
 impl Dataset {
+    /// The dataset of its first `places` places only (their grids come first: place-major).
+    ///
+    /// # Panics
+    ///
+    /// When `places` exceeds the dataset's places.
+    pub fn prefix(&self, places: usize) -> Dataset {
+        assert!(places <= self.places.len(), "a prefix of {places} places");
+        Dataset {
+            places: self.places[..places].to_vec(),
+            grids: self
+                .grids
+                .iter()
+                .filter(|g| g.place < places)
+                .cloned()
+                .collect(),
+        }
+    }
+
     /// Indices of the grids whose place is in `places` (indices into [`Dataset::places`]).
     pub fn pool(&self, places: &[usize]) -> Vec<usize> {
         (0..self.grids.len())

@@ -76,4 +76,19 @@ impl ScoreMatrix {
         debug_assert_ne!(test, stored);
         &self.cells[test * self.n + stored]
     }
+
+    /// The matrix of the first `n` grids only (the dataset of a prefix of the places).
+    ///
+    /// # Panics
+    ///
+    /// When `n` exceeds the number of grids.
+    pub fn prefix(&self, n: usize) -> Self {
+        assert!(n <= self.n, "a prefix of {n} of {} grids", self.n);
+        Self {
+            n,
+            cells: (0..n)
+                .flat_map(|i| self.cells[i * self.n..i * self.n + n].iter().copied())
+                .collect(),
+        }
+    }
 }

@@ -210,6 +210,11 @@ impl StudyRunner {
         if let Some(d) = self.datasets.get(&key) {
             return Ok((key, d.clone()));
         }
+        if let Some(bigger) = self.datasets.iter().find(|(k, _)| key.is_prefix_of(k)) {
+            let d = Arc::new(bigger.1.prefix(key.places.len()));
+            self.datasets.insert(key.clone(), d.clone());
+            return Ok((key, d));
+        }
         let env = self.condition_environment(exp, c, d)?;
         let environment_id =
             crate::seeds::derive_seed(0, &identity.bytes().map(u64::from).collect::<Vec<_>>());
@@ -238,6 +243,14 @@ impl StudyRunner {
         let key = MatrixKey::new(dataset_key, &c.settings);
         if let Some(m) = self.matrices.get(&key) {
             return Ok((dataset, m.clone()));
+        }
+        let bigger = self.matrices.iter().find(|(k, _)| {
+            k.metric == key.metric && k.window == key.window && key.dataset.is_prefix_of(&k.dataset)
+        });
+        if let Some((_, m)) = bigger {
+            let m = Arc::new(m.prefix(dataset.grids.len()));
+            self.matrices.insert(key, m.clone());
+            return Ok((dataset, m));
         }
         let m = Arc::new(ScoreMatrix::compute(
             &dataset,

@@ -94,6 +94,7 @@ pub fn judge(claim: Claim, results: &StudyResults) -> Judgement {
             noise_and_strategy(claim, &entries)
         }
         Claim::MorePlacesSlower | Claim::CrossoverLinear => places(claim, &entries),
+        Claim::CasesPerPlaceConstant => scaling(&entries),
         Claim::TernaryBeatsMoravecBlackwell => metric(&entries),
     }
 }
@@ -234,6 +235,46 @@ fn places(claim: Claim, entries: &[Entry]) -> Judgement {
             rules::crossovers_linear(&crossovers)
         }
     }
+}
+
+/// The cases to `level` on each dataset's own accuracy curve, in dataset order.
+fn dataset_crossovers(rows: &[CurveRow], n_train: usize, level: f64) -> Vec<Option<f64>> {
+    let per_count: Vec<Vec<(usize, f64)>> = (1..=n_train)
+        .map(|n| dataset_values(rows, Measure::Accuracy, n))
+        .collect();
+    let datasets = per_count.first().map_or(0, Vec::len);
+    (0..datasets)
+        .map(|d| {
+            let curve: Vec<(f64, f64)> = per_count
+                .iter()
+                .enumerate()
+                .filter_map(|(i, v)| v.get(d).map(|&(_, a)| ((i + 1) as f64, a)))
+                .collect();
+            crate::statistics::crossover(&curve, level)
+        })
+        .collect()
+}
+
+/// Claim 5c: conditions by strategy positions and number of places per run; crossovers at 90%
+/// on each dataset's curve.
+fn scaling(entries: &[Entry]) -> Judgement {
+    let ks = distinct(entries, |s| s.protocol().places_per_run());
+    let series: Vec<rules::ScalingSeries> = distinct(entries, positions)
+        .into_iter()
+        .map(|p| {
+            let per_k = ks
+                .iter()
+                .filter_map(|&k| {
+                    let (c, rows) = find(entries, |s| {
+                        positions(s) == p && s.protocol().places_per_run() == k
+                    })?;
+                    Some((k, dataset_crossovers(rows, last_count(&c.settings), 0.9)))
+                })
+                .collect();
+            (p, per_k)
+        })
+        .collect();
+    rules::cases_per_place_constant(&series, 0.9)
 }
 
 /// Claim 6: F against Moravec/Blackwell at the default clamp; other clamps are reported beside.

@@ -376,6 +376,98 @@ pub fn crossovers_linear(strategies: &[Crossovers]) -> Judgement {
     }
 }
 
+/// One strategy's crossovers per number of places: `(positions, [(k, cases to the level on
+/// each dataset's own curve, None where not reached)])`, `k` increasing.
+pub type ScalingSeries = (usize, Vec<(usize, Vec<Option<f64>>)>);
+
+/// Claim 5c, the paper's prediction: the training cases needed per place to reach `level` do
+/// not change with the number of places k. On each dataset the cases per place at the crossover
+/// are fitted against log₂ k; the slope (change per doubling of the places) is estimated over
+/// datasets. Reproduced when every dataset reaches the level at every k and the slope's 95% CI
+/// lies within ±25% of the mean cases per place (equivalence); partly when the CI includes 0
+/// but is wider; not reproduced when the slope is clearly non-zero or the level is not reached.
+pub fn cases_per_place_constant(strategies: &[ScalingSeries], level: f64) -> Judgement {
+    if strategies.iter().all(|(_, s)| s.len() < 3) {
+        return Judgement::not_run("fewer than three numbers of places");
+    }
+    let mut verdicts = Vec::new();
+    let lines: Vec<String> = strategies
+        .iter()
+        .filter(|(_, s)| s.len() >= 3)
+        .map(|(positions, series)| {
+            let datasets = series.first().map_or(0, |(_, v)| v.len());
+            let unreached = series
+                .iter()
+                .flat_map(|(_, v)| v)
+                .filter(|c| c.is_none())
+                .count();
+            let per_place = |k: usize, c: f64| c / k as f64;
+            let slopes: Vec<f64> = (0..datasets)
+                .filter_map(|d| {
+                    let xy: Vec<(f64, f64)> = series
+                        .iter()
+                        .filter_map(|(k, v)| v[d].map(|c| ((*k as f64).log2(), per_place(*k, c))))
+                        .collect();
+                    (xy.len() >= 3).then(|| linear_fit(&xy).1)
+                })
+                .collect();
+            let q: Vec<f64> = series
+                .iter()
+                .flat_map(|(k, v)| v.iter().filter_map(move |c| c.map(|c| per_place(*k, c))))
+                .collect();
+            let (slope, mean_q) = (Estimate::of(&slopes), Estimate::of(&q));
+            let slope_clearly_nonzero = slope.low() > 0.0 || slope.high() < 0.0;
+            let verdict = if unreached > 0 || slope.n < 2 || slope_clearly_nonzero {
+                Verdict::NotReproduced
+            } else if slope.low().abs().max(slope.high().abs()) <= 0.25 * mean_q.mean {
+                Verdict::Reproduced
+            } else {
+                Verdict::Partly
+            };
+            verdicts.push(verdict);
+            let by_k: Vec<String> = series
+                .iter()
+                .map(|(k, v)| {
+                    let reached: Vec<f64> = v.iter().flatten().map(|c| per_place(*k, *c)).collect();
+                    format!(
+                        "k={k}: {:.2} ± {:.2}{}",
+                        Estimate::of(&reached).mean,
+                        Estimate::of(&reached).ci95,
+                        match v.iter().filter(|c| c.is_none()).count() {
+                            0 => String::new(),
+                            n => format!(" ({n} of {} datasets not reached)", v.len()),
+                        }
+                    )
+                })
+                .collect();
+            format!(
+                "{positions}-position cases per place to {}: {}; slope per doubling of the places {:+.2} ± {:.2} over {} datasets (mean {:.2} cases per place)",
+                pct(level),
+                by_k.join(", "),
+                slope.mean,
+                slope.ci95,
+                slope.n,
+                mean_q.mean
+            )
+        })
+        .collect();
+    let verdict = if verdicts.iter().all(|v| *v == Verdict::Reproduced) {
+        Verdict::Reproduced
+    } else if verdicts.iter().any(|v| *v != Verdict::NotReproduced) {
+        Verdict::Partly
+    } else {
+        Verdict::NotReproduced
+    };
+    Judgement {
+        verdict,
+        evidence: format!(
+            "{}. Rule: every dataset reaches {} at every k, and the slope of cases per place against log₂ k has a 95% CI within ±25% of the mean cases per place (partly: the CI includes 0 but is wider).",
+            lines.join("; "),
+            pct(level)
+        ),
+    }
+}
+
 /// Claim 6: F's mean accuracy over the curve and its final accuracy are both clearly above
 /// Moravec/Blackwell's (paired by dataset: same grids, same partitions). Partly: the first only.
 pub fn ternary_beats_mb(
@@ -573,6 +665,43 @@ mod tests {
         );
         let (a, b, r2) = linear_fit(&[(1.0, 3.0), (2.0, 5.0), (3.0, 7.0)]);
         assert!((a - 1.0).abs() < 1e-12 && (b - 2.0).abs() < 1e-12 && (r2 - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn claim_5c_outcomes() {
+        // Cases per place constant at 3 (crossover 3k) with small noise: reproduced.
+        let series = |f: &dyn Fn(usize, usize) -> Option<f64>| -> Vec<(usize, Vec<Option<f64>>)> {
+            [2, 4, 8, 16]
+                .iter()
+                .map(|&k| (k, (0..10).map(|d| f(k, d)).collect()))
+                .collect()
+        };
+        let wobble = |d: usize| 0.1 * ((d * 7 % 10) as f64 / 9.0 - 0.5);
+        let flat = series(&|k, d| Some(k as f64 * (3.0 + wobble(d))));
+        let j = cases_per_place_constant(&[(1, flat.clone())], 0.9);
+        assert_eq!(j.verdict, Verdict::Reproduced, "{}", j.evidence);
+        // Growing by one case per place per doubling: not reproduced.
+        let growing = series(&|k, d| Some(k as f64 * (3.0 + (k as f64).log2() + wobble(d))));
+        assert_eq!(
+            cases_per_place_constant(&[(1, growing)], 0.9).verdict,
+            Verdict::NotReproduced
+        );
+        // A level not reached at the largest k: not reproduced.
+        let unreached = series(&|k, d| (k < 16).then(|| k as f64 * (3.0 + wobble(d))));
+        assert_eq!(
+            cases_per_place_constant(&[(1, unreached)], 0.9).verdict,
+            Verdict::NotReproduced
+        );
+        // Noisy worlds: the slope's CI includes 0 but is too wide to call it constant.
+        let noisy = series(&|k, d| {
+            let s = [-1.5, 1.5, 0.8, -0.8, 1.2, -1.2, 0.3, -0.3, 1.9, -1.9][d];
+            Some(k as f64 * (3.0 + s * ((k as f64).log2() - 2.5)))
+        });
+        assert_eq!(
+            cases_per_place_constant(&[(1, noisy), (2, flat)], 0.9).verdict,
+            Verdict::Partly
+        );
+        assert_eq!(cases_per_place_constant(&[], 0.9).verdict, Verdict::NotRun);
     }
 
     #[test]
