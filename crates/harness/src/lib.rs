@@ -49,6 +49,7 @@ mod seeds;
 mod sensed_dataset;
 mod settings;
 mod settings_error;
+mod shards;
 mod simulation_cache;
 mod statistics;
 mod study_runner;
@@ -86,7 +87,7 @@ pub use protocol::{
 };
 pub use raster_file::{read_label_image, read_map_image};
 pub use report::{check_claims, write_report, write_timings};
-pub use reproduce::{experiment_files, load_all, reproduce, run_experiment};
+pub use reproduce::{experiment_files, load_all, merge_experiment, reproduce, run_experiment};
 pub use results::{
     ConditionRows, CurvePoint, CurveRow, StudyTable, curve, curve_rows, dataset_values, pooled_rows,
 };
@@ -98,9 +99,15 @@ pub use sensed_dataset::{
 };
 pub use settings::{GridSettings, LearnerSettings, ProtocolSettings, Settings};
 pub use settings_error::SettingsError;
+pub use shards::{
+    Shard, ShardOutcome, Unit, merge_parts, part_count, part_files, study_fingerprint, study_units,
+};
 pub use simulation_cache::SimulationCache;
 pub use statistics::{Estimate, PairedDifference, RunningStats, crossover, t_quantile_975};
-pub use study_runner::{RunOptions, StudyOutcome, StudyResults, StudyRunner, partial_dir};
+pub use study_runner::{
+    RunOptions, StudyOutcome, StudyResults, StudyRunner, condition_fingerprints, partial_dir,
+    study_csv, with_pooled_rows,
+};
 pub use study_summary::{ConditionSummary, condition_words, summarise};
 pub use synthetic_library::{MAX_SHIFT_CELLS as SYNTHETIC_MAX_SHIFT_CELLS, perturbed_copies};
 pub use toml_file::{load_toml, parse_toml};

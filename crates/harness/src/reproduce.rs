@@ -41,6 +41,24 @@ pub fn run_experiment(
     Ok(outcome)
 }
 
+/// Merges the part files a sharded run of `exp` left in `parts_dir` into `out_dir`: the CSV an
+/// unsharded run writes (byte for byte), then its figures. Returns the results and the number of
+/// parts merged.
+pub fn merge_experiment(
+    exp: &Experiment,
+    parts_dir: &Path,
+    out_dir: &Path,
+) -> Result<(crate::study_runner::StudyResults, usize)> {
+    let count = crate::shards::part_count(exp, parts_dir)?;
+    let results = crate::shards::merge_parts(exp, parts_dir, count)?;
+    crate::atomic_file::write_atomic(
+        &crate::study_runner::study_csv(out_dir, exp.name()),
+        results.to_csv().as_bytes(),
+    )?;
+    crate::figures::draw_study_figures(exp, &results, out_dir)?;
+    Ok((results, count))
+}
+
 /// Runs every experiment of `dir` into `out_dir`, then draws the office and example grids and
 /// writes `REPORT.md`. Returns the outcomes in file order.
 pub fn reproduce(

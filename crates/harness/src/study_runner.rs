@@ -100,9 +100,43 @@ impl std::fmt::Debug for StudyRunner {
     }
 }
 
-/// Folder of the finished conditions of an unfinished study.
+/// Folder of the finished conditions of an unfinished study (or shard, `<study>.part-I-of-N`).
 pub fn partial_dir(out_dir: &Path, study: &str) -> PathBuf {
     out_dir.join(".partial").join(study)
+}
+
+/// Removes a finished study's (or shard's) partial folder, and `.partial` itself once empty.
+pub(crate) fn remove_partial(partial: &Path) -> Result<()> {
+    std::fs::remove_dir_all(partial).map_err(|e| HarnessError::io(partial, e))?;
+    if let Some(parent) = partial.parent() {
+        let _ = std::fs::remove_dir(parent); // only succeeds when empty
+    }
+    Ok(())
+}
+
+/// The CSV a study writes: `<out_dir>/<study>.csv`.
+pub fn study_csv(out_dir: &Path, study: &str) -> PathBuf {
+    out_dir.join(format!("{study}.csv"))
+}
+
+/// A condition's per-dataset rows followed by the rows pooled over its datasets: the order of
+/// the study CSV.
+pub fn with_pooled_rows(mut rows: Vec<CurveRow>) -> Vec<CurveRow> {
+    let pooled = pooled_rows(&rows);
+    rows.extend(pooled);
+    rows
+}
+
+/// The fingerprint of each condition of an experiment (environment, settings, seed, version):
+/// the key of its saved partial results.
+pub fn condition_fingerprints(exp: &Experiment) -> Result<Vec<String>> {
+    let env_bytes = exp.environment.fingerprint_bytes()?;
+    let env_name = exp.environment.to_string();
+    Ok(exp
+        .conditions
+        .iter()
+        .map(|c| condition_fingerprint(&env_name, &env_bytes, &c.settings, exp.file.seed))
+        .collect())
 }
 
 impl StudyRunner {
@@ -262,21 +296,9 @@ impl StudyRunner {
         Ok((dataset, m))
     }
 
-    /// Computes one condition's rows: the study's measurement inside each of its datasets (by
-    /// the study's kind), then the rows pooled over datasets.
+    /// Computes one condition's rows: the rows of each of its datasets, then the rows pooled
+    /// over datasets.
     pub fn run_condition(
-        &mut self,
-        exp: &Experiment,
-        c: &Condition,
-        progress: &dyn Progress,
-    ) -> Result<Vec<CurveRow>> {
-        match exp.file.kind {
-            StudyKind::LearningCurves => self.learning_curves(exp, c, progress),
-        }
-    }
-
-    /// The paper's protocol inside each dataset of a condition, then the pooled rows.
-    fn learning_curves(
         &mut self,
         exp: &Experiment,
         c: &Condition,
@@ -286,21 +308,42 @@ impl StudyRunner {
         progress.begin(&format!("{} [{}]", exp.name(), c.label()), datasets as u64);
         let mut rows = Vec::new();
         for d in 0..datasets {
-            let (dataset, matrix) = self.matrix(exp, c, d, &Silent)?;
-            let curve = run_protocol(
-                &dataset,
-                &c.settings.geometry(),
-                c.settings.protocol(),
-                dataset_seed(exp.file.seed, d),
-                &|t, s| *matrix.get(t, s),
-            );
-            rows.extend(curve_rows(&curve, d));
+            rows.extend(self.dataset_rows(exp, c, d)?);
             progress.advance(1);
         }
         progress.end();
-        let pooled = pooled_rows(&rows);
-        rows.extend(pooled);
-        Ok(rows)
+        Ok(with_pooled_rows(rows))
+    }
+
+    /// The study's measurement inside dataset `d` of a condition (by the study's kind): the
+    /// unit of work a shard computes.
+    pub fn dataset_rows(
+        &mut self,
+        exp: &Experiment,
+        c: &Condition,
+        d: usize,
+    ) -> Result<Vec<CurveRow>> {
+        match exp.file.kind {
+            StudyKind::LearningCurves => self.learning_curve_rows(exp, c, d),
+        }
+    }
+
+    /// The paper's protocol inside dataset `d` of a condition.
+    fn learning_curve_rows(
+        &mut self,
+        exp: &Experiment,
+        c: &Condition,
+        d: usize,
+    ) -> Result<Vec<CurveRow>> {
+        let (dataset, matrix) = self.matrix(exp, c, d, &Silent)?;
+        let curve = run_protocol(
+            &dataset,
+            &c.settings.geometry(),
+            c.settings.protocol(),
+            dataset_seed(exp.file.seed, d),
+            &|t, s| *matrix.get(t, s),
+        );
+        Ok(curve_rows(&curve, d))
     }
 
     /// Runs every condition of a study. Finished conditions are written to
@@ -321,16 +364,10 @@ impl StudyRunner {
         if options.force && partial.exists() {
             std::fs::remove_dir_all(&partial).map_err(|e| HarnessError::io(&partial, e))?;
         }
-        let env_bytes = exp.environment.fingerprint_bytes()?;
+        let fingerprints = condition_fingerprints(exp)?;
         let mut conditions = Vec::with_capacity(exp.conditions.len());
         let (mut resumed, mut computed) = (0, 0);
-        for (i, c) in exp.conditions.iter().enumerate() {
-            let fingerprint = condition_fingerprint(
-                &exp.environment.to_string(),
-                &env_bytes,
-                &c.settings,
-                exp.file.seed,
-            );
+        for ((i, c), fingerprint) in exp.conditions.iter().enumerate().zip(&fingerprints) {
             let file = partial.join(format!("{i:03}-{fingerprint}.csv"));
             let rows = if file.exists() {
                 resumed += 1;
@@ -377,14 +414,8 @@ impl StudyRunner {
             seed: exp.file.seed,
             conditions,
         };
-        write_atomic(
-            &out_dir.join(format!("{}.csv", exp.name())),
-            results.to_csv().as_bytes(),
-        )?;
-        std::fs::remove_dir_all(&partial).map_err(|e| HarnessError::io(&partial, e))?;
-        if let Some(parent) = partial.parent() {
-            let _ = std::fs::remove_dir(parent); // only succeeds when empty
-        }
+        write_atomic(&study_csv(out_dir, exp.name()), results.to_csv().as_bytes())?;
+        remove_partial(&partial)?;
         Ok(Some(StudyOutcome {
             results,
             elapsed: start.elapsed(),
