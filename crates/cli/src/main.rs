@@ -11,7 +11,7 @@ mod sim_args;
 mod site;
 
 use clap::{Parser, Subcommand};
-use commands::{generate, grid, places, plot, recognize, render, run, scan, train};
+use commands::{generate, grid, merge, places, plot, recognize, render, run, scan, train};
 use error_line::{clap_line, error_line};
 use std::process::ExitCode;
 
@@ -43,6 +43,8 @@ enum Command {
     Recognize(recognize::RecognizeArgs),
     /// Run one experiment file with a progress bar, writing its CSV and figures
     Run(run::RunArgs),
+    /// Join the parts of a study run in shards (`run --shard I/N`) into its CSV and figures
+    Merge(merge::MergeArgs),
     /// Plot a results CSV
     Plot(plot::PlotArgs),
     /// Find the rooms of a ROS map_server map automatically (doors are the narrow gaps); write
@@ -76,6 +78,7 @@ fn main() -> ExitCode {
         Command::Train(a) => train::run(a),
         Command::Recognize(a) => recognize::run(a),
         Command::Run(a) => run::run(a),
+        Command::Merge(a) => merge::run(a),
         Command::Plot(a) => plot::run(a),
         Command::Places(a) => places::run(a),
         Command::Generate(a) => generate::run(a),

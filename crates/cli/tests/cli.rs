@@ -191,6 +191,39 @@ fn run_a_tiny_experiment_then_plot_it() {
 }
 
 #[test]
+fn shards_run_separately_merge_into_the_unsharded_csv() {
+    let dir = TempDir::new("shards");
+    let exp = dir.file("tiny.toml");
+    let env = office().replace('\\', "/");
+    let text = format!(
+        "name = \"tiny\"\ntitle = \"Tiny\"\nenvironment = \"{env}\"\nseed = 7\n\
+         [settings.protocol]\nplaces = [\"lower-left-room\", \"right-of-table\"]\n\
+         datasets = 3\ngrids_per_place = 3\nruns = 5\nn_train = 4\nn_test = 1\n\
+         [quick]\n\"protocol.runs\" = 3\n"
+    );
+    std::fs::write(&exp, text).unwrap();
+    let (whole, parts) = (dir.file("whole"), dir.file("parts"));
+    ok(args!("run {} -o {}", exp, whole));
+    for i in 1..=2 {
+        let shard = format!("{i}/2");
+        let out = ok(args!("run {} --shard {} -o {}", exp, shard, parts));
+        assert!(out.contains(&format!("tiny.part-{i}-of-2.csv")), "{out}");
+    }
+    let e = fails(args!("merge {} -o {} --quick", exp, parts));
+    assert!(e.contains("fingerprint"), "{e}");
+    let out = ok(args!("merge {} -o {}", exp, parts));
+    assert!(out.contains("merged 2 part(s)"), "{out}");
+    assert_eq!(
+        std::fs::read_to_string(dir.file("parts/tiny.csv")).unwrap(),
+        std::fs::read_to_string(dir.file("whole/tiny.csv")).unwrap()
+    );
+    let e = fails(args!("run {} --shard {} -o {}", exp, "3/2", parts));
+    assert!(e.contains("--shard") && e.contains("1 to 2"), "{e}");
+    let e = fails(args!("merge {} -o {}", exp, dir.file("empty")));
+    assert!(e.contains("empty"), "{e}");
+}
+
+#[test]
 fn bad_input_gives_a_one_line_error() {
     let dir = TempDir::new("bad");
     let out = dir.file("out.png");
@@ -254,7 +287,8 @@ fn every_subcommand_explains_its_options() {
         ("grid", "--strategy"),
         ("train", "--cases-per-place"),
         ("recognize", "--readings"),
-        ("run", "--quick"),
+        ("run", "--shard"),
+        ("merge", "--parts"),
         ("plot", "--measure"),
     ] {
         let out = ok(args!("{} --help", sub));

@@ -2,6 +2,7 @@
 
 pub mod generate;
 pub mod grid;
+pub mod merge;
 pub mod places;
 pub mod plot;
 pub mod recognize;

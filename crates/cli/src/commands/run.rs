@@ -3,7 +3,7 @@
 use anyhow::Result;
 use clap::Args;
 use placelearn_harness::progress::TerminalProgress;
-use placelearn_harness::{Experiment, RunOptions, Scale, StudyRunner, run_experiment};
+use placelearn_harness::{Experiment, RunOptions, Scale, Shard, StudyRunner, run_experiment};
 use std::path::PathBuf;
 
 /// Options of `run`.
@@ -20,6 +20,10 @@ pub struct RunArgs {
     /// Recompute every condition, ignoring those an interrupted run already finished
     #[arg(long)]
     pub force: bool,
+    /// Compute only shard I of N (e.g. 2/3) into `<name>.part-I-of-N.csv` and its manifest;
+    /// `placelearn merge` joins the N parts into the CSV an unsharded run writes
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<Shard>,
 }
 
 /// Runs `run`.
@@ -36,6 +40,20 @@ pub fn run(args: &RunArgs) -> Result<()> {
         stop_after: None,
     };
     let progress = TerminalProgress::default();
+    if let Some(shard) = args.shard {
+        if let Some(o) = runner.run_shard(&exp, shard, &args.output, options, &progress)? {
+            println!(
+                "{} shard {shard}: {} unit(s) in {:.1} s ({} resumed); wrote {} and {}",
+                exp.name(),
+                o.units,
+                o.elapsed.as_secs_f64(),
+                o.resumed,
+                o.files.0.display(),
+                o.files.1.display()
+            );
+        }
+        return Ok(());
+    }
     if let Some(o) = run_experiment(&mut runner, &exp, &args.output, options, &progress)? {
         let mut files = vec![format!("{}.csv", exp.name())];
         files.extend(
