@@ -36,6 +36,10 @@ pub struct Args {
     /// and against grid side (64, 128, 256 cells), with fitted exponents.
     #[arg(long)]
     scaling: bool,
+    /// Instead of the table: simulate and score a 64-room generated building with 18 grids per
+    /// place (1152 grids), against the 60 s target, with bytes per pair and peak memory.
+    #[arg(long)]
+    building: bool,
 }
 
 /// Median wall time of `reps` calls of `f`.
@@ -65,6 +69,9 @@ pub fn run(args: Args, root: &Path) -> anyhow::Result<()> {
     if let Some(dir) = &args.export_grids {
         let dataset = build_dataset(&env, &settings, 1995, &Silent)?;
         return crate::export_grids::run(&dataset, dir);
+    }
+    if args.building {
+        return crate::bench_building::run();
     }
     if args.scaling {
         return crate::bench_scaling::run(&env, &one);

@@ -29,14 +29,15 @@ pub fn fitted_exponent(points: &[(f64, f64)]) -> f64 {
 }
 
 /// The process's peak resident set so far, in MB (`VmHWM` of /proc/self/status), if readable.
-fn peak_rss_mb() -> Option<f64> {
+pub fn peak_rss_mb() -> Option<f64> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;
     let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
     let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
     Some(kb / 1024.0)
 }
 
-fn mb(bytes: usize) -> f64 {
+/// Bytes as MB.
+pub fn mb(bytes: usize) -> f64 {
     bytes as f64 / (1024.0 * 1024.0)
 }
 

@@ -30,7 +30,7 @@ pub(crate) fn describe(key: &str, value: &str, scans_per_position: Option<usize>
                 None => positions,
             }
         }
-        ("protocol.subset_size", Some(k)) => format!("{k} places"),
+        ("protocol.subset_size" | "protocol.place_count", Some(k)) => format!("{k} places"),
         ("strategy.scans_per_position", Some(1)) => "1 scan per position".into(),
         ("strategy.scans_per_position", Some(s)) => format!("{s} scans per position"),
         ("sonar.error", _) => format!("sonar error {value}"),
@@ -64,7 +64,7 @@ pub(crate) fn describe(key: &str, value: &str, scans_per_position: Option<usize>
 /// The x-axis title of a sweep key.
 pub(crate) fn axis_title(key: &str) -> String {
     match key {
-        "protocol.subset_size" => "Number of places".into(),
+        "protocol.subset_size" | "protocol.place_count" => "Number of places".into(),
         "sonar.error" => "Sonar error parameter".into(),
         "strategy.positions" => "Scan positions per grid".into(),
         "strategy.scans_per_position" => "Ring scans per position".into(),
@@ -91,6 +91,8 @@ mod tests {
         );
         assert_eq!(describe("strategy.positions", "2", None), "two positions");
         assert_eq!(describe("protocol.subset_size", "4", None), "4 places");
+        assert_eq!(describe("protocol.place_count", "64", None), "64 places");
+        assert_eq!(axis_title("protocol.place_count"), "Number of places");
         assert_eq!(describe("sonar.error", "0.15", None), "sonar error 0.15");
         assert_eq!(
             describe("learner.metric", "moravec-blackwell", None),
