@@ -274,7 +274,32 @@ fn scaling(entries: &[Entry]) -> Judgement {
             (p, per_k)
         })
         .collect();
-    rules::cases_per_place_constant(&series, 0.9)
+    let mut judgement = rules::cases_per_place_constant(&series, 0.9);
+    // What the crossovers cannot show when the level is not reached: accuracy after the most
+    // training cases per place, by k (the same cases per place at every k).
+    let finals: Vec<String> = distinct(entries, positions)
+        .into_iter()
+        .map(|p| {
+            let by_k: Vec<String> = ks
+                .iter()
+                .filter_map(|&k| {
+                    let e = find(entries, |s| {
+                        positions(s) == p && s.protocol().places_per_run() == k
+                    })?;
+                    let a = crate::statistics::Estimate::of(&final_accuracy(&e));
+                    Some(format!("k={k}: {}", rules::pct_ci(&a)))
+                })
+                .collect();
+            format!("{p}-position {}", by_k.join(", "))
+        })
+        .collect();
+    if !finals.is_empty() {
+        judgement.evidence.push_str(&format!(
+            " Accuracy after the last training case (the same number of cases per place at every k): {}.",
+            finals.join("; ")
+        ));
+    }
+    judgement
 }
 
 /// Claim 6: F against Moravec/Blackwell at the default clamp; other clamps are reported beside.

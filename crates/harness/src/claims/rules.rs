@@ -429,25 +429,33 @@ pub fn cases_per_place_constant(strategies: &[ScalingSeries], level: f64) -> Jud
                 .iter()
                 .map(|(k, v)| {
                     let reached: Vec<f64> = v.iter().flatten().map(|c| per_place(*k, *c)).collect();
+                    let missing = v.iter().filter(|c| c.is_none()).count();
+                    if reached.is_empty() {
+                        return format!("k={k}: not reached on any of {} datasets", v.len());
+                    }
                     format!(
                         "k={k}: {:.2} ± {:.2}{}",
                         Estimate::of(&reached).mean,
                         Estimate::of(&reached).ci95,
-                        match v.iter().filter(|c| c.is_none()).count() {
+                        match missing {
                             0 => String::new(),
                             n => format!(" ({n} of {} datasets not reached)", v.len()),
                         }
                     )
                 })
                 .collect();
+            let fit = if slope.n == 0 {
+                "no slope: no dataset reaches the level at three or more k".to_string()
+            } else {
+                format!(
+                    "slope per doubling of the places {:+.2} ± {:.2} over {} datasets (mean {:.2} cases per place)",
+                    slope.mean, slope.ci95, slope.n, mean_q.mean
+                )
+            };
             format!(
-                "{positions}-position cases per place to {}: {}; slope per doubling of the places {:+.2} ± {:.2} over {} datasets (mean {:.2} cases per place)",
+                "{positions}-position cases per place to {}: {}; {fit}",
                 pct(level),
                 by_k.join(", "),
-                slope.mean,
-                slope.ci95,
-                slope.n,
-                mean_q.mean
             )
         })
         .collect();
