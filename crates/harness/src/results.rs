@@ -66,14 +66,15 @@ pub struct CurvePoint {
     pub ci95: f64,
 }
 
-/// The points of `rows` that measure `measure`, in increasing training count.
+/// The pooled curve of `measure` in `rows` (the rows with `dataset = all`: mean over datasets,
+/// CI across datasets), in increasing training count. Per-dataset rows are left out.
 pub fn curve<'a>(
     rows: impl IntoIterator<Item = &'a CurveRow>,
     measure: Measure,
 ) -> Vec<CurvePoint> {
     let mut points: Vec<CurvePoint> = rows
         .into_iter()
-        .filter(|r| r.measure == measure)
+        .filter(|r| r.measure == measure && r.dataset.is_none())
         .map(|r| CurvePoint {
             n_train: r.n_train,
             mean: r.mean,
@@ -302,6 +303,32 @@ impl StudyTable {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_curve_is_the_pooled_rows_only() {
+        let row = |dataset, n_train, mean| CurveRow {
+            dataset,
+            n_train,
+            measure: Measure::Accuracy,
+            n: 2,
+            mean,
+            ci95: 0.1,
+        };
+        let rows = [
+            row(Some(0), 1, 0.1),
+            row(Some(0), 2, 0.3),
+            row(Some(1), 1, 0.2),
+            row(Some(1), 2, 0.5),
+            row(None, 2, 0.4),
+            row(None, 1, 0.15),
+        ];
+        let c = curve(&rows, Measure::Accuracy);
+        assert_eq!(
+            c.iter().map(|p| (p.n_train, p.mean)).collect::<Vec<_>>(),
+            vec![(1, 0.15), (2, 0.4)]
+        );
+        assert!(curve(&rows, Measure::PositionErrorM).is_empty());
+    }
 
     #[test]
     fn rows_round_trip_even_with_commas_in_labels() {
