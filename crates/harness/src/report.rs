@@ -13,26 +13,30 @@ use crate::study_summary::{headline, table};
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// Every claim, judged on the study that lists it (`claims = [...]` in its file); "not run"
-/// when no study of this run lists it.
+/// Every claim, judged on each study that lists it (`claims = [...]` in its file), in run
+/// order (a claim tested in two worlds gets two verdicts); "not run" when no study of this run
+/// lists it.
 pub fn check_claims(outcomes: &[(Experiment, StudyOutcome)]) -> Vec<ClaimCheck> {
     Claim::ALL
         .iter()
-        .map(|&claim| {
-            match outcomes
+        .flat_map(|&claim| {
+            let checks: Vec<ClaimCheck> = outcomes
                 .iter()
-                .find(|(e, _)| e.file.claims.contains(&claim))
-            {
-                Some((exp, o)) => ClaimCheck {
+                .filter(|(e, _)| e.file.claims.contains(&claim))
+                .map(|(exp, o)| ClaimCheck {
                     claim,
                     study: Some(exp.name().to_string()),
                     judgement: evidence::judge(claim, &o.results),
-                },
-                None => ClaimCheck {
+                })
+                .collect();
+            if checks.is_empty() {
+                vec![ClaimCheck {
                     claim,
                     study: None,
                     judgement: Judgement::not_run("no study of this run checks it"),
-                },
+                }]
+            } else {
+                checks
             }
         })
         .collect()
@@ -131,7 +135,7 @@ pub fn write_report(
 /// For each claim that did not fully reproduce, the studies whose files say they explain it,
 /// each with its headline numbers.
 fn departures(md: &mut String, checks: &[ClaimCheck], outcomes: &[(Experiment, StudyOutcome)]) {
-    let missed: Vec<&ClaimCheck> = checks
+    let mut missed: Vec<&ClaimCheck> = checks
         .iter()
         .filter(|c| {
             matches!(
@@ -140,6 +144,8 @@ fn departures(md: &mut String, checks: &[ClaimCheck], outcomes: &[(Experiment, S
             )
         })
         .collect();
+    // A claim judged in several studies is listed once.
+    missed.dedup_by_key(|c| c.claim);
     if missed.is_empty() {
         return;
     }

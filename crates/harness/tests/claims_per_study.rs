@@ -1,0 +1,59 @@
+//! A claim listed by two studies (the same prediction tested in two worlds) is judged on each,
+//! in run order; a claim no study lists is "not run" once.
+
+mod common;
+
+use placelearn_harness::progress::Silent;
+use placelearn_harness::{
+    Claim, Experiment, RunOptions, Scale, StudyRunner, Verdict, check_claims,
+};
+
+const STUDY: &str = r#"
+claims = ["1"]
+
+[settings.protocol]
+datasets = 2
+grids_per_place = 3
+runs = 5
+n_train = 12
+n_test = 3
+
+[settings.strategy]
+scans_per_position = 5
+"#;
+
+#[test]
+fn a_claim_of_two_studies_gets_two_verdicts() {
+    let dir = common::scratch("claims-per-study");
+    let mut runner = StudyRunner::new();
+    let outcomes: Vec<_> = ["first", "second"]
+        .iter()
+        .map(|name| {
+            let path = common::write_experiment(&dir, name, STUDY);
+            let exp = Experiment::load(&path, Scale::Full).unwrap();
+            let o = runner
+                .run_study(&exp, &dir.join("out"), RunOptions::default(), &Silent)
+                .unwrap()
+                .unwrap();
+            (exp, o)
+        })
+        .collect();
+    let checks = check_claims(&outcomes);
+    let rises: Vec<_> = checks
+        .iter()
+        .filter(|c| c.claim == Claim::AccuracyRises)
+        .map(|c| c.study.clone())
+        .collect();
+    assert_eq!(rises, vec![Some("first".into()), Some("second".into())]);
+    let others: Vec<_> = checks
+        .iter()
+        .filter(|c| c.claim != Claim::AccuracyRises)
+        .collect();
+    assert_eq!(others.len(), Claim::ALL.len() - 1);
+    assert!(
+        others
+            .iter()
+            .all(|c| c.judgement.verdict == Verdict::NotRun)
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
