@@ -88,6 +88,11 @@ pub enum MetricKey {
     },
     /// Moravec/Blackwell.
     MoravecBlackwell,
+    /// Moravec/Blackwell in another log base.
+    MoravecBlackwellBase {
+        /// The base.
+        base: placelearn_learner::MbLogBase,
+    },
 }
 
 impl From<Metric> for MetricKey {
@@ -97,6 +102,7 @@ impl From<Metric> for MetricKey {
                 tau_bits: tau.to_bits(),
             },
             Metric::MoravecBlackwell => MetricKey::MoravecBlackwell,
+            Metric::MoravecBlackwellBase { base } => MetricKey::MoravecBlackwellBase { base },
         }
     }
 }

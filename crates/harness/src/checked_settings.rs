@@ -60,7 +60,11 @@ impl SimulationSettings {
     }
     /// The cell match.
     pub fn metric(&self) -> Metric {
-        Metric::new(self.learner.metric, self.learner.tau)
+        Metric::with_log_base(
+            self.learner.metric,
+            self.learner.tau,
+            self.learner.mb_log_base,
+        )
     }
     /// The evidence grid of `readings` with these settings' grid and sensor model, centred on
     /// `centre` (the robot's first position): the one way every grid of the harness is built.

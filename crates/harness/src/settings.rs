@@ -3,7 +3,7 @@
 //! [`CheckedSettings`](crate::CheckedSettings) that datasets, studies and the protocol take.
 
 use placelearn_grid::{DEFAULT_CLAMP_LOG_ODDS, GridGeometry, SensingStrategy, SensorModel};
-use placelearn_learner::MetricKind;
+use placelearn_learner::{MbLogBase, MetricKind};
 use placelearn_sim::{RobotSpec, SonarParams};
 use serde::{Deserialize, Serialize};
 
@@ -54,6 +54,9 @@ pub struct LearnerSettings {
     pub tau: f32,
     /// Largest registration shift in rows and columns, cells; `None` = half the grid.
     pub max_shift_cells: Option<usize>,
+    /// Base of the Moravec/Blackwell logarithm: `"2"` (default; unknown cells score 0), `"e"`
+    /// or `"10"` (ignored by the ternary match).
+    pub mb_log_base: MbLogBase,
 }
 
 impl Default for LearnerSettings {
@@ -62,6 +65,7 @@ impl Default for LearnerSettings {
             metric: MetricKind::Ternary,
             tau: placelearn_learner::DEFAULT_TAU,
             max_shift_cells: None,
+            mb_log_base: MbLogBase::Two,
         }
     }
 }

@@ -52,6 +52,7 @@ pub(crate) fn describe(key: &str, value: &str, scans_per_position: Option<usize>
         },
         ("grid.cell_m", _) => format!("{value} m cells"),
         ("learner.tau", _) => format!("τ = {value}"),
+        ("learner.mb_log_base", _) => format!("log base {value}"),
         ("learner.metric", _) => match value {
             "ternary" => "ternary F".into(),
             "moravec-blackwell" => "Moravec/Blackwell".into(),
@@ -71,6 +72,8 @@ pub(crate) fn axis_title(key: &str) -> String {
         "protocol.place_scale" => "Scale of the place regions (1 = the environment file's)".into(),
         "sonar.critical_grazing_deg" => "Critical grazing angle (degrees)".into(),
         "learner.tau" => "Confidence threshold τ".into(),
+        "learner.mb_log_base" => "Base of the Moravec/Blackwell logarithm".into(),
+        "grid.clamp_log_odds" => "Log-odds clamp".into(),
         other => other.into(),
     }
 }

@@ -108,6 +108,18 @@ fn tau_out_of_range() {
 }
 
 #[test]
+fn unknown_log_base_names_line_key_and_the_allowed_bases() {
+    expect(
+        "[settings.learner]\nmb_log_base = \"3\"\n",
+        &["bad.toml:6:", "mb_log_base", "`2`, `e`", "`10`"],
+    );
+    expect(
+        "[[sweep]]\nkey = \"learner.mb_log_base\"\nvalues = [\"e\", \"ln\"]\n",
+        &["learner.mb_log_base", "ln", "`e`"],
+    );
+}
+
+#[test]
 fn sweep_over_an_unknown_key() {
     expect(
         "[[sweep]]\nkey = \"sonar.erorr\"\nvalues = [0.1]\n",

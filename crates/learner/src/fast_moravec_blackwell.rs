@@ -148,6 +148,12 @@ impl MbGrid {
     }
 
     /// The grid's geometry.
+    /// The grid prepared for the ternary match (the search's first shift comes from it).
+    pub(crate) fn ternary(&self) -> &TernaryGrid {
+        &self.ternary
+    }
+
+    /// The geometry of the grid it was prepared from.
     pub fn geometry(&self) -> &GridGeometry {
         &self.geometry
     }

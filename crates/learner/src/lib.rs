@@ -66,6 +66,7 @@ mod library;
 pub mod library_format;
 mod library_rotation;
 mod library_search;
+pub mod mb_log_base;
 mod metric;
 mod moravec_blackwell;
 mod nearest_case;
@@ -89,6 +90,9 @@ pub use library::{Case, PlaceLibrary, Recognition};
 pub use library_format::{LIBRARY_FORMAT_VERSION, LIBRARY_MAGIC};
 pub use library_rotation::RotatedRecognition;
 pub use library_search::{nearest_case, nearest_case_exhaustive};
+pub use mb_log_base::{
+    MbLogBase, register_moravec_blackwell_base_naive, register_moravec_blackwell_base_pair,
+};
 pub use metric::{Metric, MetricKind, PreparedGrid};
 pub use moravec_blackwell::{MB_MAX_CERTAINTY, MoravecBlackwellMatch, mb_certainty, mb_term};
 pub use nearest_case::{NearestCase, estimated_position};

@@ -6,8 +6,9 @@
 //! | --- | --- |
 //! | magic | the 8 bytes `PLACELIB` |
 //! | format version | u32 (1) |
-//! | metric kind | u8: 0 ternary, 1 Moravec/Blackwell |
+//! | metric kind | u8: 0 ternary, 1 Moravec/Blackwell, 2 Moravec/Blackwell in another log base |
 //! | tau (ternary only) | f32 |
+//! | log base (kind 2 only) | u8: 0 for e, 10 for 10 |
 //! | window rows, cols | u64, u64 |
 //! | case count | u64 |
 //! | per case: name length, name | u32, UTF-8 bytes |
@@ -23,6 +24,7 @@
 
 use crate::error::LearnerError;
 use crate::library::PlaceLibrary;
+use crate::mb_log_base::MbLogBase;
 use crate::metric::Metric;
 use crate::registration::RegistrationWindow;
 use placelearn_grid::{EvidenceGrid, GridGeometry, Point2};
@@ -56,6 +58,14 @@ impl PlaceLibrary {
                 out.extend_from_slice(&tau.to_le_bytes());
             }
             Metric::MoravecBlackwell => out.push(1),
+            Metric::MoravecBlackwellBase { base } => {
+                out.push(2);
+                out.push(match base {
+                    MbLogBase::Two => 2,
+                    MbLogBase::E => 0,
+                    MbLogBase::Ten => 10,
+                });
+            }
         }
         let w = self.window();
         out.extend_from_slice(&(w.max_shift_rows as u64).to_le_bytes());
@@ -108,6 +118,16 @@ impl PlaceLibrary {
         let metric = match r.u8("metric kind")? {
             0 => Metric::Ternary { tau: r.f32("tau")? },
             1 => Metric::MoravecBlackwell,
+            2 => match r.u8("log base")? {
+                0 => Metric::MoravecBlackwellBase { base: MbLogBase::E },
+                2 => Metric::MoravecBlackwellBase {
+                    base: MbLogBase::Two,
+                },
+                10 => Metric::MoravecBlackwellBase {
+                    base: MbLogBase::Ten,
+                },
+                b => return Err(r.corrupt_at(metric_at, format!("unknown log base {b}"))),
+            },
             k => return Err(r.corrupt_at(metric_at, format!("unknown metric kind {k}"))),
         };
         let window_at = r.pos;

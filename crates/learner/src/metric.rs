@@ -6,6 +6,7 @@ use crate::fast_moravec_blackwell::{
     MbGrid, register_moravec_blackwell, register_moravec_blackwell_pair,
 };
 use crate::fast_ternary::TernaryGrid;
+use crate::mb_log_base::{MbLogBase, register_moravec_blackwell_base_pair};
 use crate::moravec_blackwell::MoravecBlackwellMatch;
 use crate::registration::{Registration, RegistrationWindow};
 use crate::ternary::{DEFAULT_TAU, TernaryMatch, validate_tau};
@@ -21,8 +22,14 @@ pub enum Metric {
         /// Confidence threshold on the certainty `2p − 1`.
         tau: f32,
     },
-    /// Moravec & Blackwell's match, for comparison.
+    /// Moravec & Blackwell's match, for comparison (base-2 logarithm).
     MoravecBlackwell,
+    /// Moravec & Blackwell's match with the logarithm in another base (see
+    /// [`crate::mb_log_base`]); base 2 is [`Metric::MoravecBlackwell`].
+    MoravecBlackwellBase {
+        /// The base of the logarithm.
+        base: MbLogBase,
+    },
 }
 
 impl Default for Metric {
@@ -76,9 +83,16 @@ impl PreparedGrid {
 impl Metric {
     /// The metric of `kind`; `tau` is the ternary match's threshold (ignored otherwise).
     pub fn new(kind: MetricKind, tau: f32) -> Self {
-        match kind {
-            MetricKind::Ternary => Metric::Ternary { tau },
-            MetricKind::MoravecBlackwell => Metric::MoravecBlackwell,
+        Self::with_log_base(kind, tau, MbLogBase::Two)
+    }
+
+    /// [`Metric::new`] with the Moravec/Blackwell logarithm in `base` (ignored for the ternary
+    /// match; base 2 gives [`Metric::MoravecBlackwell`]).
+    pub fn with_log_base(kind: MetricKind, tau: f32, base: MbLogBase) -> Self {
+        match (kind, base) {
+            (MetricKind::Ternary, _) => Metric::Ternary { tau },
+            (MetricKind::MoravecBlackwell, MbLogBase::Two) => Metric::MoravecBlackwell,
+            (MetricKind::MoravecBlackwell, base) => Metric::MoravecBlackwellBase { base },
         }
     }
 
@@ -86,7 +100,9 @@ impl Metric {
     pub fn kind(&self) -> MetricKind {
         match self {
             Metric::Ternary { .. } => MetricKind::Ternary,
-            Metric::MoravecBlackwell => MetricKind::MoravecBlackwell,
+            Metric::MoravecBlackwell | Metric::MoravecBlackwellBase { .. } => {
+                MetricKind::MoravecBlackwell
+            }
         }
     }
 
@@ -94,7 +110,7 @@ impl Metric {
     pub fn validate(&self) -> Result<(), LearnerError> {
         match self {
             Metric::Ternary { tau } => validate_tau(*tau),
-            Metric::MoravecBlackwell => Ok(()),
+            Metric::MoravecBlackwell | Metric::MoravecBlackwellBase { .. } => Ok(()),
         }
     }
 
@@ -103,6 +119,7 @@ impl Metric {
         match *self {
             Metric::Ternary { tau } => Box::new(TernaryMatch { tau }),
             Metric::MoravecBlackwell => Box::new(MoravecBlackwellMatch),
+            Metric::MoravecBlackwellBase { base } => Box::new(LiteralBase(base)),
         }
     }
 
@@ -113,7 +130,9 @@ impl Metric {
     pub fn prepare(&self, grid: &EvidenceGrid) -> PreparedGrid {
         match *self {
             Metric::Ternary { tau } => PreparedGrid::Ternary(TernaryGrid::build(grid, tau)),
-            Metric::MoravecBlackwell => PreparedGrid::MoravecBlackwell(MbGrid::new(grid)),
+            Metric::MoravecBlackwell | Metric::MoravecBlackwellBase { .. } => {
+                PreparedGrid::MoravecBlackwell(MbGrid::new(grid))
+            }
         }
     }
 
@@ -140,6 +159,11 @@ impl Metric {
                 PreparedGrid::MoravecBlackwell(a),
                 PreparedGrid::MoravecBlackwell(b),
             ) => register_moravec_blackwell(a, b, window),
+            (
+                Metric::MoravecBlackwellBase { base },
+                PreparedGrid::MoravecBlackwell(a),
+                PreparedGrid::MoravecBlackwell(b),
+            ) => register_moravec_blackwell_base_pair(a, b, window, *base).map(|(ab, _)| ab),
             _ => Err(self.mismatch(short, stored)),
         }
     }
@@ -167,6 +191,11 @@ impl Metric {
                 PreparedGrid::MoravecBlackwell(x),
                 PreparedGrid::MoravecBlackwell(y),
             ) => register_moravec_blackwell_pair(x, y, window),
+            (
+                Metric::MoravecBlackwellBase { base },
+                PreparedGrid::MoravecBlackwell(x),
+                PreparedGrid::MoravecBlackwell(y),
+            ) => register_moravec_blackwell_base_pair(x, y, window, *base),
             _ => Err(self.mismatch(a, b)),
         }
     }
@@ -177,7 +206,10 @@ impl Metric {
             (Metric::Ternary { tau }, PreparedGrid::Ternary(t)) => {
                 t.tau().to_bits() == tau.to_bits()
             }
-            (Metric::MoravecBlackwell, PreparedGrid::MoravecBlackwell(_)) => true,
+            (
+                Metric::MoravecBlackwell | Metric::MoravecBlackwellBase { .. },
+                PreparedGrid::MoravecBlackwell(_),
+            ) => true,
             _ => false,
         }
     }
@@ -207,7 +239,26 @@ impl Metric {
         match self {
             Metric::Ternary { tau } => format!("ternary(tau={tau})"),
             Metric::MoravecBlackwell => "moravec-blackwell".into(),
+            Metric::MoravecBlackwellBase { base } => {
+                format!("moravec-blackwell(log base {})", base.label())
+            }
         }
+    }
+}
+
+/// The literal per-cell term `log_b[S·L + (1−S)(1−L)] + 1` (the naive loop's cell match; the
+/// registrations use [`MbLogBase::score`], equal to rounding).
+#[derive(Debug, Clone, Copy)]
+struct LiteralBase(MbLogBase);
+
+impl CellMatch for LiteralBase {
+    fn name(&self) -> &'static str {
+        "moravec-blackwell"
+    }
+
+    fn cell_score(&self, short_log_odds: f32, stored_log_odds: f32) -> f64 {
+        let s2 = MoravecBlackwellMatch.cell_score(short_log_odds, stored_log_odds);
+        self.0.score(s2, 1)
     }
 }
 
@@ -222,7 +273,7 @@ impl CellMatch for Metric {
     fn name(&self) -> &'static str {
         match self {
             Metric::Ternary { .. } => "ternary",
-            Metric::MoravecBlackwell => "moravec-blackwell",
+            Metric::MoravecBlackwell | Metric::MoravecBlackwellBase { .. } => "moravec-blackwell",
         }
     }
 
@@ -233,6 +284,9 @@ impl CellMatch for Metric {
             }
             Metric::MoravecBlackwell => {
                 MoravecBlackwellMatch.cell_score(short_log_odds, stored_log_odds)
+            }
+            Metric::MoravecBlackwellBase { base } => {
+                LiteralBase(base).cell_score(short_log_odds, stored_log_odds)
             }
         }
     }

@@ -4,8 +4,9 @@
 
 use placelearn_grid::{EvidenceGrid, GridGeometry, Point2};
 use placelearn_learner::{
-    Metric, MoravecBlackwellMatch, RegistrationWindow, TernaryGrid, TernaryMatch,
-    log_odds_threshold, register_naive, register_ternary,
+    MbLogBase, Metric, MetricKind, MoravecBlackwellMatch, RegistrationWindow, TernaryGrid,
+    TernaryMatch, log_odds_threshold, register_moravec_blackwell_base_naive, register_naive,
+    register_ternary,
 };
 use proptest::prelude::*;
 use proptest::strategy::Union;
@@ -223,5 +224,50 @@ proptest! {
         // confident cell in the shift's direction has no confident partner).
         prop_assert_eq!(r.score, known as f64);
         prop_assert_eq!((r.shift_rows, r.shift_cols), (0, 0));
+    }
+}
+
+/// In base e and 10 the pair search returns exactly the reference registrations both ways, and
+/// the reference score agrees with the sum of the literal per-cell terms to rounding.
+fn check_log_base(c: &Case, base: MbLogBase) -> Result<(), TestCaseError> {
+    let forward =
+        register_moravec_blackwell_base_naive(&c.short, &c.stored, c.window, base).unwrap();
+    let backward =
+        register_moravec_blackwell_base_naive(&c.stored, &c.short, c.window, base).unwrap();
+    let metric = Metric::with_log_base(MetricKind::MoravecBlackwell, 0.5, base);
+    let (x, y) = metric
+        .register_pair(
+            &metric.prepare(&c.short),
+            &metric.prepare(&c.stored),
+            c.window,
+        )
+        .unwrap();
+    prop_assert_eq!(x, forward, "{:?} forward", base);
+    prop_assert_eq!(y, backward, "{:?} backward", base);
+    let single = metric
+        .register_grids(&c.short, &c.stored, c.window)
+        .unwrap();
+    prop_assert_eq!(single, forward);
+    let literal =
+        register_naive(&c.short, &c.stored, metric.cell_match().as_ref(), c.window).unwrap();
+    let tolerance = 1e-9 * literal.score.abs().max(1.0);
+    prop_assert!(
+        (literal.score - forward.score).abs() <= tolerance,
+        "{:?} vs {:?}",
+        literal,
+        forward
+    );
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    #[test]
+    fn moravec_blackwell_in_other_log_bases_equals_its_reference(
+        c in prop_oneof![case(), room_case()],
+        base in prop::sample::select(vec![MbLogBase::E, MbLogBase::Ten]),
+    ) {
+        check_log_base(&c, base)?;
     }
 }
