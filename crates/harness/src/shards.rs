@@ -10,8 +10,8 @@ use crate::experiment::{Condition, Experiment};
 use crate::progress::Progress;
 use crate::results::{CurveRow, StudyTable};
 use crate::study_runner::{
-    RunOptions, StudyResults, StudyRunner, condition_fingerprints, partial_dir, remove_partial,
-    with_pooled_rows,
+    RunOptions, StudyResults, StudyRunner, condition_fingerprints, partial_dir, read_saved_rows,
+    remove_partial, with_pooled_rows,
 };
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
@@ -218,13 +218,7 @@ impl StudyRunner {
             ));
             let unit_rows = if file.exists() {
                 resumed += 1;
-                let table = StudyTable::read(&file)?;
-                table
-                    .conditions
-                    .into_iter()
-                    .next()
-                    .map(|c| c.rows)
-                    .unwrap_or_default()
+                read_saved_rows(&file)?
             } else {
                 if options.stop_after == Some(computed) {
                     progress.end();

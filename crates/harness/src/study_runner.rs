@@ -114,6 +114,17 @@ pub(crate) fn remove_partial(partial: &Path) -> Result<()> {
     Ok(())
 }
 
+/// The rows of the one condition a saved partial file (of a condition or a shard's unit)
+/// holds.
+pub(crate) fn read_saved_rows(file: &Path) -> Result<Vec<CurveRow>> {
+    Ok(StudyTable::read(file)?
+        .conditions
+        .into_iter()
+        .next()
+        .map(|c| c.rows)
+        .unwrap_or_default())
+}
+
 /// The CSV a study writes: `<out_dir>/<study>.csv`.
 pub fn study_csv(out_dir: &Path, study: &str) -> PathBuf {
     out_dir.join(format!("{study}.csv"))
@@ -371,13 +382,7 @@ impl StudyRunner {
             let file = partial.join(format!("{i:03}-{fingerprint}.csv"));
             let rows = if file.exists() {
                 resumed += 1;
-                let table = StudyTable::read(&file)?;
-                table
-                    .conditions
-                    .into_iter()
-                    .next()
-                    .map(|c| c.rows)
-                    .unwrap_or_default()
+                read_saved_rows(&file)?
             } else {
                 if options.stop_after == Some(computed) {
                     return Ok(None);
