@@ -43,6 +43,15 @@ pub(crate) fn cases_to(curve: &[CurvePoint], level: f64) -> Option<f64> {
     crossover(&xy, level)
 }
 
+/// Reproduced when the rule holds in all `of` cases, not reproduced in none, partly otherwise.
+fn all_some_none(holds: usize, of: usize) -> Verdict {
+    match holds {
+        n if n == of => Verdict::Reproduced,
+        0 => Verdict::NotReproduced,
+        _ => Verdict::Partly,
+    }
+}
+
 pub(crate) fn fmt_cases(x: Option<f64>) -> String {
     x.map_or("not reached".into(), |v| format!("{v:.1}"))
 }
@@ -157,11 +166,7 @@ pub fn two_position_faster(levels: &[NoiseLevel]) -> Judgement {
             )
         })
         .collect();
-    let verdict = match faster {
-        n if n == levels.len() => Verdict::Reproduced,
-        0 => Verdict::NotReproduced,
-        _ => Verdict::Partly,
-    };
+    let verdict = all_some_none(faster, levels.len());
     Judgement {
         verdict,
         evidence: format!(
@@ -212,11 +217,7 @@ pub fn noise_slows_learning(strategies: &[NoiseContrast]) -> Judgement {
         })
         .unzip();
     let n = slowed.iter().filter(|&&s| s).count();
-    let verdict = match n {
-        n if n == strategies.len() => Verdict::Reproduced,
-        0 => Verdict::NotReproduced,
-        _ => Verdict::Partly,
-    };
+    let verdict = all_some_none(n, strategies.len());
     Judgement {
         verdict,
         evidence: format!(
@@ -361,11 +362,7 @@ pub fn crossovers_linear(strategies: &[Crossovers]) -> Judgement {
             )
         })
         .collect();
-    let verdict = match linear {
-        n if n == strategies.len() => Verdict::Reproduced,
-        0 => Verdict::NotReproduced,
-        _ => Verdict::Partly,
-    };
+    let verdict = all_some_none(linear, strategies.len());
     Judgement {
         verdict,
         evidence: format!(
