@@ -21,7 +21,8 @@ pub struct Args {
     /// thread, per metric, same place and different place.
     #[arg(long)]
     pairs: bool,
-    /// With --pairs: the ternary match only (Moravec/Blackwell takes about a minute).
+    /// With --pairs: the ternary match only (Moravec/Blackwell in its three log bases takes a few
+    /// minutes).
     #[arg(long, requires = "pairs")]
     ternary_only: bool,
     /// Instead of the table: write the office's 36 grids as CSV (ternary classes and log-odds)
@@ -84,7 +85,16 @@ pub fn run(args: Args, root: &Path) -> anyhow::Result<()> {
         let metrics: &[Metric] = if args.ternary_only {
             &[Metric::default()]
         } else {
-            &[Metric::default(), Metric::MoravecBlackwell]
+            &[
+                Metric::default(),
+                Metric::MoravecBlackwell,
+                Metric::MoravecBlackwellBase {
+                    base: placelearn_learner::MbLogBase::E,
+                },
+                Metric::MoravecBlackwellBase {
+                    base: placelearn_learner::MbLogBase::Ten,
+                },
+            ]
         };
         return crate::bench_pairs::run(&dataset, settings.window(), 3, metrics);
     }
