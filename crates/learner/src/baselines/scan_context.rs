@@ -62,7 +62,10 @@ pub struct ScanContextParams {
     pub sectors: usize,
     /// Outer radius of the descriptor, metres; `None` = `min(rows, cols) · cell_m / 2`.
     pub max_radius_m: Option<f64>,
-    /// Cases nearest by ring key that get the full distance; `None` = every case.
+    /// Cases nearest by ring key that get the full distance; `None` = every case. In a file,
+    /// an absent `candidates` is `None` (no prefilter, as documented above), while
+    /// [`Default`] in code keeps Kim & Kim's 10.
+    #[serde(default)]
     pub candidates: Option<usize>,
     /// Largest rotation searched either way, in sectors; `None` = every rotation (Kim & Kim's
     /// rotation invariance), `Some(0)` = trust the compass (no rotation).

@@ -160,9 +160,35 @@ mod tests {
             RecognizerSpec::ScanContext(ScanContextParams {
                 rings: 10,
                 sectors: 36,
+                candidates: None,
                 ..Default::default()
             })
         );
+        // An absent `candidates` is no prefilter, so the method has pair scores.
+        let spec = parse("kind = \"scan-context\"").unwrap();
+        assert!(matches!(
+            spec,
+            RecognizerSpec::ScanContext(ScanContextParams {
+                candidates: None,
+                ..
+            })
+        ));
+        let case = crate::baselines::SensedCase::new(
+            placelearn_grid::EvidenceGrid::new(
+                placelearn_grid::GridGeometry::default(),
+                placelearn_grid::Point2::new(0.0, 0.0),
+            )
+            .unwrap(),
+            Vec::new(),
+        )
+        .unwrap();
+        let mut built = spec.build(window).unwrap();
+        built.store("a", &case).unwrap();
+        assert!(built.pair_scores(&case).is_some());
+        let prefiltered = parse("kind = \"scan-context\"\ncandidates = 10").unwrap();
+        let mut built = prefiltered.build(window).unwrap();
+        built.store("a", &case).unwrap();
+        assert!(built.pair_scores(&case).is_none());
         assert_eq!(
             parse("kind = \"evidence-grid\"\nmetric = \"moravec-blackwell\"").unwrap(),
             RecognizerSpec::EvidenceGrid {
