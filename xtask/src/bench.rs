@@ -36,6 +36,10 @@ pub struct Args {
     /// and against grid side (64, 128, 256 cells), with fitted exponents.
     #[arg(long)]
     scaling: bool,
+    /// Instead of the table: time per recognition of every method of
+    /// experiments/baselines.toml against the number of cases stored, on one thread.
+    #[arg(long)]
+    baselines: bool,
 }
 
 /// Median wall time of `reps` calls of `f`.
@@ -65,6 +69,9 @@ pub fn run(args: Args, root: &Path) -> anyhow::Result<()> {
     if let Some(dir) = &args.export_grids {
         let dataset = build_dataset(&env, &settings, 1995, &Silent)?;
         return crate::export_grids::run(&dataset, dir);
+    }
+    if args.baselines {
+        return crate::bench_baselines::run(root, args.reps);
     }
     if args.scaling {
         return crate::bench_scaling::run(&env, &one);

@@ -1,6 +1,7 @@
 //! Project chores, run as `cargo xtask <command>`. `main` only dispatches; one module per command.
 
 mod bench;
+mod bench_baselines;
 mod bench_library;
 mod bench_pairs;
 mod bench_scaling;

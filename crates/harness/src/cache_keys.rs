@@ -3,7 +3,7 @@
 //! from one canonical serialisation (TOML of the checked settings), never from `Debug` strings.
 
 use crate::checked_settings::{CheckedSettings, SimulationSettings};
-use placelearn_learner::{Metric, RegistrationWindow};
+use placelearn_learner::{Metric, RecognizerSpec, RegistrationWindow};
 use serde::Serialize;
 use sha2::{Digest, Sha256};
 
@@ -124,22 +124,28 @@ impl MatrixKey {
 }
 
 /// Everything a condition's rows depend on, hashed (SHA-256, first 16 hex digits): the
-/// environment's identity and bytes, the checked settings, the seed and this build's version.
+/// environment's identity and bytes, the checked settings, the seed and this build's version,
+/// and the method of a baselines study's condition (its canonical parameters).
 /// A rerun after any edit gets another fingerprint, so stale partial results are never reused.
 pub fn condition_fingerprint(
     environment: &str,
     environment_bytes: &[u8],
     settings: &CheckedSettings,
     seed: u64,
+    method: Option<&RecognizerSpec>,
 ) -> String {
     let mut h = Sha256::new();
+    let method = method.map(canonical);
     for part in [
         environment.as_bytes(),
         environment_bytes,
         canonical(settings).as_bytes(),
         seed.to_string().as_bytes(),
         env!("CARGO_PKG_VERSION").as_bytes(),
-    ] {
+    ]
+    .into_iter()
+    .chain(method.as_deref().map(str::as_bytes))
+    {
         h.update((part.len() as u64).to_le_bytes());
         h.update(part);
     }
@@ -184,16 +190,22 @@ mod tests {
     #[test]
     fn fingerprints_change_with_any_input_and_are_stable() {
         let s = checked(&Settings::default());
-        let f = condition_fingerprint("e.toml", b"walls", &s, 1);
+        let f = condition_fingerprint("e.toml", b"walls", &s, 1, None);
         assert_eq!(f.len(), 16);
-        assert_eq!(f, condition_fingerprint("e.toml", b"walls", &s, 1));
-        assert_ne!(f, condition_fingerprint("e.toml", b"wall", &s, 1));
-        assert_ne!(f, condition_fingerprint("e.toml", b"walls", &s, 2));
+        assert_eq!(f, condition_fingerprint("e.toml", b"walls", &s, 1, None));
+        assert_ne!(f, condition_fingerprint("e.toml", b"wall", &s, 1, None));
+        assert_ne!(f, condition_fingerprint("e.toml", b"walls", &s, 2, None));
         let mut other = Settings::default();
         other.protocol.runs = 399;
         assert_ne!(
             f,
-            condition_fingerprint("e.toml", b"walls", &checked(&other), 1)
+            condition_fingerprint("e.toml", b"walls", &checked(&other), 1, None)
         );
+        let elden: RecognizerSpec = toml::from_str("kind = \"elden\"").unwrap();
+        let sc: RecognizerSpec = toml::from_str("kind = \"scan-context\"").unwrap();
+        let with = |m: &RecognizerSpec| condition_fingerprint("e.toml", b"walls", &s, 1, Some(m));
+        assert_ne!(f, with(&elden));
+        assert_ne!(with(&elden), with(&sc));
+        assert_eq!(with(&sc), with(&sc));
     }
 }

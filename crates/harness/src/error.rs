@@ -82,6 +82,14 @@ pub enum HarnessError {
     /// The learner refused.
     #[error(transparent)]
     Learner(#[from] placelearn_learner::LearnerError),
+    /// A place-recognition method of a baselines study could not run on a dataset.
+    #[error("method {method}: {message}")]
+    Method {
+        /// The method's `kind`.
+        method: String,
+        /// What went wrong.
+        message: String,
+    },
 }
 
 impl HarnessError {

@@ -6,6 +6,7 @@ use crate::claims::Claim;
 use crate::environment_source::EnvironmentSource;
 use crate::error::{HarnessError, Result};
 use crate::measure::Measure;
+use crate::method_specs::{Method, MethodTable, parse_methods};
 use crate::settings::Settings;
 use crate::toml_file::{parse_toml, read_text};
 use serde::{Deserialize, Serialize};
@@ -106,7 +107,14 @@ pub enum StudyKind {
     /// cases after each stored case (the `protocol` table).
     #[default]
     LearningCurves,
+    /// The same protocol run with every method of the file's `[[methods]]` tables (issue 16):
+    /// each method is a condition (sweep key [`METHOD_KEY`], slowest), on the same datasets,
+    /// partitions and storage orders.
+    Baselines,
 }
+
+/// The condition column of a baselines study that names its method.
+pub const METHOD_KEY: &str = "method";
 
 /// A comparison the report states for a study: condition `a` against condition `b` (each
 /// picked by its sweep values, as a figure filter), paired by dataset.
@@ -174,6 +182,10 @@ pub struct ExperimentFile {
     /// The comparisons the report cites for this study (under the claims it explains).
     #[serde(default)]
     pub contrasts: Vec<ContrastSpec>,
+    /// The methods of a baselines study, one `[[methods]]` table each (see
+    /// [`crate::parse_methods`]); none in other studies.
+    #[serde(default)]
+    pub methods: Vec<MethodTable>,
 }
 
 /// Full scale or the quick version.
@@ -188,10 +200,13 @@ pub enum Scale {
 /// One condition of a study: its sweep values and its checked settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Condition {
-    /// `(key, value)` of each sweep axis, in axis order.
+    /// `(key, value)` of each sweep axis, in axis order (a baselines study's [`METHOD_KEY`]
+    /// first).
     pub values: Vec<(String, String)>,
     /// The settings of this condition, checked.
     pub settings: CheckedSettings,
+    /// The method of a baselines study's condition; `None` in the paper's studies.
+    pub method: Option<Method>,
 }
 
 /// A label such as `sonar.error=0.15, strategy.positions=2` (`base` when there is no sweep).
@@ -303,24 +318,33 @@ impl Experiment {
             .map(|p| p.name.clone())
             .collect();
         let places: Vec<&str> = places.iter().map(String::as_str).collect();
-        let conditions = expand(&file, scale)
-            .map_err(|m| HarnessError::config(path, m))?
-            .into_iter()
-            .map(|(values, settings)| {
-                let settings =
-                    settings
-                        .check(&places)
-                        .map_err(|error| HarnessError::InvalidSettings {
-                            path: path.to_path_buf(),
-                            condition: label(&values),
-                            error: Box::new(error),
-                        })?;
-                Ok(Condition { values, settings })
+        let methods = study_methods(path, &text, &file)?;
+        let conditions = with_methods(
+            expand(&file, scale).map_err(|m| HarnessError::config(path, m))?,
+            &methods,
+        )
+        .into_iter()
+        .map(|(values, settings, method)| {
+            let settings =
+                settings
+                    .check(&places)
+                    .map_err(|error| HarnessError::InvalidSettings {
+                        path: path.to_path_buf(),
+                        condition: label(&values),
+                        error: Box::new(error),
+                    })?;
+            Ok(Condition {
+                values,
+                settings,
+                method,
             })
-            .collect::<Result<Vec<_>>>()?;
+        })
+        .collect::<Result<Vec<_>>>()?;
+        let keys = condition_keys(&file);
+        let is_key = |key: &str| keys.iter().any(|k| k == key);
         for (i, f) in file.figures.iter().enumerate() {
             for key in f.series.iter().chain(f.x.iter()).chain(f.filter.keys()) {
-                if !file.sweep.iter().any(|a| &a.key == key) {
+                if !is_key(key) {
                     return Err(HarnessError::config(
                         path,
                         format!(
@@ -342,10 +366,7 @@ impl Experiment {
             }
         }
         let unique = |what: String, filter: &toml::Table| -> Result<()> {
-            if let Some(key) = filter
-                .keys()
-                .find(|k| !file.sweep.iter().any(|a| &a.key == *k))
-            {
+            if let Some(key) = filter.keys().find(|k| !is_key(k)) {
                 return Err(HarnessError::config(
                     path,
                     format!("{what} names {key:?}, which is not a sweep key"),
@@ -389,10 +410,65 @@ impl Experiment {
         &self.file.name
     }
 
-    /// The sweep keys, in axis order.
+    /// The condition keys (the CSV's condition columns): a baselines study's [`METHOD_KEY`],
+    /// then the sweep keys in axis order.
     pub fn sweep_keys(&self) -> Vec<String> {
-        self.file.sweep.iter().map(|a| a.key.clone()).collect()
+        condition_keys(&self.file)
     }
+}
+
+/// A baselines study's [`METHOD_KEY`], then the sweep keys in axis order.
+fn condition_keys(file: &ExperimentFile) -> Vec<String> {
+    let method = (file.kind == StudyKind::Baselines).then(|| METHOD_KEY.to_string());
+    method
+        .into_iter()
+        .chain(file.sweep.iter().map(|a| a.key.clone()))
+        .collect()
+}
+
+/// The methods of a study, parsed and checked: a baselines study needs `[[methods]]` and no
+/// sweep axis named [`METHOD_KEY`]; other studies take no `[[methods]]`.
+fn study_methods(path: &Path, text: &str, file: &ExperimentFile) -> Result<Vec<Method>> {
+    match file.kind {
+        StudyKind::Baselines => {
+            if file.sweep.iter().any(|a| a.key == METHOD_KEY) {
+                return Err(HarnessError::config(
+                    path,
+                    format!(
+                        "sweep key {METHOD_KEY:?} is the methods' column of a baselines study: list methods as [[methods]] tables"
+                    ),
+                ));
+            }
+            parse_methods(path, text, &file.methods)
+        }
+        StudyKind::LearningCurves if !file.methods.is_empty() => Err(HarnessError::config(
+            path,
+            "[[methods]] tables belong to a study of kind = \"baselines\"",
+        )),
+        StudyKind::LearningCurves => Ok(Vec::new()),
+    }
+}
+
+/// A raw condition with its method (baselines studies).
+type MethodCondition = (Vec<(String, String)>, Settings, Option<Method>);
+
+/// The raw conditions crossed with the methods (each method slowest, its name the first
+/// value); the raw conditions themselves when there are no methods.
+fn with_methods(raw: Vec<RawCondition>, methods: &[Method]) -> Vec<MethodCondition> {
+    if methods.is_empty() {
+        return raw.into_iter().map(|(v, s)| (v, s, None)).collect();
+    }
+    methods
+        .iter()
+        .flat_map(|m| {
+            raw.iter().map(move |(values, settings)| {
+                let values = std::iter::once((METHOD_KEY.to_string(), m.name.clone()))
+                    .chain(values.iter().cloned())
+                    .collect();
+                (values, settings.clone(), Some(m.clone()))
+            })
+        })
+        .collect()
 }
 
 /// A condition before its settings are checked: `(key, value)` of each sweep axis and the raw

@@ -32,7 +32,7 @@ use crate::study_runner::{StudyOutcome, StudyResults, StudyRunner};
 use canvas::write_figure;
 use crossover::{CrossoverPlot, crossover_table};
 use curves::{CurvePlot, Line};
-use select::{chance, label, selected};
+use select::{chance, condition_label, selected};
 use std::path::Path;
 
 /// The learning-curve figure `spec` asks for, from `results`: one line per selected condition
@@ -49,8 +49,7 @@ fn learning_curve(spec: &FigureSpec, results: &StudyResults) -> CurvePlot {
     let lines = selected(&results.conditions, &spec.filter, &excluded)
         .into_iter()
         .flat_map(|(identity, c, rows)| {
-            let scans = c.settings.strategy().scans_per_position;
-            let condition = label(&identity, Some(scans));
+            let condition = condition_label(&identity, c);
             measures.iter().map(move |&m| {
                 let label = match (&condition, several) {
                     (Some(c), true) => Some(format!("{c}, {}", m.words())),

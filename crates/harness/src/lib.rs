@@ -33,6 +33,7 @@ pub mod figures;
 mod generated_building_file;
 mod map_environment_file;
 mod measure;
+mod method_answers;
 mod method_specs;
 mod occupancy_map_file;
 mod places_file;
@@ -40,6 +41,7 @@ pub mod progress;
 mod protocol;
 mod raster_file;
 pub mod readings_csv;
+mod recognition_timing;
 mod report;
 mod reproduce;
 mod results;
@@ -70,8 +72,8 @@ pub use environment_file::{load_environment, place_names};
 pub use environment_source::{EnvironmentSource, GeneratedSpec};
 pub use error::{HarnessError, Result};
 pub use experiment::{
-    Condition, ContrastSpec, Experiment, ExperimentFile, FigureKind, FigureSpec, RawCondition,
-    Scale, StudyKind, SweepAxis, expand, value_label, values_match,
+    Condition, ContrastSpec, Experiment, ExperimentFile, FigureKind, FigureSpec, METHOD_KEY,
+    RawCondition, Scale, StudyKind, SweepAxis, expand, value_label, values_match,
 };
 pub use generated_building_file::{building_toml, write_generated_building};
 pub use map_environment_file::{
@@ -79,13 +81,16 @@ pub use map_environment_file::{
     load_map_environment, read_map_environment_file,
 };
 pub use measure::{Measure, NEAREST_BIN_EDGES_M, NEAREST_BINS, nearest_bin};
-pub use method_specs::{MethodTable, parse_methods};
+pub use method_answers::MethodAnswers;
+pub use method_specs::{Method, MethodTable, parse_methods};
 pub use occupancy_map_file::{MapYaml, load_occupancy_map, parse_map_yaml};
 pub use places_file::{FoundPlaces, find_places, write_automatic_places};
 pub use protocol::{
-    LearningCurve, PointStats, partition, recognition_trace, run_protocol, subsets,
+    Answer, LearningCurve, PointStats, RunAnswers, TestAnswers, partition, recognition_trace,
+    run_protocol, run_protocol_answers, subsets,
 };
 pub use raster_file::{read_label_image, read_map_image};
+pub use recognition_timing::{RecognitionTiming, time_recognitions};
 pub use report::{check_claims, write_report, write_timings};
 pub use reproduce::{experiment_files, load_all, merge_experiment, reproduce, run_experiment};
 pub use results::{
@@ -95,7 +100,8 @@ pub use scan_plan::{ScanPlan, simulate_grid};
 pub use score_matrix::ScoreMatrix;
 pub use seeds::{dataset_seed, derive_seed, rng_for};
 pub use sensed_dataset::{
-    LabelledCase, SensedDataset, build_sensed_dataset, recorded_sensed_case, simulate_case,
+    LabelledCase, SensedDataset, build_sensed_dataset, build_sensed_dataset_sharing,
+    recorded_sensed_case, simulate_case,
 };
 pub use settings::{GridSettings, LearnerSettings, ProtocolSettings, Settings};
 pub use settings_error::SettingsError;

@@ -2,6 +2,10 @@
 //! [`RecognizerSpec`] and checked, with errors that name the file, the line of the method's
 //! `[[methods]]` header, the method's index and the key.
 //!
+//! Each table may also carry a `name` (the method's value in the study CSV's `method` column,
+//! in figure filters and contrasts); without one the name is the method's `kind`. Names must
+//! differ.
+//!
 //! A study reads its tables as [`MethodTable`]s (`methods: Vec<MethodTable>` in its serde
 //! struct) and passes them here: deserializing a tagged enum straight from the file would lose
 //! the position of an error inside a method's table (serde buffers tagged content), so each
@@ -16,23 +20,29 @@ use std::path::Path;
 /// One `[[methods]]` table as written, with its place in the file.
 pub type MethodTable = toml::Spanned<toml::Table>;
 
+/// A method of a study: its name and its checked parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Method {
+    /// The method's value in the `method` column (its table's `name`, or its `kind`).
+    pub name: String,
+    /// The method and its parameters, checked.
+    pub spec: RecognizerSpec,
+}
+
 /// Parses and checks every method table, in order.
 ///
 /// Errors (file, line of the table's header, `methods[i]` and the key) when there is no
 /// method, a `kind` is unknown or missing, a key does not belong to the method, a value has
-/// the wrong type or lies outside its allowed range, or two methods are the same.
-pub fn parse_methods(
-    path: &Path,
-    text: &str,
-    tables: &[MethodTable],
-) -> Result<Vec<RecognizerSpec>> {
+/// the wrong type or lies outside its allowed range, two methods are the same, or two share a
+/// name.
+pub fn parse_methods(path: &Path, text: &str, tables: &[MethodTable]) -> Result<Vec<Method>> {
     if tables.is_empty() {
         return Err(HarnessError::config(
             path,
             "no [[methods]] table: name at least one method (kind = \"evidence-grid\", ...)",
         ));
     }
-    let mut specs: Vec<RecognizerSpec> = Vec::with_capacity(tables.len());
+    let mut methods: Vec<Method> = Vec::with_capacity(tables.len());
     for (i, table) in tables.iter().enumerate() {
         let at = |message: String| {
             let (line, column) = line_column(text, table.span().start);
@@ -43,18 +53,34 @@ pub fn parse_methods(
                 message,
             }
         };
-        let spec = RecognizerSpec::deserialize(toml::Value::Table(table.get_ref().clone()))
+        let mut fields = table.get_ref().clone();
+        let name = match fields.remove("name") {
+            None => None,
+            Some(toml::Value::String(n)) if !n.trim().is_empty() && !n.contains(',') => Some(n),
+            Some(other) => {
+                return Err(at(format!(
+                    "invalid methods[{i}].name = {other}: allowed is a non-empty string without commas"
+                )));
+            }
+        };
+        let spec = RecognizerSpec::deserialize(toml::Value::Table(fields))
             .map_err(|e| at(format!("methods[{i}]: {}", e.message().trim())))?;
         spec.validate().map_err(|e| at(validation_message(i, &e)))?;
-        if let Some(first) = specs.iter().position(|s| *s == spec) {
+        if let Some(first) = methods.iter().position(|m| m.spec == spec) {
             return Err(at(format!(
                 "methods[{i}] repeats methods[{first}] ({}): list each method once",
                 spec.kind()
             )));
         }
-        specs.push(spec);
+        let name = name.unwrap_or_else(|| spec.kind().to_string());
+        if let Some(first) = methods.iter().position(|m| m.name == name) {
+            return Err(at(format!(
+                "methods[{i}].name = {name:?} is the name of methods[{first}]: give each method its own `name`"
+            )));
+        }
+        methods.push(Method { name, spec });
     }
-    Ok(specs)
+    Ok(methods)
 }
 
 /// The message of a parameter error, its key prefixed with the method's place in the file.
@@ -81,8 +107,33 @@ mod tests {
     }
 
     fn parse(text: &str) -> Result<Vec<RecognizerSpec>> {
+        parse_named(text).map(|m| m.into_iter().map(|m| m.spec).collect())
+    }
+
+    fn parse_named(text: &str) -> Result<Vec<Method>> {
         let study: Study = toml::from_str(text).unwrap();
         parse_methods(Path::new("baselines.toml"), text, &study.methods)
+    }
+
+    #[test]
+    fn names_default_to_the_kind_and_must_differ() {
+        let text = "[[methods]]\nkind = \"evidence-grid\"\nname = \"F\"\n\n[[methods]]\nkind = \"evidence-grid\"\nmetric = \"moravec-blackwell\"\n";
+        let names: Vec<String> = parse_named(text)
+            .unwrap()
+            .into_iter()
+            .map(|m| m.name)
+            .collect();
+        assert_eq!(names, ["F", "evidence-grid"]);
+        let clash = format!("{text}\n[[methods]]\nkind = \"elden\"\nname = \"F\"\n");
+        let err = parse_named(&clash).unwrap_err().to_string();
+        assert!(err.starts_with("baselines.toml:9:"), "{err}");
+        assert!(
+            err.contains("methods[2].name = \"F\"") && err.contains("methods[0]"),
+            "{err}"
+        );
+        let bad = "[[methods]]\nkind = \"elden\"\nname = 3\n";
+        let err = parse_named(bad).unwrap_err().to_string();
+        assert!(err.contains("methods[0].name = 3"), "{err}");
     }
 
     const GOOD: &str = "[[methods]]\nkind = \"evidence-grid\"\n\n[[methods]]\nkind = \"elden\"\n";

@@ -7,9 +7,10 @@ use crate::measure::{Measure, NEAREST_BINS, nearest_bin_of};
 use crate::seeds::{STREAM_RUNS, rng_for};
 use crate::settings::ProtocolSettings;
 use crate::statistics::RunningStats;
-use placelearn_grid::GridGeometry;
+use placelearn_grid::{GridGeometry, Point2};
 use placelearn_learner::{NearestCase, Registration, estimated_position};
 use rand::seq::SliceRandom;
+use rayon::prelude::*;
 
 /// Statistics over runs at one number of training cases: one [`RunningStats`] per measure of
 /// [`Measure::CURVE`], in that order.
@@ -107,12 +108,40 @@ pub fn recognition_trace(offers: &[(usize, Registration)]) -> Vec<(usize, Regist
         .collect()
 }
 
+/// One answer of a learner about one test grid: the place it names (an index into
+/// [`Dataset::places`]; `None` when it cannot answer, which counts as wrong) and where it puts
+/// the robot, when the method says.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Answer {
+    /// The recognised place.
+    pub place: Option<usize>,
+    /// The estimated position, metres.
+    pub position: Option<Point2>,
+}
+
+/// What a learner answers about one test grid of a run, after each stored case.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct TestAnswers {
+    /// `answers[k]`: the answer after `k + 1` stored cases (one per training case).
+    pub answers: Vec<Answer>,
+    /// `true_place[k]`: the position estimate after `k + 1` stored cases when only the stored
+    /// cases of the test grid's own place compete (`None` until one is stored). Empty when the
+    /// method gives no such estimate.
+    pub true_place: Vec<Option<Point2>>,
+}
+
+/// The answers of one run: `answers(test, train)` gives, for each test grid in `test` order,
+/// what the learner answers after each case of `train` is stored in that order (or why it
+/// could not).
+pub type RunAnswers<'a, E> =
+    dyn Fn(&[usize], &[usize]) -> std::result::Result<Vec<TestAnswers>, E> + Sync + 'a;
+
 /// Per-run sums at each training count, reset for every run.
 struct RunSums {
     correct: Vec<usize>,
-    error: Vec<f64>,
-    /// (sum, count) of the position error over correctly and wrongly recognised test grids, and
-    /// against the true place's cases only.
+    /// (sum, count) of the position error over every test grid with an estimate, over
+    /// correctly and wrongly recognised ones, and against the true place's cases only.
+    error: Vec<(f64, usize)>,
     correct_error: Vec<(f64, usize)>,
     wrong_error: Vec<(f64, usize)>,
     true_place_error: Vec<(f64, usize)>,
@@ -122,12 +151,17 @@ impl RunSums {
     fn new(n: usize) -> Self {
         Self {
             correct: vec![0; n],
-            error: vec![0.0; n],
+            error: vec![(0.0, 0); n],
             correct_error: vec![(0.0, 0); n],
             wrong_error: vec![(0.0, 0); n],
             true_place_error: vec![(0.0, 0); n],
         }
     }
+}
+
+/// Adds `value` to a `(sum, count)`.
+fn add(sum: &mut (f64, usize), value: f64) {
+    *sum = (sum.0 + value, sum.1 + 1);
 }
 
 /// Pushes `sum / count` when any test grid contributed.
@@ -137,23 +171,80 @@ fn push_mean(stats: &mut RunningStats, (sum, count): (f64, usize)) {
     }
 }
 
-/// Runs the protocol. `register(test, stored)` gives the registration of dataset grid `test`
-/// against stored grid `stored` (a lookup into a [`crate::ScoreMatrix`], or a fresh computation).
+/// Runs the protocol with the paper's learner. `register(test, stored)` gives the registration
+/// of dataset grid `test` against stored grid `stored` (a lookup into a [`crate::ScoreMatrix`],
+/// or a fresh computation).
 ///
 /// After each stored case every test grid is recognised by [`recognition_trace`]; the estimated
-/// position is the learner's [`estimated_position`]. Besides accuracy and position error over
-/// every test grid, the curve records the position error of correctly and of wrongly recognised
-/// test grids, the error when a test grid is registered against its own place's stored cases
-/// only (the same rule restricted to them), and after the last stored case the accuracy by the
-/// distance to the nearest stored case of the test grid's place. In subset mode every subset's
-/// runs are pooled (equal runs per subset, so the mean is the average of the subsets' means).
+/// position is the learner's [`estimated_position`]; the true-place estimate is the same rule
+/// restricted to the test grid's own place's stored cases. The rest is
+/// [`run_protocol_answers`].
 pub fn run_protocol(
     dataset: &Dataset,
     geometry: &GridGeometry,
     protocol: &CheckedProtocol,
     seed: u64,
-    register: &dyn Fn(usize, usize) -> Registration,
+    register: &(dyn Fn(usize, usize) -> Registration + Sync),
 ) -> LearningCurve {
+    let answers = |test: &[usize], train: &[usize]| {
+        let answered: Vec<TestAnswers> = test
+            .iter()
+            .map(|&t| {
+                let truth = dataset.grids[t].place;
+                let answer = |winner: usize, reg: &Registration| Answer {
+                    place: Some(dataset.grids[winner].place),
+                    position: Some(estimated_position(
+                        dataset.grids[winner].position,
+                        reg,
+                        geometry,
+                    )),
+                };
+                let offers: Vec<(usize, Registration)> =
+                    train.iter().map(|&j| (j, register(t, j))).collect();
+                let mut own_place = NearestCase::default();
+                let true_place = offers
+                    .iter()
+                    .map(|&(stored, reg)| {
+                        if dataset.grids[stored].place == truth {
+                            own_place.offer(stored, reg);
+                        }
+                        own_place.best().and_then(|(w, r)| answer(w, r).position)
+                    })
+                    .collect();
+                TestAnswers {
+                    answers: recognition_trace(&offers)
+                        .iter()
+                        .map(|(w, r)| answer(*w, r))
+                        .collect(),
+                    true_place,
+                }
+            })
+            .collect();
+        Ok::<_, std::convert::Infallible>(answered)
+    };
+    match run_protocol_answers(dataset, protocol, seed, &answers) {
+        Ok(curve) => curve,
+        Err(never) => match never {},
+    }
+}
+
+/// Runs the protocol with any learner: the partitions and storage orders of [`partition`] (the
+/// same for every learner, so comparisons are paired), the learner's answers from `answers`
+/// (computed for the runs in parallel), and the measures. Stops at the first run, in run
+/// order, whose answers fail.
+///
+/// Besides accuracy and position error over every test grid (over those with an estimate, when
+/// the method does not always give one), the curve records the position error of correctly and
+/// of wrongly recognised test grids, the error against the own place's stored cases only (when
+/// the answers give it), and after the last stored case the accuracy by the distance to the
+/// nearest stored case of the test grid's place. In subset mode every subset's runs are pooled
+/// (equal runs per subset, so the mean is the average of the subsets' means).
+pub fn run_protocol_answers<E: Send>(
+    dataset: &Dataset,
+    protocol: &CheckedProtocol,
+    seed: u64,
+    answers: &RunAnswers<'_, E>,
+) -> std::result::Result<LearningCurve, E> {
     let place_sets = match protocol.subset_size {
         Some(k) => subsets(dataset.places.len(), k),
         None => vec![(0..dataset.places.len()).collect()],
@@ -164,37 +255,37 @@ pub fn run_protocol(
     let mut accuracy_nearest = [RunningStats::default(); NEAREST_BINS];
     for (s, places) in place_sets.iter().enumerate() {
         let pool = dataset.pool(places);
-        for run in 0..protocol.runs {
-            let (test, train) = partition(&pool, protocol, seed, s, run);
+        let runs = (0..protocol.runs)
+            .into_par_iter()
+            .map(|run| {
+                let (test, train) = partition(&pool, protocol, seed, s, run);
+                let answered = answers(&test, &train)?;
+                Ok((test, train, answered))
+            })
+            .collect::<std::result::Result<Vec<_>, E>>()?;
+        for (test, train, answered) in runs {
+            assert_eq!(answered.len(), test.len(), "one answer list per test grid");
             let mut sums = RunSums::new(n_train);
-            for &t in &test {
+            for (&t, test_answers) in test.iter().zip(&answered) {
                 let truth = &dataset.grids[t];
-                let error_of = |winner: usize, reg: &Registration| {
-                    estimated_position(dataset.grids[winner].position, reg, geometry)
-                        .distance(truth.position)
-                };
-                let offers: Vec<(usize, Registration)> =
-                    train.iter().map(|&j| (j, register(t, j))).collect();
-                let trace = recognition_trace(&offers);
-                let mut own_place = NearestCase::default();
-                for (k, (winner, reg)) in trace.iter().enumerate() {
-                    let error = error_of(*winner, reg);
-                    sums.error[k] += error;
-                    let right = dataset.grids[*winner].place == truth.place;
-                    let split = if right {
+                let error_of = |at: Option<Point2>| at.map(|p| p.distance(truth.position));
+                for (k, answer) in test_answers.answers.iter().enumerate() {
+                    let right = answer.place == Some(truth.place);
+                    if right {
                         sums.correct[k] += 1;
-                        &mut sums.correct_error[k]
-                    } else {
-                        &mut sums.wrong_error[k]
-                    };
-                    *split = (split.0 + error, split.1 + 1);
-                    let (stored, stored_reg) = offers[k];
-                    if dataset.grids[stored].place == truth.place {
-                        own_place.offer(stored, stored_reg);
                     }
-                    if let Some((w, r)) = own_place.best() {
-                        let e = &mut sums.true_place_error[k];
-                        *e = (e.0 + error_of(w, r), e.1 + 1);
+                    if let Some(error) = error_of(answer.position) {
+                        add(&mut sums.error[k], error);
+                        let split = match right {
+                            true => &mut sums.correct_error[k],
+                            false => &mut sums.wrong_error[k],
+                        };
+                        add(split, error);
+                    }
+                }
+                for (k, &at) in test_answers.true_place.iter().enumerate() {
+                    if let Some(error) = error_of(at) {
+                        add(&mut sums.true_place_error[k], error);
                     }
                 }
                 let nearest = train
@@ -202,8 +293,8 @@ pub fn run_protocol(
                     .filter(|&&j| dataset.grids[j].place == truth.place)
                     .map(|&j| dataset.grids[j].position.distance(truth.position))
                     .min_by(f64::total_cmp);
-                if let (Some(d), Some((winner, _))) = (nearest, trace.last()) {
-                    let right = dataset.grids[*winner].place == truth.place;
+                if let (Some(d), Some(last)) = (nearest, test_answers.answers.last()) {
+                    let right = last.place == Some(truth.place);
                     accuracy_nearest[nearest_bin_of(d)].push(f64::from(u8::from(right)));
                 }
             }
@@ -211,7 +302,7 @@ pub fn run_protocol(
             for (k, point) in points.iter_mut().enumerate() {
                 let [acc, err, err_right, err_wrong, err_true] = &mut point.measures;
                 acc.push(sums.correct[k] as f64 / n_test);
-                err.push(sums.error[k] / n_test);
+                push_mean(err, sums.error[k]);
                 push_mean(err_right, sums.correct_error[k]);
                 push_mean(err_wrong, sums.wrong_error[k]);
                 push_mean(err_true, sums.true_place_error[k]);
@@ -220,11 +311,11 @@ pub fn run_protocol(
             accuracy_area.push(total as f64 / (n_test * n_train as f64));
         }
     }
-    LearningCurve {
+    Ok(LearningCurve {
         points,
         accuracy_area,
         accuracy_nearest,
-    }
+    })
 }
 
 #[cfg(test)]

@@ -5,11 +5,12 @@
 //! kind of case.
 
 use crate::checked_settings::{CheckedSettings, SimulationSettings};
-use crate::dataset::{Dataset, LabelledGrid};
+use crate::dataset::{Dataset, LabelledGrid, dataset_places};
 use crate::error::Result;
 use crate::progress::Progress;
 use crate::readings_csv::RecordedCase;
 use crate::scan_plan::ScanPlan;
+use crate::simulation_cache::SimulationCache;
 use placelearn_grid::Point2;
 use placelearn_learner::SensedCase;
 use placelearn_sim::Environment;
@@ -82,11 +83,26 @@ pub fn build_sensed_dataset(
     seed: u64,
     progress: &dyn Progress,
 ) -> Result<SensedDataset> {
+    build_sensed_dataset_sharing(env, 0, settings, seed, &SimulationCache::new(), progress)
+}
+
+/// [`build_sensed_dataset`] sharing ray casts and first-position evidence with other datasets
+/// through `cache` (`environment_id` identifies the environment's geometry in it): the places
+/// are [`dataset_places`], so the cases are those of [`crate::build_dataset_sharing`], grid
+/// for grid.
+pub fn build_sensed_dataset_sharing(
+    env: &Environment,
+    environment_id: u64,
+    settings: &CheckedSettings,
+    seed: u64,
+    cache: &SimulationCache,
+    progress: &dyn Progress,
+) -> Result<SensedDataset> {
     let protocol = settings.protocol();
+    let names = dataset_places(protocol, seed);
     let per = protocol.grids_per_place;
-    let n = protocol.places.len() * per;
-    let places = protocol
-        .places
+    let n = names.len() * per;
+    let places = names
         .iter()
         .map(|name| env.place_index(name))
         .collect::<std::result::Result<Vec<_>, _>>()?;
@@ -94,14 +110,22 @@ pub fn build_sensed_dataset(
     let cases = (0..n)
         .into_par_iter()
         .map(|i| {
-            let c = simulate_case(env, settings, seed, (i / per, places[i / per]), i % per);
+            let (label, place, index) = (i / per, places[i / per], i % per);
+            let plan = ScanPlan::for_grid(env, settings, seed, place, index)?;
+            let mut noise = ScanPlan::noise_for_grid(seed, place, index);
+            let (readings, grid) =
+                cache.simulate((environment_id, env), settings, &plan, &mut noise)?;
             progress.advance(1);
-            c
+            Ok(LabelledCase {
+                place: label,
+                scan_positions: plan.positions,
+                case: SensedCase::new(grid, readings)?,
+            })
         })
         .collect::<Result<Vec<_>>>();
     progress.end();
     Ok(SensedDataset {
-        places: protocol.places.clone(),
+        places: names,
         cases: cases?,
     })
 }

@@ -8,13 +8,16 @@ use crate::cache_keys::{DatasetKey, MatrixKey, condition_fingerprint};
 use crate::dataset::{Dataset, build_dataset_sharing};
 use crate::error::{HarnessError, Result};
 use crate::experiment::{Condition, Experiment, StudyKind};
+use crate::method_answers::MethodAnswers;
 use crate::progress::Progress;
 use crate::progress::Silent;
-use crate::protocol::run_protocol;
+use crate::protocol::{run_protocol, run_protocol_answers};
 use crate::results::{ConditionRows, CurveRow, StudyTable, curve_rows, pooled_rows};
 use crate::score_matrix::ScoreMatrix;
 use crate::seeds::dataset_seed;
+use crate::sensed_dataset::{SensedDataset, build_sensed_dataset_sharing};
 use crate::simulation_cache::SimulationCache;
+use placelearn_learner::{Metric, RecognizerSpec};
 use placelearn_sim::Environment;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -85,6 +88,8 @@ pub struct StudyRunner {
     /// Environments by identity (`EnvironmentSource::identity`) and place scale (`f64` bits).
     environments: HashMap<(String, u64), Arc<Environment>>,
     datasets: HashMap<DatasetKey, Arc<Dataset>>,
+    /// The same datasets with each case's readings, for the baselines' methods.
+    sensed: HashMap<DatasetKey, Arc<SensedDataset>>,
     matrices: HashMap<MatrixKey, Arc<ScoreMatrix>>,
     /// Ray casts and first-position evidence shared by all datasets.
     simulation: SimulationCache,
@@ -135,7 +140,10 @@ pub fn condition_fingerprints(exp: &Experiment) -> Result<Vec<String>> {
     Ok(exp
         .conditions
         .iter()
-        .map(|c| condition_fingerprint(&env_name, &env_bytes, &c.settings, exp.file.seed))
+        .map(|c| {
+            let method = c.method.as_ref().map(|m| &m.spec);
+            condition_fingerprint(&env_name, &env_bytes, &c.settings, exp.file.seed, method)
+        })
         .collect())
 }
 
@@ -264,6 +272,36 @@ impl StudyRunner {
         Ok((key, d))
     }
 
+    /// Dataset `d` of a condition with every case's readings, simulated once (through the same
+    /// simulation cache as [`StudyRunner::dataset`], so its grids are that dataset's).
+    pub fn sensed_dataset(
+        &mut self,
+        exp: &Experiment,
+        c: &Condition,
+        d: usize,
+        progress: &dyn Progress,
+    ) -> Result<Arc<SensedDataset>> {
+        let seed = dataset_seed(exp.file.seed, d);
+        let identity = exp.environment.identity(exp.file.seed, d);
+        let key = DatasetKey::new(&identity, &c.settings, seed);
+        if let Some(d) = self.sensed.get(&key) {
+            return Ok(d.clone());
+        }
+        let env = self.condition_environment(exp, c, d)?;
+        let environment_id =
+            crate::seeds::derive_seed(0, &identity.bytes().map(u64::from).collect::<Vec<_>>());
+        let d = Arc::new(build_sensed_dataset_sharing(
+            &env,
+            environment_id,
+            &c.settings,
+            seed,
+            &self.simulation,
+            progress,
+        )?);
+        self.sensed.insert(key, d.clone());
+        Ok(d)
+    }
+
     /// The score matrix of dataset `d` of a condition under its metric and window, computed
     /// once.
     pub fn matrix(
@@ -273,8 +311,25 @@ impl StudyRunner {
         d: usize,
         progress: &dyn Progress,
     ) -> Result<(Arc<Dataset>, Arc<ScoreMatrix>)> {
+        self.matrix_with(exp, c, d, c.settings.metric(), progress)
+    }
+
+    /// The score matrix of dataset `d` of a condition under `metric` and the condition's
+    /// window, computed once.
+    fn matrix_with(
+        &mut self,
+        exp: &Experiment,
+        c: &Condition,
+        d: usize,
+        metric: Metric,
+        progress: &dyn Progress,
+    ) -> Result<(Arc<Dataset>, Arc<ScoreMatrix>)> {
         let (dataset_key, dataset) = self.dataset(exp, c, d, progress)?;
-        let key = MatrixKey::new(dataset_key, &c.settings);
+        let key = MatrixKey {
+            dataset: dataset_key,
+            metric: metric.into(),
+            window: c.settings.window(),
+        };
         if let Some(m) = self.matrices.get(&key) {
             return Ok((dataset, m.clone()));
         }
@@ -288,7 +343,7 @@ impl StudyRunner {
         }
         let m = Arc::new(ScoreMatrix::compute(
             &dataset,
-            c.settings.metric(),
+            metric,
             c.settings.window(),
             progress,
         )?);
@@ -325,7 +380,48 @@ impl StudyRunner {
     ) -> Result<Vec<CurveRow>> {
         match exp.file.kind {
             StudyKind::LearningCurves => self.learning_curve_rows(exp, c, d),
+            StudyKind::Baselines => self.baseline_rows(exp, c, d),
         }
+    }
+
+    /// The paper's protocol inside dataset `d` with the condition's method: the evidence-grid
+    /// library through the dataset's score matrix (as in the paper's studies), every other
+    /// method through [`MethodAnswers`] on the same cases; the partitions and storage orders
+    /// are the same for every method.
+    fn baseline_rows(
+        &mut self,
+        exp: &Experiment,
+        c: &Condition,
+        d: usize,
+    ) -> Result<Vec<CurveRow>> {
+        let method = c.method.as_ref().ok_or_else(|| {
+            HarnessError::config(
+                &exp.path,
+                format!("condition [{}] has no method", c.label()),
+            )
+        })?;
+        let seed = dataset_seed(exp.file.seed, d);
+        let protocol = c.settings.protocol();
+        let curve = match method.spec {
+            RecognizerSpec::EvidenceGrid { metric, tau } => {
+                let metric = Metric::new(metric, tau);
+                let (dataset, matrix) = self.matrix_with(exp, c, d, metric, &Silent)?;
+                let geometry = c.settings.geometry();
+                run_protocol(&dataset, &geometry, protocol, seed, &|t, s| {
+                    *matrix.get(t, s)
+                })
+            }
+            spec => {
+                let (_, dataset) = self.dataset(exp, c, d, &Silent)?;
+                let cases = self.sensed_dataset(exp, c, d, &Silent)?;
+                let answers = MethodAnswers::new(&spec, c.settings.window(), cases)?;
+                answers.check_aligned(&dataset)?;
+                run_protocol_answers(&dataset, protocol, seed, &|test, train| {
+                    answers.answers(test, train)
+                })?
+            }
+        };
+        Ok(curve_rows(&curve, d))
     }
 
     /// The paper's protocol inside dataset `d` of a condition.

@@ -9,7 +9,7 @@ use crate::measure::{Measure, NEAREST_BINS};
 use crate::results::{CurveRow, curve, dataset_values};
 use crate::statistics::{Estimate, PairedDifference};
 use crate::study_runner::StudyResults;
-use crate::words::describe;
+use crate::words::describe_in;
 use std::fmt::Write as _;
 
 /// One condition's numbers.
@@ -34,10 +34,9 @@ pub fn condition_words(c: &Condition) -> String {
     if c.values.is_empty() {
         return "base".into();
     }
-    let scans = c.settings.strategy().scans_per_position;
     c.values
         .iter()
-        .map(|(k, v)| describe(k, v, Some(scans)))
+        .map(|(k, v)| describe_in(c, k, v))
         .collect::<Vec<_>>()
         .join(", ")
 }

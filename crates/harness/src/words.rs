@@ -1,5 +1,9 @@
 //! Sweep values in words, for legends and axis titles: "one position (45 scans)" rather than
-//! `strategy.positions = 1`. Keys without a phrase fall back to `key = value`.
+//! `strategy.positions = 1`, "Scan Context (20 rings × 60 sectors, …)" rather than
+//! `method = scan-context`. Keys without a phrase fall back to `key = value`.
+
+use crate::experiment::{Condition, METHOD_KEY};
+use placelearn_learner::{DEFAULT_TAU, MetricKind, RecognizerSpec};
 
 /// A number word for small counts.
 fn count_word(n: usize) -> String {
@@ -61,6 +65,60 @@ pub(crate) fn describe(key: &str, value: &str, scans_per_position: Option<usize>
     }
 }
 
+/// Condition `c`'s value `value` of key `key` in words: its method's words for
+/// [`METHOD_KEY`], otherwise [`describe`] with the condition's scans per position.
+pub(crate) fn describe_in(c: &Condition, key: &str, value: &str) -> String {
+    match (&c.method, key) {
+        (Some(m), METHOD_KEY) => method_words(&m.spec),
+        _ => describe(key, value, Some(c.settings.strategy().scans_per_position)),
+    }
+}
+
+/// A method and the parameters that tell it apart, in words.
+pub(crate) fn method_words(spec: &RecognizerSpec) -> String {
+    let tau = |tau: f32| match tau == DEFAULT_TAU {
+        true => String::new(),
+        false => format!(" (τ = {tau})"),
+    };
+    match *spec {
+        RecognizerSpec::EvidenceGrid {
+            metric: MetricKind::Ternary,
+            tau: t,
+        } => format!("evidence-grid library, ternary F{}", tau(t)),
+        RecognizerSpec::EvidenceGrid {
+            metric: MetricKind::MoravecBlackwell,
+            ..
+        } => "evidence-grid library, Moravec/Blackwell".into(),
+        RecognizerSpec::Elden(p) => format!(
+            "ELDEN-style means and variances ({} bearing bins)",
+            p.bearing_bins
+        ),
+        RecognizerSpec::EldenNearest(p) => format!(
+            "nearest case on raw readings ({} bearing bins)",
+            p.bearing_bins
+        ),
+        RecognizerSpec::ScanContext(p) => {
+            let mut parts = vec![format!("{} rings × {} sectors", p.rings, p.sectors)];
+            if let Some(r) = p.max_radius_m {
+                parts.push(format!("to {r} m"));
+            }
+            parts.push(match p.candidates {
+                Some(k) => format!("ring-key prefilter of {k}"),
+                None => "no prefilter".into(),
+            });
+            parts.push(match p.max_turn_sectors {
+                Some(0) => "no rotation".into(),
+                Some(n) => format!("turns up to ±{n} sectors"),
+                None => "every rotation".into(),
+            });
+            format!("Scan Context ({})", parts.join(", "))
+        }
+        RecognizerSpec::FftCorrelation { tau: t } => {
+            format!("ternary F by FFT correlation{}", tau(t))
+        }
+    }
+}
+
 /// The x-axis title of a sweep key.
 pub(crate) fn axis_title(key: &str) -> String {
     match key {
@@ -99,6 +157,31 @@ mod tests {
         assert_eq!(
             describe("robot.radius_m", "0.3", None),
             "robot.radius_m = 0.3"
+        );
+    }
+
+    #[test]
+    fn methods_read_as_words() {
+        let words = |text: &str| method_words(&toml::from_str(text).unwrap());
+        assert_eq!(
+            words("kind = \"scan-context\"\nrings = 20\nsectors = 60\ncandidates = 10"),
+            "Scan Context (20 rings × 60 sectors, ring-key prefilter of 10, every rotation)"
+        );
+        assert_eq!(
+            words("kind = \"evidence-grid\""),
+            "evidence-grid library, ternary F"
+        );
+        assert_eq!(
+            words("kind = \"evidence-grid\"\nmetric = \"moravec-blackwell\""),
+            "evidence-grid library, Moravec/Blackwell"
+        );
+        assert_eq!(
+            words("kind = \"fft-correlation\"\ntau = 0.5"),
+            "ternary F by FFT correlation (τ = 0.5)"
+        );
+        assert_eq!(
+            words("kind = \"elden\"\nbearing_bins = 16"),
+            "ELDEN-style means and variances (16 bearing bins)"
         );
     }
 }

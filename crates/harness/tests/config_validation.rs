@@ -253,3 +253,60 @@ fn place_without_room_for_the_robot_is_refused_before_any_work() {
     assert!(!out.exists(), "nothing was written before the check");
     let _ = std::fs::remove_dir_all(dir);
 }
+
+/// A baselines study's `[[methods]]` tables: the header takes 4 lines, `kind` line 5, then a
+/// good method on lines 7–8 and the body's method from line 10.
+fn baselines(method: &str) -> String {
+    format!("kind = \"baselines\"\n\n[[methods]]\nkind = \"evidence-grid\"\n\n{method}")
+}
+
+#[test]
+fn unknown_method_names_line_and_the_allowed_kinds() {
+    expect(
+        &baselines("[[methods]]\nkind = \"sift\"\n"),
+        &[
+            "bad.toml:10:",
+            "methods[1]",
+            "sift",
+            "scan-context",
+            "elden",
+        ],
+    );
+}
+
+#[test]
+fn invalid_descriptor_sizes_name_line_key_and_range() {
+    expect(
+        &baselines("[[methods]]\nkind = \"scan-context\"\nsectors = 30\n"),
+        &[
+            "bad.toml:10:",
+            "methods[1].sectors = 30",
+            "4 to 720, a multiple of 4",
+        ],
+    );
+    expect(
+        &baselines("[[methods]]\nkind = \"scan-context\"\nrings = 0\n"),
+        &["bad.toml:10:", "methods[1].rings = 0", "1 to 256"],
+    );
+    expect(
+        &baselines("[[methods]]\nkind = \"elden\"\nbearing_bins = 0\n"),
+        &["bad.toml:10:", "methods[1].bearing_bins = 0"],
+    );
+}
+
+#[test]
+fn methods_belong_to_a_baselines_study_and_method_is_not_a_sweep_key() {
+    expect(
+        "[[methods]]\nkind = \"elden\"\n",
+        &["[[methods]]", "baselines"],
+    );
+    expect("kind = \"baselines\"\n", &["no [[methods]] table"]);
+    expect(
+        &baselines("[[sweep]]\nkey = \"method\"\nvalues = [\"F\"]\n"),
+        &["\"method\"", "[[methods]]"],
+    );
+    expect(
+        &baselines("[[figures]]\nfile = \"f\"\ntitle = \"t\"\nseries = \"methd\"\n"),
+        &["\"methd\"", "not a sweep key"],
+    );
+}

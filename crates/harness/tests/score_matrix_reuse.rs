@@ -6,7 +6,7 @@ use placelearn_harness::progress::Silent;
 use placelearn_harness::{
     Experiment, Scale, ScoreMatrix, build_dataset, load_environment, run_protocol,
 };
-use std::cell::Cell;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 #[test]
 fn matrix_lookup_equals_recomputing_in_each_run() {
@@ -23,9 +23,9 @@ fn matrix_lookup_equals_recomputing_in_each_run() {
     let from_matrix = run_protocol(&dataset, &geometry, c.settings.protocol(), 7, &|t, s| {
         *matrix.get(t, s)
     });
-    let calls = Cell::new(0usize);
+    let calls = AtomicUsize::new(0);
     let fresh = run_protocol(&dataset, &geometry, c.settings.protocol(), 7, &|t, s| {
-        calls.set(calls.get() + 1);
+        calls.fetch_add(1, Ordering::Relaxed);
         metric
             .register_grids(&dataset.grids[t].grid, &dataset.grids[s].grid, window)
             .unwrap()
@@ -33,6 +33,6 @@ fn matrix_lookup_equals_recomputing_in_each_run() {
     assert_eq!(from_matrix, fresh);
     // Each run registers every test grid against every stored case.
     let p = c.settings.protocol();
-    assert_eq!(calls.get(), p.runs * p.n_test * p.n_train);
+    assert_eq!(calls.load(Ordering::Relaxed), p.runs * p.n_test * p.n_train);
     let _ = std::fs::remove_dir_all(dir);
 }

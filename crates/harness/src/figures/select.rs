@@ -4,7 +4,7 @@
 
 use crate::experiment::Condition;
 use crate::results::CurveRow;
-use crate::words::describe;
+use crate::words::{describe, describe_in};
 
 /// The sweep values of `c` except those of the `excluded` keys: what tells a line apart.
 pub(crate) fn identity(c: &Condition, excluded: &[&str]) -> Vec<(String, String)> {
@@ -29,6 +29,21 @@ pub(crate) fn label(
         identity
             .iter()
             .map(|(k, v)| describe(k, v, scans_per_position))
+            .collect::<Vec<_>>()
+            .join(", "),
+    )
+}
+
+/// A legend label in words of condition `c`'s line identity (see [`describe_in`]: a method
+/// reads as its words); `None` when there is nothing to tell apart.
+pub(crate) fn condition_label(identity: &[(String, String)], c: &Condition) -> Option<String> {
+    if identity.is_empty() {
+        return None;
+    }
+    Some(
+        identity
+            .iter()
+            .map(|(k, v)| describe_in(c, k, v))
             .collect::<Vec<_>>()
             .join(", "),
     )

@@ -4,7 +4,7 @@
 //! (`kind = "by-distance"`). Both are [`CurvePlot`]s with another x axis.
 
 use super::curves::{CurvePlot, Line, PlotPoint};
-use super::select::{chance, label, selected};
+use super::select::{chance, condition_label, selected};
 use crate::experiment::FigureSpec;
 use crate::measure::{Measure, NEAREST_BINS, nearest_bin};
 use crate::results::CurveRow;
@@ -37,9 +37,8 @@ pub(crate) fn sweep_plot(spec: &FigureSpec, results: &StudyResults) -> CurvePlot
         match lines.iter_mut().find(|(id, _)| *id == identity) {
             Some((_, line)) => line.points.push(point),
             None => {
-                let scans = c.settings.strategy().scans_per_position;
                 let line = Line {
-                    label: label(&identity, Some(scans)),
+                    label: condition_label(&identity, c),
                     points: vec![point],
                     chance: chance(c),
                 };
@@ -85,9 +84,8 @@ pub(crate) fn by_distance_plot(spec: &FigureSpec, results: &StudyResults) -> Cur
                     })
                 })
                 .collect();
-            let scans = c.settings.strategy().scans_per_position;
             Line {
-                label: label(&identity, Some(scans)),
+                label: condition_label(&identity, c),
                 points,
                 chance: chance(c),
             }

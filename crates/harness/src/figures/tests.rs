@@ -67,6 +67,7 @@ fn condition_with(values: &[(&str, &str)], subset_size: Option<usize>) -> Condit
             .map(|(k, v)| (k.to_string(), v.to_string()))
             .collect(),
         settings: settings.check(&places).unwrap(),
+        method: None,
     }
 }
 
