@@ -152,6 +152,73 @@ fn train_and_recognise_from_recorded_readings() {
 }
 
 #[test]
+fn every_method_learns_from_recorded_readings() {
+    let dir = TempDir::new("methods");
+    let text = std::fs::read_to_string(workspace().join("configs/example-readings.csv")).unwrap();
+    let (head, body) = text.split_once('\n').unwrap();
+    let split = |test: bool| {
+        let case = |l: &str| l.split(',').next().unwrap().parse::<u64>().unwrap();
+        let rows = body.lines().filter(|l| (case(l) % 3 == 2) == test);
+        std::iter::once(head)
+            .chain(rows)
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    let (train, test, lib) = (
+        dir.file("train.csv"),
+        dir.file("test.csv"),
+        dir.file("lib.bin"),
+    );
+    std::fs::write(&train, split(false)).unwrap();
+    std::fs::write(&test, split(true)).unwrap();
+    let kinds = [
+        "evidence-grid",
+        "elden",
+        "elden-nearest",
+        "scan-context",
+        "fft-correlation",
+    ];
+    let mut outputs = Vec::new();
+    for kind in kinds {
+        let out = ok(args!(
+            "recognize --method {} --train-readings {} --readings {}",
+            kind,
+            train,
+            test
+        ));
+        let found = recognised_places(&out);
+        assert_eq!(found.len(), 3, "{kind}: {out}");
+        assert!(
+            found.iter().all(|p| OFFICE_PLACES.contains(&p.as_str())),
+            "{out}"
+        );
+        assert!(
+            out.contains("6 cases stored") && out.contains(" of 3 labelled cases"),
+            "{out}"
+        );
+        assert_eq!(out.contains("position ("), kind != "elden", "{kind}: {out}");
+        outputs.push(found);
+    }
+    // The evidence-grid method answers as the saved library does, and F by FFT as both.
+    ok(args!("train --readings {} -o {}", train, lib));
+    let saved = recognised_places(&ok(args!("recognize {} --readings {}", lib, test)));
+    assert_eq!(outputs[0], saved);
+    assert_eq!(outputs[4], saved);
+    // An unknown method names the allowed kinds; a method needs its training readings.
+    let e = fails(args!(
+        "recognize --method sift --train-readings {} --readings {}",
+        train,
+        test
+    ));
+    assert!(
+        e.contains("\"sift\"") && e.contains("elden-nearest, scan-context"),
+        "{e}"
+    );
+    let e = fails(args!("recognize --method elden --readings {}", test));
+    assert!(e.contains("--train-readings"), "{e}");
+}
+
+#[test]
 fn run_a_tiny_experiment_then_plot_it() {
     let dir = TempDir::new("run");
     let exp = dir.file("tiny.toml");

@@ -82,7 +82,7 @@ pub use map_environment_file::{
 };
 pub use measure::{Measure, NEAREST_BIN_EDGES_M, NEAREST_BINS, nearest_bin};
 pub use method_answers::MethodAnswers;
-pub use method_specs::{Method, MethodTable, parse_methods};
+pub use method_specs::{Method, MethodTable, method_of_kind, parse_methods};
 pub use occupancy_map_file::{MapYaml, load_occupancy_map, parse_map_yaml};
 pub use places_file::{FoundPlaces, find_places, write_automatic_places};
 pub use protocol::{

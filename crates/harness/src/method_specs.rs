@@ -13,6 +13,7 @@
 
 use crate::error::{HarnessError, Result};
 use crate::toml_file::line_column;
+use placelearn_learner::baselines::RECOGNIZER_KINDS;
 use placelearn_learner::{LearnerError, RecognizerSpec};
 use serde::Deserialize;
 use std::path::Path;
@@ -83,6 +84,21 @@ pub fn parse_methods(path: &Path, text: &str, tables: &[MethodTable]) -> Result<
     Ok(methods)
 }
 
+/// The method of kind `kind` with its default parameters (`evidence-grid`, `elden`, …), as a
+/// command-line option names it.
+///
+/// Errors naming the allowed kinds ([`RECOGNIZER_KINDS`]) when `kind` is none of them.
+pub fn method_of_kind(kind: &str) -> std::result::Result<RecognizerSpec, String> {
+    let mut table = toml::Table::new();
+    table.insert("kind".into(), toml::Value::String(kind.into()));
+    RecognizerSpec::deserialize(toml::Value::Table(table)).map_err(|_| {
+        format!(
+            "unknown method {kind:?}: allowed kinds are {}",
+            RECOGNIZER_KINDS.join(", ")
+        )
+    })
+}
+
 /// The message of a parameter error, its key prefixed with the method's place in the file.
 fn validation_message(index: usize, error: &LearnerError) -> String {
     match error {
@@ -113,6 +129,18 @@ mod tests {
     fn parse_named(text: &str) -> Result<Vec<Method>> {
         let study: Study = toml::from_str(text).unwrap();
         parse_methods(Path::new("baselines.toml"), text, &study.methods)
+    }
+
+    #[test]
+    fn kinds_name_methods_and_unknown_kinds_list_the_allowed() {
+        for kind in RECOGNIZER_KINDS {
+            assert_eq!(method_of_kind(kind).unwrap().kind(), kind);
+        }
+        let err = method_of_kind("sift").unwrap_err();
+        assert!(
+            err.contains("\"sift\"") && err.contains("scan-context, fft-correlation"),
+            "{err}"
+        );
     }
 
     #[test]

@@ -5,6 +5,7 @@ pub mod grid;
 pub mod places;
 pub mod plot;
 pub mod recognize;
+pub mod recognize_method;
 pub mod render;
 pub mod run;
 pub mod scan;

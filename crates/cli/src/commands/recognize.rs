@@ -17,8 +17,17 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, Args)]
 #[command(group = clap::ArgGroup::new("input").required(true).args(["readings", "pgm", "environment"]))]
 pub struct RecognizeArgs {
-    /// Library file written by `placelearn train`
-    pub library: PathBuf,
+    /// Library file written by `placelearn train` (not with --method)
+    #[arg(required_unless_present = "method", conflicts_with = "method")]
+    pub library: Option<PathBuf>,
+    /// Instead of a library file: learn this place-recognition method, with its default
+    /// parameters, from --train-readings, then recognise each case of --readings. Kinds:
+    /// evidence-grid, elden, elden-nearest, scan-context, fft-correlation
+    #[arg(long, value_name = "KIND", requires_all = ["train_readings", "readings"])]
+    pub method: Option<String>,
+    /// With --method: the labelled recorded readings (CSV) the method learns from
+    #[arg(long, value_name = "CSV", requires = "method")]
+    pub train_readings: Option<PathBuf>,
     /// Recognise each case of these recorded readings (CSV; a place label, if present, is
     /// reported as the truth)
     #[arg(long, value_name = "CSV")]
@@ -115,10 +124,18 @@ pub fn run(args: &RecognizeArgs) -> Result<()> {
         bail!("--x/--y and --place simulate a grid: they need --environment FILE");
     }
     // Checked here for the flags' errors, then again with the library's grid.
-    args.sim.settings(args.strategy)?;
+    let checked = args.sim.settings(args.strategy)?;
+    if let (Some(kind), Some(train), Some(test)) =
+        (&args.method, &args.train_readings, &args.readings)
+    {
+        return crate::commands::recognize_method::run(kind, train, test, &checked);
+    }
+    let Some(library_path) = &args.library else {
+        bail!("give a library file, or --method KIND with --train-readings and --readings");
+    };
     let raw = args.sim.raw_settings(args.strategy)?;
-    let bytes = std::fs::read(&args.library).map_err(|e| HarnessError::io(&args.library, e))?;
-    let name = args.library.display().to_string();
+    let bytes = std::fs::read(library_path).map_err(|e| HarnessError::io(library_path, e))?;
+    let name = library_path.display().to_string();
     let library = PlaceLibrary::from_bytes(&bytes).context(name.clone())?;
     let settings = settings_for(&library, raw)?;
     let recognise = |g: &EvidenceGrid| library.recognize(g).context(name.clone());
