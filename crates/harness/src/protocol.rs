@@ -230,8 +230,8 @@ pub fn run_protocol(
 
 /// Runs the protocol with any learner: the partitions and storage orders of [`partition`] (the
 /// same for every learner, so comparisons are paired), the learner's answers from `answers`
-/// (computed for the runs in parallel), and the measures. Stops at the first run, in run
-/// order, whose answers fail.
+/// (computed for the runs in parallel), and the measures. Fails with a run's error when the
+/// answers of any run fail.
 ///
 /// Besides accuracy and position error over every test grid (over those with an estimate, when
 /// the method does not always give one), the curve records the position error of correctly and

@@ -2,14 +2,14 @@
 //! sonar error; F by FFT gives exactly the ternary library's accuracy; the ternary library's
 //! rows are those of the paper's learning-curve study on the same settings (same datasets,
 //! partitions and storage orders); the pair-score replay gives the answers of storing and
-//! recognising; the CSV does not depend on the thread count.
+//! recognising; the CSV does not depend on the thread count, nor on sharding.
 
 mod common;
 
 use placelearn_harness::progress::Silent;
 use placelearn_harness::{
-    CurveRow, Experiment, Measure, MethodAnswers, RunOptions, Scale, StudyResults, StudyRunner,
-    partition,
+    CurveRow, Experiment, Measure, MethodAnswers, RunOptions, Scale, Shard, StudyResults,
+    StudyRunner, merge_experiment, partition,
 };
 use placelearn_learner::baselines::RECOGNIZER_KINDS;
 use std::path::Path;
@@ -195,5 +195,41 @@ fn replaying_pair_scores_answers_as_storing_and_recognising() {
         }
     }
     assert_eq!(replayed, 5);
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn three_shards_merge_into_the_unsharded_csv() {
+    let dir = common::scratch("baselines-shards");
+    let body = format!(
+        "kind = \"baselines\"\n{}\n[[methods]]\nkind = \"evidence-grid\"\n\n[[methods]]\nkind = \"elden\"\n",
+        SETTINGS.replace("values = [0.0, 0.45]", "values = [0.15]")
+    );
+    let path = common::write_experiment(&dir, "split", &body);
+    let exp = Experiment::load(&path, Scale::Full).unwrap();
+    let whole = dir.join("whole");
+    StudyRunner::new()
+        .run_study(&exp, &whole, RunOptions::default(), &Silent)
+        .unwrap()
+        .unwrap();
+    let parts = dir.join("parts");
+    for index in 1..=3 {
+        StudyRunner::new()
+            .run_shard(
+                &exp,
+                format!("{index}/3").parse::<Shard>().unwrap(),
+                &parts,
+                RunOptions::default(),
+                &Silent,
+            )
+            .unwrap()
+            .unwrap();
+    }
+    let merged = dir.join("merged");
+    merge_experiment(&exp, &parts, &merged).unwrap();
+    assert_eq!(
+        std::fs::read(merged.join("split.csv")).unwrap(),
+        std::fs::read(whole.join("split.csv")).unwrap()
+    );
     let _ = std::fs::remove_dir_all(dir);
 }
