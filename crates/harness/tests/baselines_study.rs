@@ -9,7 +9,7 @@ mod common;
 use placelearn_harness::progress::Silent;
 use placelearn_harness::{
     CurveRow, Experiment, Measure, MethodAnswers, RunOptions, Scale, Shard, StudyResults,
-    StudyRunner, merge_experiment, partition,
+    StudyRunner, merge_experiment, partition, summarise, write_report,
 };
 use placelearn_learner::baselines::RECOGNIZER_KINDS;
 use std::path::Path;
@@ -230,6 +230,39 @@ fn three_shards_merge_into_the_unsharded_csv() {
     assert_eq!(
         std::fs::read(merged.join("split.csv")).unwrap(),
         std::fs::read(whole.join("split.csv")).unwrap()
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn the_report_table_names_every_method_in_words() {
+    let dir = common::scratch("baselines-report");
+    let body = format!(
+        "kind = \"baselines\"\n{}\n[[methods]]\nkind = \"evidence-grid\"\n\n[[methods]]\nkind = \"scan-context\"\nrings = 10\nsectors = 36\n",
+        SETTINGS.replace("values = [0.0, 0.45]", "values = [0.15]")
+    );
+    let path = common::write_experiment(&dir, "words", &body);
+    let exp = Experiment::load(&path, Scale::Full).unwrap();
+    let outcome = StudyRunner::new()
+        .run_study(&exp, &dir, RunOptions::default(), &Silent)
+        .unwrap()
+        .unwrap();
+    let labels: Vec<String> = summarise(&exp, &outcome.results)
+        .into_iter()
+        .map(|s| s.label)
+        .collect();
+    assert_eq!(
+        labels,
+        [
+            "evidence-grid library, ternary F, sonar error 0.15",
+            "Scan Context (10 rings × 36 sectors, no prefilter, every rotation), sonar error 0.15"
+        ]
+    );
+    write_report(&[(exp, outcome)], Scale::Full, &dir).unwrap();
+    let report = std::fs::read_to_string(dir.join("REPORT.md")).unwrap();
+    assert!(
+        report.contains("| Scan Context (10 rings × 36 sectors"),
+        "{report}"
     );
     let _ = std::fs::remove_dir_all(dir);
 }
