@@ -41,6 +41,10 @@ pub struct Args {
     /// place (1152 grids), against the 60 s target, with bytes per pair and peak memory.
     #[arg(long)]
     building: bool,
+    /// Instead of the table: time per recognition of every method of
+    /// experiments/baselines.toml against the number of cases stored, on one thread.
+    #[arg(long)]
+    baselines: bool,
 }
 
 /// Median wall time of `reps` calls of `f`.
@@ -73,6 +77,9 @@ pub fn run(args: Args, root: &Path) -> anyhow::Result<()> {
     }
     if args.building {
         return crate::bench_building::run();
+    }
+    if args.baselines {
+        return crate::bench_baselines::run(root, args.reps);
     }
     if args.scaling {
         return crate::bench_scaling::run(&env, &one);

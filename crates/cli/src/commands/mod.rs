@@ -6,6 +6,7 @@ pub mod merge;
 pub mod places;
 pub mod plot;
 pub mod recognize;
+pub mod recognize_method;
 pub mod render;
 pub mod run;
 pub mod scan;
