@@ -13,9 +13,11 @@ use std::path::Path;
 
 /// Stream tag of the random choices made for a pose given on the command line.
 const STREAM_CLI_POSE: u64 = 0x434c_4900;
-/// Sub-streams of [`STREAM_CLI_POSE`]: further scan positions, and sonar noise.
+/// Sub-streams of [`STREAM_CLI_POSE`]: further scan positions, sonar noise, and the compass
+/// error (`robot.compass_error_deg`).
 const CLI_POSITIONS: u64 = 1;
 const CLI_NOISE: u64 = 2;
+const CLI_COMPASS: u64 = 3;
 
 /// Where the robot stands: a pose, or a random pose in a named place.
 #[derive(Debug, Clone, Args)]
@@ -121,10 +123,15 @@ impl Site {
             )),
             Site::Pose(pose) => {
                 let noise = rng_for(seed, &[STREAM_CLI_POSE, CLI_NOISE]);
+                let compass_error_deg = settings
+                    .robot()
+                    .compass()
+                    .draw_error_deg(&mut rng_for(seed, &[STREAM_CLI_POSE, CLI_COMPASS]));
                 if settings.strategy().positions == 1 {
                     let plan = ScanPlan {
                         positions: vec![pose.position],
                         heading_rad: pose.heading_rad,
+                        compass_error_deg,
                     };
                     return Ok((plan, noise));
                 }
@@ -143,7 +150,8 @@ impl Site {
                     pose.position,
                     pose.heading_rad,
                     &mut rng,
-                )?;
+                )?
+                .with_compass_error_deg(compass_error_deg);
                 Ok((plan, noise))
             }
         }

@@ -110,6 +110,8 @@ pub struct MatrixKey {
     pub metric: MetricKey,
     /// The registration window.
     pub window: RegistrationWindow,
+    /// The rotations searched: window and step (`f64` bits).
+    pub rotation_bits: [u64; 2],
 }
 
 impl MatrixKey {
@@ -119,7 +121,22 @@ impl MatrixKey {
             dataset,
             metric: settings.metric().into(),
             window: settings.window(),
+            rotation_bits: {
+                let r = settings.rotations();
+                [
+                    r.rotation_window_deg.to_bits(),
+                    r.rotation_step_deg.to_bits(),
+                ]
+            },
         }
+    }
+
+    /// Whether `other` registers with the same metric, window and rotations (its dataset may
+    /// differ).
+    pub fn same_registration(&self, other: &MatrixKey) -> bool {
+        self.metric == other.metric
+            && self.window == other.window
+            && self.rotation_bits == other.rotation_bits
     }
 }
 
@@ -179,6 +196,30 @@ mod tests {
             DatasetKey::new("e.toml", &checked(&a), 1),
             DatasetKey::new("e.toml", &checked(&c), 1)
         );
+    }
+
+    #[test]
+    fn the_compass_changes_the_dataset_and_the_rotations_the_matrix() {
+        let a = Settings::default();
+        let key = |s: &Settings| DatasetKey::new("e.toml", &checked(s), 1);
+        let mut compass = a.clone();
+        compass.robot.compass_error_deg = 5.0;
+        assert_ne!(key(&a), key(&compass));
+        let mut gaussian = compass.clone();
+        gaussian.robot.compass_error_model = placelearn_sim::ErrorModel::Gaussian;
+        assert_ne!(key(&compass), key(&gaussian));
+        let mut rotated = a.clone();
+        rotated.learner.rotation_window_deg = 10.0;
+        assert_eq!(key(&a), key(&rotated));
+        let (ma, mr) = (
+            MatrixKey::new(key(&a), &checked(&a)),
+            MatrixKey::new(key(&rotated), &checked(&rotated)),
+        );
+        assert!(!ma.same_registration(&mr));
+        let mut step = rotated.clone();
+        step.learner.rotation_step_deg = 2.5;
+        assert!(!mr.same_registration(&MatrixKey::new(key(&step), &checked(&step))));
+        assert!(ma.same_registration(&ma.clone()));
     }
 
     #[test]

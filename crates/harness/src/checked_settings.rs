@@ -5,7 +5,7 @@
 use crate::settings::{LearnerSettings, ProtocolSettings, Settings};
 use crate::settings_error::{InTable, SettingsError};
 use placelearn_grid::{GridGeometry, SensingStrategy, SensorModel};
-use placelearn_learner::{Metric, RegistrationWindow};
+use placelearn_learner::{Metric, RegistrationWindow, RotationWindow};
 use placelearn_sim::{RobotSpec, SonarParams};
 use serde::Serialize;
 
@@ -76,6 +76,21 @@ impl SimulationSettings {
             centre,
             readings,
         )
+    }
+
+    /// The rotations of the short-term grid registration searches (off: none).
+    pub fn rotations(&self) -> RotationWindow {
+        RotationWindow::new(
+            self.learner.rotation_window_deg,
+            self.learner.rotation_step_deg,
+        )
+    }
+
+    /// Whether the condition has a heading to estimate: the compass errs or registration
+    /// searches rotations. Otherwise every heading error is exactly 0 and the protocol records
+    /// none (so studies without a compass keep their rows).
+    pub fn has_heading(&self) -> bool {
+        self.robot.compass_error_deg > 0.0 || !self.rotations().is_off()
     }
 
     /// The registration window.
@@ -176,6 +191,10 @@ impl Settings {
         };
         simulation
             .metric()
+            .validate()
+            .map_err(|e| e.in_table("learner"))?;
+        simulation
+            .rotations()
             .validate()
             .map_err(|e| e.in_table("learner"))?;
         Ok(simulation)

@@ -21,8 +21,11 @@ pub struct LabelledGrid {
     pub position: Point2,
     /// Every position the robot scanned from (one or two).
     pub scan_positions: Vec<Point2>,
-    /// The grid.
+    /// The grid, in the robot's believed frame.
     pub grid: EvidenceGrid,
+    /// The compass error the grid was built with, degrees counter-clockwise (0 for a perfect
+    /// compass): the grid is the world turned by it about [`LabelledGrid::position`].
+    pub compass_error_deg: f64,
 }
 
 /// Labelled grids, `grids_per_place` per place, place-major.
@@ -93,6 +96,7 @@ fn labelled_grid(
         position: plan.positions[0],
         scan_positions: plan.positions,
         grid,
+        compass_error_deg: plan.compass_error_deg,
     })
 }
 

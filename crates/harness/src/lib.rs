@@ -83,7 +83,8 @@ pub use method_specs::{MethodTable, parse_methods};
 pub use occupancy_map_file::{MapYaml, load_occupancy_map, parse_map_yaml};
 pub use places_file::{FoundPlaces, find_places, write_automatic_places};
 pub use protocol::{
-    LearningCurve, PointStats, partition, recognition_trace, run_protocol, subsets,
+    LearningCurve, PointStats, angle_difference_deg, heading_error_deg, partition,
+    recognition_trace, run_protocol, run_protocol_with_heading, subsets,
 };
 pub use raster_file::{read_label_image, read_map_image};
 pub use report::{check_claims, write_report, write_timings};

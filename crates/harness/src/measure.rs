@@ -24,6 +24,13 @@ pub enum Measure {
     /// Position error when the test grid is registered against its true place's stored cases
     /// only (defined once one of them is stored).
     PositionErrorTruePlaceM,
+    /// Error of the estimated heading correction, degrees, over the test grids recognised as
+    /// their true place: `|θ̂ − (e_case − e_test)|` (wrapped to `[0, 180]`), where θ̂ is the
+    /// rotation of the winning registration (0 when no rotation is searched) and `e_case`,
+    /// `e_test` are the compass errors the winning case's and the test grid's grids were built
+    /// with. Recorded only when the condition has a heading to estimate (compass error or a
+    /// rotation search); otherwise it is exactly 0 and the CSV has no rows of it.
+    HeadingErrorDeg,
     /// Per-run accuracy averaged over the whole curve (1 … n_train stored cases): the normalised
     /// area under the learning curve. One row per condition, at the largest n_train.
     AccuracyArea,
@@ -34,12 +41,13 @@ pub enum Measure {
 
 impl Measure {
     /// The measures of every training count of a learning curve, in CSV order.
-    pub const CURVE: [Measure; 5] = [
+    pub const CURVE: [Measure; 6] = [
         Measure::Accuracy,
         Measure::PositionErrorM,
         Measure::PositionErrorCorrectM,
         Measure::PositionErrorWrongM,
         Measure::PositionErrorTruePlaceM,
+        Measure::HeadingErrorDeg,
     ];
 
     /// Every measure.
@@ -58,6 +66,7 @@ impl Measure {
             Measure::PositionErrorCorrectM => "position_error_correct_m".into(),
             Measure::PositionErrorWrongM => "position_error_wrong_m".into(),
             Measure::PositionErrorTruePlaceM => "position_error_true_place_m".into(),
+            Measure::HeadingErrorDeg => "heading_error_deg".into(),
             Measure::AccuracyArea => "accuracy_area".into(),
             Measure::AccuracyNearest(b) => {
                 let (lo, hi) = nearest_bin(b as usize);
@@ -85,6 +94,15 @@ impl Measure {
         )
     }
 
+    /// True for the fractions in `[0, 1]` (the accuracies); false for the errors, whose scale
+    /// is open.
+    pub fn is_fraction(self) -> bool {
+        matches!(
+            self,
+            Measure::Accuracy | Measure::AccuracyArea | Measure::AccuracyNearest(_)
+        )
+    }
+
     /// A legend entry for the measure among others of its kind.
     pub fn words(self) -> String {
         match self {
@@ -93,6 +111,7 @@ impl Measure {
             Measure::PositionErrorCorrectM => "correctly recognised".into(),
             Measure::PositionErrorWrongM => "wrongly recognised".into(),
             Measure::PositionErrorTruePlaceM => "registered against the true place only".into(),
+            Measure::HeadingErrorDeg => "heading error of correct recognitions".into(),
             Measure::AccuracyArea => "mean accuracy over the curve".into(),
             Measure::AccuracyNearest(b) => match nearest_bin(b as usize) {
                 (lo, Some(hi)) => format!("nearest same-place case {lo}–{hi} m away"),

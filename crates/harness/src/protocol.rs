@@ -116,6 +116,8 @@ struct RunSums {
     correct_error: Vec<(f64, usize)>,
     wrong_error: Vec<(f64, usize)>,
     true_place_error: Vec<(f64, usize)>,
+    /// (sum, count) of the heading error over correctly recognised test grids.
+    heading_error: Vec<(f64, usize)>,
 }
 
 impl RunSums {
@@ -126,6 +128,7 @@ impl RunSums {
             correct_error: vec![(0.0, 0); n],
             wrong_error: vec![(0.0, 0); n],
             true_place_error: vec![(0.0, 0); n],
+            heading_error: vec![(0.0, 0); n],
         }
     }
 }
@@ -135,6 +138,35 @@ fn push_mean(stats: &mut RunningStats, (sum, count): (f64, usize)) {
     if count > 0 {
         stats.push(sum / count as f64);
     }
+}
+
+/// `|a − b|` for two angles in degrees, wrapped to `[0, 180]`.
+pub fn angle_difference_deg(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(360.0);
+    d.min(360.0 - d)
+}
+
+/// The heading error of a correct recognition ([`Measure::HeadingErrorDeg`]): the estimated
+/// heading correction against the true one, `e_case − e_test` (the compass errors the winning
+/// case's and the test grid's grids were built with).
+pub fn heading_error_deg(
+    estimated_correction_deg: f64,
+    case_error_deg: f64,
+    test_error_deg: f64,
+) -> f64 {
+    angle_difference_deg(estimated_correction_deg, case_error_deg - test_error_deg)
+}
+
+/// Runs the protocol with no heading to estimate (a perfect compass, translation-only
+/// registration): [`run_protocol_with_heading`] without heading errors.
+pub fn run_protocol(
+    dataset: &Dataset,
+    geometry: &GridGeometry,
+    protocol: &CheckedProtocol,
+    seed: u64,
+    register: &dyn Fn(usize, usize) -> Registration,
+) -> LearningCurve {
+    run_protocol_with_heading(dataset, geometry, protocol, seed, register, None)
 }
 
 /// Runs the protocol. `register(test, stored)` gives the registration of dataset grid `test`
@@ -147,12 +179,18 @@ fn push_mean(stats: &mut RunningStats, (sum, count): (f64, usize)) {
 /// only (the same rule restricted to them), and after the last stored case the accuracy by the
 /// distance to the nearest stored case of the test grid's place. In subset mode every subset's
 /// runs are pooled (equal runs per subset, so the mean is the average of the subsets' means).
-pub fn run_protocol(
+///
+/// With `heading = Some(h)`, `h(test, stored)` is the heading correction of that registration
+/// (degrees; 0 when no rotation is searched) and the curve also records the heading error of
+/// the correctly recognised test grids ([`heading_error_deg`]); the position estimate is the
+/// same rule, with the shift of the rotated registration.
+pub fn run_protocol_with_heading(
     dataset: &Dataset,
     geometry: &GridGeometry,
     protocol: &CheckedProtocol,
     seed: u64,
     register: &dyn Fn(usize, usize) -> Registration,
+    heading: Option<&dyn Fn(usize, usize) -> f64>,
 ) -> LearningCurve {
     let place_sets = match protocol.subset_size {
         Some(k) => subsets(dataset.places.len(), k),
@@ -181,6 +219,15 @@ pub fn run_protocol(
                     let error = error_of(*winner, reg);
                     sums.error[k] += error;
                     let right = dataset.grids[*winner].place == truth.place;
+                    if let (true, Some(h)) = (right, heading) {
+                        let e = heading_error_deg(
+                            h(t, *winner),
+                            dataset.grids[*winner].compass_error_deg,
+                            truth.compass_error_deg,
+                        );
+                        let sum = &mut sums.heading_error[k];
+                        *sum = (sum.0 + e, sum.1 + 1);
+                    }
                     let split = if right {
                         sums.correct[k] += 1;
                         &mut sums.correct_error[k]
@@ -209,12 +256,13 @@ pub fn run_protocol(
             }
             let n_test = test.len() as f64;
             for (k, point) in points.iter_mut().enumerate() {
-                let [acc, err, err_right, err_wrong, err_true] = &mut point.measures;
+                let [acc, err, err_right, err_wrong, err_true, heading] = &mut point.measures;
                 acc.push(sums.correct[k] as f64 / n_test);
                 err.push(sums.error[k] / n_test);
                 push_mean(err_right, sums.correct_error[k]);
                 push_mean(err_wrong, sums.wrong_error[k]);
                 push_mean(err_true, sums.true_place_error[k]);
+                push_mean(heading, sums.heading_error[k]);
             }
             let total: usize = sums.correct.iter().sum();
             accuracy_area.push(total as f64 / (n_test * n_train as f64));
@@ -230,6 +278,17 @@ pub fn run_protocol(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn angle_differences_wrap_to_half_a_turn() {
+        assert_eq!(angle_difference_deg(10.0, 4.0), 6.0);
+        assert_eq!(angle_difference_deg(-3.0, 4.0), 7.0);
+        assert_eq!(angle_difference_deg(179.0, -179.0), 2.0);
+        assert_eq!(angle_difference_deg(90.0, -90.0), 180.0);
+        // The true correction of a case built with error 2 against a test grid built with 7.
+        assert_eq!(heading_error_deg(-5.0, 2.0, 7.0), 0.0);
+        assert_eq!(heading_error_deg(0.0, 2.0, 7.0), 5.0);
+    }
 
     #[test]
     fn subsets_are_lexicographic_and_complete() {

@@ -2,11 +2,15 @@
 //! and the readings it takes there. Grid `index` of a place is a pure function of the seed, the
 //! place's position in the environment file and `index`, so a dataset, the command-line tool
 //! (`placelearn grid --place P --index I`), the benchmarks and the tests all make the same grid.
+//!
+//! Under compass error (`robot.compass_error_deg`) the plan also holds the grid's heading error,
+//! drawn from its own stream ([`STREAM_COMPASS`]) so that the positions, headings and noise of
+//! every grid are those of a perfect compass; the grid is built in the robot's believed frame.
 
 use crate::checked_settings::SimulationSettings;
 use crate::error::Result;
-use crate::seeds::{STREAM_NOISE, STREAM_POSITIONS, rng_for};
-use placelearn_grid::{EvidenceGrid, Point2, Pose, SonarReading};
+use crate::seeds::{STREAM_COMPASS, STREAM_NOISE, STREAM_POSITIONS, rng_for};
+use placelearn_grid::{EvidenceGrid, Point2, Pose, SonarReading, readings_in_believed_frame};
 use placelearn_sim::{Environment, Place, sample_nearby_position, sample_position};
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
@@ -20,12 +24,17 @@ pub struct ScanPlan {
     /// Turret heading of the first scan, radians counter-clockwise from +x; each further scan
     /// turns it by the strategy's step.
     pub heading_rad: f64,
+    /// The compass error of this grid, degrees counter-clockwise: the robot believes its
+    /// heading is the true one plus this (0 for a perfect compass).
+    pub compass_error_deg: f64,
 }
 
 impl ScanPlan {
     /// The plan of grid `index` of place number `place` of `env` (its position in the
     /// environment file) under `seed`: a uniform collision-free position in the place, a uniform
-    /// heading, and for multi-position strategies further positions nearby in the same place.
+    /// heading, and for multi-position strategies further positions nearby in the same place;
+    /// the compass error drawn from the grid's compass stream (nothing drawn for a perfect
+    /// compass).
     pub fn for_grid(
         env: &Environment,
         settings: &SimulationSettings,
@@ -37,11 +46,22 @@ impl ScanPlan {
         let mut rng = rng_for(seed, &[STREAM_POSITIONS, place as u64, index as u64]);
         let first = sample_position(env, settings.robot(), region, &mut rng)?;
         let heading_rad = rng.random_range(0.0..std::f64::consts::TAU);
-        Self::starting_at(env, settings, region, first, heading_rad, &mut rng)
+        let plan = Self::starting_at(env, settings, region, first, heading_rad, &mut rng)?;
+        let mut compass = rng_for(seed, &[STREAM_COMPASS, place as u64, index as u64]);
+        Ok(plan.with_compass_error_deg(settings.robot().compass().draw_error_deg(&mut compass)))
+    }
+
+    /// The same plan with compass error `compass_error_deg` (degrees counter-clockwise).
+    pub fn with_compass_error_deg(self, compass_error_deg: f64) -> Self {
+        Self {
+            compass_error_deg,
+            ..self
+        }
     }
 
     /// A plan whose first position and heading are given; further positions (multi-position
-    /// strategies) are drawn near `first` inside `place` from `rng`.
+    /// strategies) are drawn near `first` inside `place` from `rng`. Its compass is perfect (see
+    /// [`ScanPlan::with_compass_error_deg`]).
     pub fn starting_at(
         env: &Environment,
         settings: &SimulationSettings,
@@ -65,6 +85,7 @@ impl ScanPlan {
         Ok(Self {
             positions,
             heading_rad,
+            compass_error_deg: 0.0,
         })
     }
 
@@ -101,13 +122,28 @@ impl ScanPlan {
             .scan_rings(env, settings.robot(), &self.poses(settings), noise)
     }
 
-    /// The evidence grid of `readings` taken along this plan, centred on its first position.
+    /// The readings as the robot records them: in its believed frame, turned by the plan's
+    /// compass error about the first position (the readings themselves, bit for bit, for a
+    /// perfect compass).
+    pub fn believed<'a>(
+        &self,
+        readings: &'a [SonarReading],
+    ) -> Result<std::borrow::Cow<'a, [SonarReading]>> {
+        Ok(readings_in_believed_frame(
+            readings,
+            self.positions[0],
+            self.compass_error_deg.to_radians(),
+        )?)
+    }
+
+    /// The evidence grid of `readings` (true, world-frame readings) taken along this plan,
+    /// centred on its first position and built in the robot's believed frame.
     pub fn grid(
         &self,
         settings: &SimulationSettings,
         readings: &[SonarReading],
     ) -> Result<EvidenceGrid> {
-        Ok(settings.build_grid(self.positions[0], readings)?)
+        Ok(settings.build_grid(self.positions[0], &self.believed(readings)?)?)
     }
 }
 

@@ -1,10 +1,13 @@
 //! The pairwise registered-score matrix of a dataset: a registration depends only on the pair
-//! of grids, so it is computed once per dataset and metric and the runs index it.
+//! of grids, so it is computed once per dataset and metric and the runs index it. Under a
+//! rotation search (`learner.rotation_window_deg > 0`) each cell is the best registration over
+//! rotations of the test grid and translations, and the matrix also holds its rotation, the
+//! heading correction.
 
 use crate::dataset::Dataset;
 use crate::error::Result;
 use crate::progress::Progress;
-use placelearn_learner::{Metric, Registration, RegistrationWindow};
+use placelearn_learner::{Metric, Registration, RegistrationWindow, RotationWindow};
 use rayon::prelude::*;
 
 /// `registration(test, stored)` for every ordered pair of distinct grids.
@@ -12,7 +15,17 @@ use rayon::prelude::*;
 pub struct ScoreMatrix {
     n: usize,
     cells: Vec<Registration>,
+    /// The rotation of each cell's registration, degrees; `None` when no rotation was searched.
+    headings: Option<Vec<f64>>,
 }
+
+/// The registration of the diagonal (a grid against itself is never asked for).
+const DIAGONAL: Registration = Registration {
+    score: f64::NAN,
+    shift_rows: 0,
+    shift_cols: 0,
+    overlap_cells: 0,
+};
 
 impl ScoreMatrix {
     /// Registers every ordered pair (test grid `i` against stored grid `j`, `i ≠ j`), rows in
@@ -44,13 +57,7 @@ impl ScoreMatrix {
             })
             .collect::<std::result::Result<Vec<_>, _>>()?;
         progress.end();
-        let diagonal = Registration {
-            score: f64::NAN,
-            shift_rows: 0,
-            shift_cols: 0,
-            overlap_cells: 0,
-        };
-        let mut cells = vec![diagonal; n * n];
+        let mut cells = vec![DIAGONAL; n * n];
         for (i, row) in rows.into_iter().enumerate() {
             for (k, (forward, backward)) in row.into_iter().enumerate() {
                 let j = i + 1 + k;
@@ -58,7 +65,65 @@ impl ScoreMatrix {
                 cells[j * n + i] = backward;
             }
         }
-        Ok(Self { n, cells })
+        Ok(Self {
+            n,
+            cells,
+            headings: None,
+        })
+    }
+
+    /// [`ScoreMatrix::compute`] searching the rotations of `rotations` as well: cell `(i, j)` is
+    /// [`Metric::register_rotated`] of test grid `i` (rotated about its centre) against stored
+    /// grid `j`, the best (θ, shift) with ties to the smaller `|θ|` (the learner's rule), and
+    /// [`ScoreMatrix::heading_correction_deg`] its θ. A window of no rotation is exactly
+    /// [`ScoreMatrix::compute`]. Rows in parallel; each test grid's rotations are prepared once,
+    /// in its row (memory: one row's rotations per thread).
+    pub fn compute_rotated(
+        dataset: &Dataset,
+        metric: Metric,
+        window: RegistrationWindow,
+        rotations: RotationWindow,
+        progress: &dyn Progress,
+    ) -> Result<Self> {
+        rotations.validate()?;
+        if rotations.is_off() {
+            return Self::compute(dataset, metric, window, progress);
+        }
+        metric.validate()?;
+        let prepared: Vec<_> = dataset
+            .grids
+            .par_iter()
+            .map(|g| metric.prepare(&g.grid))
+            .collect();
+        let n = prepared.len();
+        progress.begin(
+            "registering pairs over rotations",
+            (n * n.saturating_sub(1)) as u64,
+        );
+        let rows = (0..n)
+            .into_par_iter()
+            .map(|i| {
+                let short = metric.prepare_rotations(&dataset.grids[i].grid, &rotations)?;
+                let row = (0..n)
+                    .map(|j| {
+                        if j == i {
+                            return Ok((DIAGONAL, 0.0));
+                        }
+                        let r = metric.register_rotated(&short, &prepared[j], window)?;
+                        Ok((r.registration, r.rotation_deg()))
+                    })
+                    .collect::<std::result::Result<Vec<_>, placelearn_learner::LearnerError>>();
+                progress.advance(n.saturating_sub(1) as u64);
+                row
+            })
+            .collect::<std::result::Result<Vec<_>, _>>()?;
+        progress.end();
+        let (cells, headings) = rows.into_iter().flatten().unzip();
+        Ok(Self {
+            n,
+            cells,
+            headings: Some(headings),
+        })
     }
 
     /// Number of grids.
@@ -77,6 +142,15 @@ impl ScoreMatrix {
         &self.cells[test * self.n + stored]
     }
 
+    /// The heading correction of [`ScoreMatrix::get`]`(test, stored)`: the rotation of the test
+    /// grid, degrees counter-clockwise (0 when no rotation was searched).
+    pub fn heading_correction_deg(&self, test: usize, stored: usize) -> f64 {
+        debug_assert_ne!(test, stored);
+        self.headings
+            .as_ref()
+            .map_or(0.0, |h| h[test * self.n + stored])
+    }
+
     /// The matrix of the first `n` grids only (the dataset of a prefix of the places).
     ///
     /// # Panics
@@ -86,9 +160,15 @@ impl ScoreMatrix {
         assert!(n <= self.n, "a prefix of {n} of {} grids", self.n);
         Self {
             n,
-            cells: (0..n)
-                .flat_map(|i| self.cells[i * self.n..i * self.n + n].iter().copied())
-                .collect(),
+            cells: leading_block(&self.cells, self.n, n),
+            headings: self.headings.as_ref().map(|h| leading_block(h, self.n, n)),
         }
     }
+}
+
+/// The leading `n × n` block of a row-major `size × size` matrix.
+fn leading_block<T: Copy>(cells: &[T], size: usize, n: usize) -> Vec<T> {
+    (0..n)
+        .flat_map(|i| cells[i * size..i * size + n].iter().copied())
+        .collect()
 }

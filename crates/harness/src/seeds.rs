@@ -16,6 +16,9 @@ pub const STREAM_PLACE_CHECK: u64 = 4;
 pub const STREAM_DATASET: u64 = 5;
 /// Stream tag: the places a dataset draws when the protocol gives a place count.
 pub const STREAM_PLACE_CHOICE: u64 = 6;
+/// Stream tag: the compass error of a dataset's grids (its own stream, so that a perfect
+/// compass, which draws nothing, leaves every other stream as it was).
+pub const STREAM_COMPASS: u64 = 7;
 
 /// The seed of dataset `d` of a study with seed `study_seed`: every grid of the dataset (its
 /// positions, headings and noise) and every partition of its runs derive from it.

@@ -22,8 +22,10 @@ pub struct LabelledCase {
     pub place: usize,
     /// Every position the robot scanned from (one or two); the first is the case's position.
     pub scan_positions: Vec<Point2>,
-    /// The grid and its readings (world frame).
+    /// The grid (in the robot's believed frame) and its readings (world frame).
     pub case: SensedCase,
+    /// The compass error the grid was built with, degrees (0 for a perfect compass).
+    pub compass_error_deg: f64,
 }
 
 /// Labelled cases, `grids_per_place` per place, place-major (the order of [`Dataset`]).
@@ -49,6 +51,7 @@ impl SensedDataset {
                     position: c.case.position(),
                     scan_positions: c.scan_positions.clone(),
                     grid: c.case.grid().clone(),
+                    compass_error_deg: c.compass_error_deg,
                 })
                 .collect(),
         }
@@ -70,8 +73,9 @@ pub fn simulate_case(
     let grid = plan.grid(settings, &readings)?;
     Ok(LabelledCase {
         place: label,
-        scan_positions: plan.positions,
         case: SensedCase::new(grid, readings)?,
+        compass_error_deg: plan.compass_error_deg,
+        scan_positions: plan.positions,
     })
 }
 

@@ -3,7 +3,7 @@
 //! [`CheckedSettings`](crate::CheckedSettings) that datasets, studies and the protocol take.
 
 use placelearn_grid::{DEFAULT_CLAMP_LOG_ODDS, GridGeometry, SensingStrategy, SensorModel};
-use placelearn_learner::MetricKind;
+use placelearn_learner::{MetricKind, RotationWindow};
 use placelearn_sim::{RobotSpec, SonarParams};
 use serde::{Deserialize, Serialize};
 
@@ -44,7 +44,7 @@ impl GridSettings {
     }
 }
 
-/// The match metric and registration window.
+/// The match metric, the registration window and the rotations searched.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LearnerSettings {
@@ -54,6 +54,11 @@ pub struct LearnerSettings {
     pub tau: f32,
     /// Largest registration shift in rows and columns, cells; `None` = half the grid.
     pub max_shift_cells: Option<usize>,
+    /// Largest rotation of the short-term grid searched either way, degrees (Θ, in `[0, 180]`);
+    /// 0 (the default) searches none: the paper's translation-only registration.
+    pub rotation_window_deg: f64,
+    /// Spacing of the rotations searched, degrees (Δ > 0, at most the window when it is on).
+    pub rotation_step_deg: f64,
 }
 
 impl Default for LearnerSettings {
@@ -62,6 +67,8 @@ impl Default for LearnerSettings {
             metric: MetricKind::Ternary,
             tau: placelearn_learner::DEFAULT_TAU,
             max_shift_cells: None,
+            rotation_window_deg: RotationWindow::off().rotation_window_deg,
+            rotation_step_deg: RotationWindow::off().rotation_step_deg,
         }
     }
 }

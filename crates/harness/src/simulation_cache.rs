@@ -98,7 +98,8 @@ impl SimulationCache {
         ranges
     }
 
-    /// The readings of `plan` (noise from `noise`) and its grid: the same as
+    /// The readings of `plan` (noise from `noise`; true, world-frame readings) and its grid in
+    /// the robot's believed frame: the same as
     /// [`ScanPlan::readings`] followed by [`ScanPlan::grid`], with the ray casts and the first
     /// position's evidence shared through the cache.
     pub fn simulate(
@@ -121,14 +122,16 @@ impl SimulationCache {
             noise,
         );
         let first = per_position * settings.robot().sonar_count;
-        let evidence = self.first_evidence(settings, plan, &readings[..first])?;
+        let believed = plan.believed(&readings)?;
+        let evidence = self.first_evidence(settings, plan, &believed[..first])?;
         let mut evidence = (*evidence).clone();
-        evidence.add(settings.sensor_model(), &readings[first..])?;
+        evidence.add(settings.sensor_model(), &believed[first..])?;
         let grid = evidence.to_grid(settings.clamp_log_odds())?;
         Ok((readings, grid))
     }
 
-    /// The evidence of a plan's first-position readings, summed once.
+    /// The evidence of a plan's first-position readings (as the robot records them), summed
+    /// once.
     fn first_evidence(
         &self,
         settings: &SimulationSettings,
@@ -225,5 +228,42 @@ mod tests {
         }
         // Ray casts were shared between noise levels and strategies.
         assert!(cache.ranges.lock().unwrap().len() < 2 * 2 * 3 * 3);
+    }
+
+    /// Under compass error the cached grid is still the direct path's, the error is drawn per
+    /// grid from its own stream (positions and noise untouched), and the grid differs from the
+    /// perfect compass's.
+    #[test]
+    fn cached_grids_equal_direct_grids_under_compass_error() {
+        let env = office();
+        let cache = SimulationCache::new();
+        for positions in [1, 2] {
+            let mut raw = Settings::default();
+            raw.strategy.positions = positions;
+            raw.strategy.scans_per_position = 9;
+            let perfect = raw.check_simulation().unwrap();
+            raw.robot.compass_error_deg = 8.0;
+            let s = raw.check_simulation().unwrap();
+            for (place, index) in [(0, 0), (3, 2)] {
+                let plan = ScanPlan::for_grid(&env, &s, 11, place, index).unwrap();
+                let straight = ScanPlan::for_grid(&env, &perfect, 11, place, index).unwrap();
+                assert_eq!(straight.compass_error_deg, 0.0);
+                assert_eq!(plan.positions, straight.positions);
+                assert_eq!(plan.heading_rad, straight.heading_rad);
+                assert!(plan.compass_error_deg.abs() <= 8.0 && plan.compass_error_deg != 0.0);
+                let mut noise = ScanPlan::noise_for_grid(11, place, index);
+                let direct_readings = plan.readings(&env, &s, &mut noise);
+                let direct = plan.grid(&s, &direct_readings).unwrap();
+                let mut noise = ScanPlan::noise_for_grid(11, place, index);
+                let (readings, grid) = cache.simulate((1, &env), &s, &plan, &mut noise).unwrap();
+                assert_eq!(readings, direct_readings);
+                assert_eq!(grid, direct, "{positions} {place} {index}");
+                let mut noise = ScanPlan::noise_for_grid(11, place, index);
+                let (_, straight_grid) = cache
+                    .simulate((1, &env), &perfect, &straight, &mut noise)
+                    .unwrap();
+                assert_ne!(grid, straight_grid);
+            }
+        }
     }
 }

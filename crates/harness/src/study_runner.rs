@@ -10,7 +10,7 @@ use crate::error::{HarnessError, Result};
 use crate::experiment::{Condition, Experiment, StudyKind};
 use crate::progress::Progress;
 use crate::progress::Silent;
-use crate::protocol::run_protocol;
+use crate::protocol::run_protocol_with_heading;
 use crate::results::{ConditionRows, CurveRow, StudyTable, curve_rows, pooled_rows};
 use crate::score_matrix::ScoreMatrix;
 use crate::seeds::dataset_seed;
@@ -278,18 +278,20 @@ impl StudyRunner {
         if let Some(m) = self.matrices.get(&key) {
             return Ok((dataset, m.clone()));
         }
-        let bigger = self.matrices.iter().find(|(k, _)| {
-            k.metric == key.metric && k.window == key.window && key.dataset.is_prefix_of(&k.dataset)
-        });
+        let bigger = self
+            .matrices
+            .iter()
+            .find(|(k, _)| k.same_registration(&key) && key.dataset.is_prefix_of(&k.dataset));
         if let Some((_, m)) = bigger {
             let m = Arc::new(m.prefix(dataset.grids.len()));
             self.matrices.insert(key, m.clone());
             return Ok((dataset, m));
         }
-        let m = Arc::new(ScoreMatrix::compute(
+        let m = Arc::new(ScoreMatrix::compute_rotated(
             &dataset,
             c.settings.metric(),
             c.settings.window(),
+            c.settings.rotations(),
             progress,
         )?);
         self.matrices.insert(key, m.clone());
@@ -336,12 +338,16 @@ impl StudyRunner {
         d: usize,
     ) -> Result<Vec<CurveRow>> {
         let (dataset, matrix) = self.matrix(exp, c, d, &Silent)?;
-        let curve = run_protocol(
+        let heading = |t, s| matrix.heading_correction_deg(t, s);
+        let curve = run_protocol_with_heading(
             &dataset,
             &c.settings.geometry(),
             c.settings.protocol(),
             dataset_seed(exp.file.seed, d),
             &|t, s| *matrix.get(t, s),
+            c.settings
+                .has_heading()
+                .then_some(&heading as &dyn Fn(usize, usize) -> f64),
         );
         Ok(curve_rows(&curve, d))
     }

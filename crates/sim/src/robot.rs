@@ -1,6 +1,8 @@
 //! The robot's body and sonar ring layout (a Nomad 200 by default).
 
+use crate::compass::Compass;
 use crate::error::{SimError, invalid};
+use crate::sonar::ErrorModel;
 use placelearn_grid::{Point2, Pose};
 use serde::{Deserialize, Serialize};
 
@@ -15,6 +17,13 @@ pub struct RobotSpec {
     pub sonar_count: usize,
     /// Distance of each transducer from the robot's centre, metres.
     pub ring_radius_m: f64,
+    /// Magnitude of the compass's heading error, degrees, drawn once per grid (see
+    /// [`Compass`]): the half-width of a uniform error or the standard deviation of a Gaussian
+    /// one, in `[0, 180]`. 0 (the default) is the paper's perfect compass.
+    pub compass_error_deg: f64,
+    /// Distribution of the compass error: `"uniform"` (the default, `U(−e, +e)`) or
+    /// `"gaussian"` (`N(0, e²)`).
+    pub compass_error_model: ErrorModel,
 }
 
 impl Default for RobotSpec {
@@ -31,6 +40,16 @@ impl RobotSpec {
             radius_m: 0.229,
             sonar_count: 16,
             ring_radius_m: 0.225,
+            compass_error_deg: 0.0,
+            compass_error_model: ErrorModel::Uniform,
+        }
+    }
+
+    /// The robot's compass.
+    pub const fn compass(&self) -> Compass {
+        Compass {
+            error_deg: self.compass_error_deg,
+            error_model: self.compass_error_model,
         }
     }
 
@@ -54,6 +73,14 @@ impl RobotSpec {
                 "ring_radius_m",
                 self.ring_radius_m,
                 "0 ≤ ring_radius_m ≤ radius_m (metres)",
+            ));
+        }
+        // The range is the compass's (one rule); the key is this table's.
+        if self.compass().validate().is_err() {
+            return Err(invalid(
+                "compass_error_deg",
+                self.compass_error_deg,
+                "0 ≤ compass_error_deg ≤ 180 (degrees)",
             ));
         }
         Ok(())

@@ -85,6 +85,7 @@ pub(crate) fn measure_label(measure: Measure) -> &'static str {
     match measure {
         Measure::Accuracy | Measure::AccuracyNearest(_) => "Recognition accuracy",
         m if m.is_position_error() => "Error in estimated position (m)",
+        Measure::HeadingErrorDeg => "Error in estimated heading (°)",
         _ => "Mean accuracy over the curve",
     }
 }
@@ -129,7 +130,7 @@ impl Figure for CurvePlot {
             }
         };
         let y_max = match self.measure {
-            m if !m.is_position_error() => 1.0,
+            m if m.is_fraction() => 1.0,
             _ => {
                 let top = self
                     .lines
@@ -157,7 +158,7 @@ impl Figure for CurvePlot {
             }
         };
         let y_fmt = |y: &f64| match self.measure {
-            m if !m.is_position_error() => format!("{y:.1}"),
+            m if m.is_fraction() => format!("{y:.1}"),
             _ if y_max < 1.0 => format!("{y:.2}"),
             _ => format!("{y:.1}"),
         };
@@ -259,7 +260,7 @@ impl Figure for CurvePlot {
         }
         if chance_label.is_some() || self.lines.iter().any(|l| l.label.is_some()) {
             let position = match self.measure {
-                m if m.is_position_error() => SeriesLabelPosition::UpperRight,
+                m if !m.is_fraction() => SeriesLabelPosition::UpperRight,
                 _ => SeriesLabelPosition::LowerRight,
             };
             chart

@@ -218,6 +218,7 @@ fn grid_images_and_figure_2_are_written() {
         position: Point2::new(x, 1.0),
         scan_positions: vec![Point2::new(x, 1.0)],
         grid: walled_grid(Point2::new(x, 1.0)),
+        compass_error_deg: 0.0,
     };
     let dataset = Dataset {
         places: vec!["lower-left-room".into(), "upper-left-room".into()],
