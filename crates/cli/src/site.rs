@@ -171,15 +171,16 @@ impl Site {
     }
 }
 
-/// The simulated grid of a site with the settings' strategy, and the positions scanned from.
+/// The simulated grid of a site with the settings' strategy, and its scan plan (positions,
+/// heading, compass error).
 pub fn simulate_site(
     env: &Environment,
     settings: &SimulationSettings,
     seed: u64,
     site: &Site,
-) -> Result<(EvidenceGrid, Vec<Point2>)> {
+) -> Result<(EvidenceGrid, ScanPlan)> {
     let (plan, mut noise) = site.plan(env, settings, seed)?;
     let readings = plan.readings(env, settings, &mut noise);
     let grid = plan.grid(settings, &readings)?;
-    Ok((grid, plan.positions))
+    Ok((grid, plan))
 }

@@ -35,10 +35,12 @@ pub enum HarnessError {
         message: String,
     },
     /// The settings of one condition of an experiment file were refused.
-    #[error("{path}: condition [{condition}]: {error}")]
+    #[error("{path}{}: condition [{condition}]: {error}", line.map(|l| format!(":{l}")).unwrap_or_default())]
     InvalidSettings {
         /// The experiment file.
         path: PathBuf,
+        /// 1-based line where the refused key is written, when it is.
+        line: Option<usize>,
         /// The condition's sweep values (`base` without a sweep).
         condition: String,
         /// What is wrong.

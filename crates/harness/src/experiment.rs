@@ -5,8 +5,10 @@ use crate::checked_settings::CheckedSettings;
 use crate::claims::Claim;
 use crate::environment_source::EnvironmentSource;
 use crate::error::{HarnessError, Result};
+use crate::key_lines::line_of_key;
 use crate::measure::Measure;
 use crate::settings::Settings;
+use crate::settings_error::SettingsError;
 use crate::toml_file::{parse_toml, read_text};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -19,6 +21,11 @@ pub struct SweepAxis {
     pub key: String,
     /// Values, each of the type the key expects.
     pub values: Vec<toml::Value>,
+    /// Settings that move with this axis, not swept on their own: each key's array holds one
+    /// value per entry of `values` (`with = { "learner.rotation_step_deg" = [1.0, 1.0, 2.5] }`).
+    /// They are not columns of the CSV: the axis's value names the condition.
+    #[serde(default)]
+    pub with: toml::Table,
 }
 
 /// What a figure plots.
@@ -312,6 +319,10 @@ impl Experiment {
                         .check(&places)
                         .map_err(|error| HarnessError::InvalidSettings {
                             path: path.to_path_buf(),
+                            line: match &error {
+                                SettingsError::Invalid { key, .. } => line_of_key(&text, key),
+                                _ => None,
+                            },
                             condition: label(&values),
                             error: Box::new(error),
                         })?;
@@ -419,25 +430,49 @@ pub fn expand(
         if file.sweep[..i].iter().any(|a| a.key == axis.key) {
             return Err(format!("sweep[{i}]: key {:?} is swept twice", axis.key));
         }
+        for (key, companion) in &axis.with {
+            let n = companion.as_array().map(Vec::len);
+            if n != Some(axis.values.len()) {
+                return Err(format!(
+                    "sweep[{i}] ({}): with.{key:?} must be an array of {} values, one per value",
+                    axis.key,
+                    axis.values.len()
+                ));
+            }
+            if file.sweep.iter().any(|a| &a.key == key) {
+                return Err(format!(
+                    "sweep[{i}] ({}): with.{key:?} is also a sweep key",
+                    axis.key
+                ));
+            }
+        }
     }
-    let mut combos: Vec<Vec<(String, toml::Value)>> = vec![vec![]];
+    // Each combination: the swept (key, value) pairs, and every setting to apply (the swept
+    // ones and their companions).
+    type Combo = (Vec<(String, toml::Value)>, Vec<(String, toml::Value)>);
+    let mut combos: Vec<Combo> = vec![(vec![], vec![])];
     for axis in &file.sweep {
         combos = combos
             .into_iter()
-            .flat_map(|prefix| {
-                axis.values.iter().map(move |v| {
-                    let mut c = prefix.clone();
-                    c.push((axis.key.clone(), v.clone()));
-                    c
+            .flat_map(|(swept, applied)| {
+                axis.values.iter().enumerate().map(move |(j, v)| {
+                    let (mut swept, mut applied) = (swept.clone(), applied.clone());
+                    swept.push((axis.key.clone(), v.clone()));
+                    applied.push((axis.key.clone(), v.clone()));
+                    for (key, companion) in &axis.with {
+                        let value = companion.as_array().expect("checked above")[j].clone();
+                        applied.push((key.clone(), value));
+                    }
+                    (swept, applied)
                 })
             })
             .collect();
     }
     combos
         .into_iter()
-        .map(|combo| {
+        .map(|(combo, applied)| {
             let mut t = base.clone();
-            for (k, v) in &combo {
+            for (k, v) in &applied {
                 set_key(&mut t, k, v.clone())?;
             }
             let settings: Settings =

@@ -31,6 +31,7 @@ mod error;
 mod experiment;
 pub mod figures;
 mod generated_building_file;
+mod key_lines;
 mod map_environment_file;
 mod measure;
 mod method_specs;

@@ -51,6 +51,10 @@ pub(crate) fn describe(key: &str, value: &str, scans_per_position: Option<usize>
             other => format!("far echoes: {other}"),
         },
         ("grid.cell_m", _) => format!("{value} m cells"),
+        ("robot.compass_error_deg", Some(0)) => "perfect compass".into(),
+        ("robot.compass_error_deg", _) => format!("compass error up to ±{value}°"),
+        ("learner.rotation_window_deg", Some(0)) => "no rotation search".into(),
+        ("learner.rotation_window_deg", _) => format!("rotation search ±{value}°"),
         ("learner.tau", _) => format!("τ = {value}"),
         ("learner.metric", _) => match value {
             "ternary" => "ternary F".into(),
@@ -71,6 +75,8 @@ pub(crate) fn axis_title(key: &str) -> String {
         "protocol.place_scale" => "Scale of the place regions (1 = the environment file's)".into(),
         "sonar.critical_grazing_deg" => "Critical grazing angle (degrees)".into(),
         "learner.tau" => "Confidence threshold τ".into(),
+        "robot.compass_error_deg" => "Compass error (degrees, largest of a uniform error)".into(),
+        "learner.rotation_window_deg" => "Rotations searched either way (degrees)".into(),
         other => other.into(),
     }
 }
@@ -95,6 +101,22 @@ mod tests {
         assert_eq!(
             describe("learner.metric", "moravec-blackwell", None),
             "Moravec/Blackwell"
+        );
+        assert_eq!(
+            describe("robot.compass_error_deg", "0.0", None),
+            "perfect compass"
+        );
+        assert_eq!(
+            describe("robot.compass_error_deg", "10", None),
+            "compass error up to ±10°"
+        );
+        assert_eq!(
+            describe("learner.rotation_window_deg", "0", None),
+            "no rotation search"
+        );
+        assert_eq!(
+            describe("learner.rotation_window_deg", "25", None),
+            "rotation search ±25°"
         );
         assert_eq!(
             describe("robot.radius_m", "0.3", None),

@@ -108,6 +108,74 @@ fn tau_out_of_range() {
 }
 
 #[test]
+fn a_rotation_step_of_zero_or_less_names_file_line_and_key() {
+    // Line 7: the header takes 4 lines, then the table header and the window.
+    for step in ["0.0", "-1.0"] {
+        expect(
+            &format!(
+                "[settings.learner]\nrotation_window_deg = 10.0\nrotation_step_deg = {step}\n"
+            ),
+            &["bad.toml:7:", "learner.rotation_step_deg", "> 0"],
+        );
+    }
+}
+
+#[test]
+fn a_rotation_window_beyond_half_a_turn_is_refused() {
+    expect(
+        "[settings.learner]\nrotation_window_deg = 180.5\n",
+        &[
+            "bad.toml:6:",
+            "learner.rotation_window_deg = 180.5",
+            "≤ 180",
+        ],
+    );
+}
+
+#[test]
+fn a_rotation_step_larger_than_the_window_is_refused() {
+    expect(
+        "[settings.learner]\nrotation_window_deg = 2.0\nrotation_step_deg = 5.0\n",
+        &[
+            "bad.toml:7:",
+            "learner.rotation_step_deg",
+            "rotation_window_deg = 2",
+            "at most rotation_window_deg",
+        ],
+    );
+}
+
+#[test]
+fn a_compass_error_out_of_range_names_the_key() {
+    expect(
+        "[settings.robot]\ncompass_error_deg = -2.0\n",
+        &["bad.toml:6:", "robot.compass_error_deg = -2", "≤ 180"],
+    );
+    expect(
+        "[settings.robot]\ncompass_error_model = \"triangular\"\n",
+        &["bad.toml:6:", "triangular"],
+    );
+}
+
+#[test]
+fn a_swept_rotation_step_names_the_condition_and_the_sweep_line() {
+    expect(
+        "[[sweep]]\nkey = \"learner.rotation_window_deg\"\nvalues = [0.0, 10.0]\n\
+         with = { \"learner.rotation_step_deg\" = [1.0, 20.0] }\n",
+        &[
+            "bad.toml:8:",
+            "learner.rotation_window_deg=10",
+            "learner.rotation_step_deg",
+        ],
+    );
+    expect(
+        "[[sweep]]\nkey = \"learner.rotation_window_deg\"\nvalues = [0.0, 10.0]\n\
+         with = { \"learner.rotation_step_deg\" = [1.0] }\n",
+        &["one per value"],
+    );
+}
+
+#[test]
 fn sweep_over_an_unknown_key() {
     expect(
         "[[sweep]]\nkey = \"sonar.erorr\"\nvalues = [0.1]\n",

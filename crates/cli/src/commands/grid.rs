@@ -52,7 +52,8 @@ pub fn run(args: &GridArgs) -> Result<()> {
     }
     let env = load_environment(&args.environment)?;
     let site = args.site.resolve(&env, &args.environment, &settings)?;
-    let (grid, positions) = simulate_site(&env, &settings, args.sim.seed, &site)?;
+    let (grid, plan) = simulate_site(&env, &settings, args.sim.seed, &site)?;
+    let positions = plan.positions;
     let pgm = &args.output;
     let yaml = pgm.with_extension("yaml");
     let image_name = pgm

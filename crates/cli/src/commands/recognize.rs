@@ -9,7 +9,9 @@ use clap::Args;
 use placelearn_grid::export::parse_pgm;
 use placelearn_grid::{EvidenceGrid, Point2, log_odds_from_probability};
 use placelearn_harness::readings_csv::read_readings;
-use placelearn_harness::{HarnessError, Settings, SimulationSettings, load_environment};
+use placelearn_harness::{
+    HarnessError, Settings, SimulationSettings, heading_error_deg, load_environment,
+};
 use placelearn_learner::{PlaceLibrary, Recognition};
 use std::path::{Path, PathBuf};
 
@@ -38,13 +40,70 @@ pub struct RecognizeArgs {
     pub strategy: Option<StrategyArg>,
     #[command(flatten)]
     pub sim: SimArgs,
+    /// Also search rotations of the grid up to this many degrees either way, and print the
+    /// heading correction (overrides learner.rotation_window_deg) [default: 0, no rotation]
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    pub rotation_window_deg: Option<f64>,
+    /// Spacing of the rotations searched, degrees (overrides learner.rotation_step_deg)
+    /// [default: 1]
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    pub rotation_step_deg: Option<f64>,
 }
 
-fn line(r: &Recognition) -> String {
+/// One answer of the library: the recognition, and the heading correction when rotations
+/// were searched.
+struct Answer {
+    recognition: Recognition,
+    heading_correction_deg: Option<f64>,
+}
+
+fn line(a: &Answer) -> String {
+    let r = &a.recognition;
+    let heading = a
+        .heading_correction_deg
+        .map(|h| format!("  heading correction {h:+.1}°"))
+        .unwrap_or_default();
     format!(
-        "place {}  score {:.3}  position ({:.3}, {:.3}) m  case {}",
+        "place {}  score {:.3}  position ({:.3}, {:.3}) m{heading}  case {}",
         r.place, r.score, r.estimated_position.x, r.estimated_position.y, r.case_index
     )
+}
+
+/// The raw settings with the rotation flags applied.
+fn with_rotation_flags(mut s: Settings, args: &RecognizeArgs) -> Settings {
+    if let Some(w) = args.rotation_window_deg {
+        s.learner.rotation_window_deg = w;
+    }
+    if let Some(d) = args.rotation_step_deg {
+        s.learner.rotation_step_deg = d;
+    }
+    s
+}
+
+/// Recognises `grid` with `library`, over the settings' rotations when they search any.
+fn recognise(
+    library: &PlaceLibrary,
+    settings: &SimulationSettings,
+    grid: &EvidenceGrid,
+) -> Result<Answer, placelearn_learner::LearnerError> {
+    let rotations = settings.rotations();
+    if rotations.is_off() {
+        return Ok(Answer {
+            recognition: library.recognize(grid)?,
+            heading_correction_deg: None,
+        });
+    }
+    let r = library.recognize_rotated(grid, &rotations)?;
+    Ok(Answer {
+        heading_correction_deg: Some(r.heading_correction_deg),
+        recognition: Recognition {
+            place: r.place,
+            score: r.score,
+            case_index: r.case_index,
+            registration: r.registration.registration,
+            estimated_position: r.estimated_position,
+        },
+    })
 }
 
 /// A grid from a PGM image and its map_server YAML, for a library's geometry and clamp.
@@ -115,13 +174,17 @@ pub fn run(args: &RecognizeArgs) -> Result<()> {
         bail!("--x/--y and --place simulate a grid: they need --environment FILE");
     }
     // Checked here for the flags' errors, then again with the library's grid.
-    args.sim.settings(args.strategy)?;
-    let raw = args.sim.raw_settings(args.strategy)?;
+    let raw = with_rotation_flags(args.sim.raw_settings(args.strategy)?, args);
+    raw.check_simulation()
+        .map_err(|error| HarnessError::Settings {
+            path: args.sim.settings.clone(),
+            error: Box::new(error),
+        })?;
     let bytes = std::fs::read(&args.library).map_err(|e| HarnessError::io(&args.library, e))?;
     let name = args.library.display().to_string();
     let library = PlaceLibrary::from_bytes(&bytes).context(name.clone())?;
     let settings = settings_for(&library, raw)?;
-    let recognise = |g: &EvidenceGrid| library.recognize(g).context(name.clone());
+    let recognise = |g: &EvidenceGrid| recognise(&library, &settings, g).context(name.clone());
     if let Some(csv) = &args.readings {
         let cases = read_readings(csv, settings.robot(), settings.sonar())?;
         let (mut right, mut labelled) = (0, 0);
@@ -130,7 +193,7 @@ pub fn run(args: &RecognizeArgs) -> Result<()> {
             let truth = match &case.place {
                 Some(p) => {
                     labelled += 1;
-                    right += usize::from(*p == r.place);
+                    right += usize::from(*p == r.recognition.place);
                     format!("  truth {p}")
                 }
                 None => String::new(),
@@ -152,15 +215,28 @@ pub fn run(args: &RecognizeArgs) -> Result<()> {
     };
     let env = load_environment(env_path)?;
     let site = args.site.resolve(&env, env_path, &settings)?;
-    let (grid, positions) = simulate_site(&env, &settings, args.sim.seed, &site)?;
-    let r = recognise(&grid)?;
-    println!("{}", line(&r));
-    let truth = site.truth(&env, positions[0]);
+    let (grid, plan) = simulate_site(&env, &settings, args.sim.seed, &site)?;
+    let a = recognise(&grid)?;
+    println!("{}", line(&a));
+    let first = plan.positions[0];
+    let truth = site.truth(&env, first);
+    // The library takes its cases as world-aligned, so the true correction is −e.
+    let heading = match a.heading_correction_deg {
+        Some(h) if settings.has_heading() => format!(
+            "  compass error {:+.1}°  heading error {:.1}°",
+            plan.compass_error_deg,
+            heading_error_deg(h, 0.0, plan.compass_error_deg)
+        ),
+        _ if plan.compass_error_deg != 0.0 => {
+            format!("  compass error {:+.1}°", plan.compass_error_deg)
+        }
+        _ => String::new(),
+    };
     println!(
-        "truth {truth}  position ({:.3}, {:.3}) m  error {:.3} m",
-        positions[0].x,
-        positions[0].y,
-        positions[0].distance(r.estimated_position)
+        "truth {truth}  position ({:.3}, {:.3}) m  error {:.3} m{heading}",
+        first.x,
+        first.y,
+        first.distance(a.recognition.estimated_position)
     );
     Ok(())
 }
