@@ -22,7 +22,8 @@ pub struct LabelledCase {
     pub place: usize,
     /// Every position the robot scanned from (one or two); the first is the case's position.
     pub scan_positions: Vec<Point2>,
-    /// The grid (in the robot's believed frame) and its readings (world frame).
+    /// The grid and its readings, both as the robot records them: in its believed frame (the
+    /// world frame for a perfect compass).
     pub case: SensedCase,
     /// The compass error the grid was built with, degrees (0 for a perfect compass).
     pub compass_error_deg: f64,
@@ -73,7 +74,7 @@ pub fn simulate_case(
     let grid = plan.grid(settings, &readings)?;
     Ok(LabelledCase {
         place: label,
-        case: SensedCase::new(grid, readings)?,
+        case: SensedCase::new(grid, plan.believed(&readings)?.into_owned())?,
         compass_error_deg: plan.compass_error_deg,
         scan_positions: plan.positions,
     })
