@@ -143,20 +143,27 @@ impl MatrixKey {
 /// Everything a condition's rows depend on, hashed (SHA-256, first 16 hex digits): the
 /// environment's identity and bytes, the checked settings, the seed and this build's version.
 /// A rerun after any edit gets another fingerprint, so stale partial results are never reused.
+/// `records_heading` (the study records heading errors, which depends on its other conditions)
+/// adds a part only when true, so the fingerprints of studies without a heading are unchanged.
 pub fn condition_fingerprint(
     environment: &str,
     environment_bytes: &[u8],
     settings: &CheckedSettings,
     seed: u64,
+    records_heading: bool,
 ) -> String {
     let mut h = Sha256::new();
+    let heading: &[u8] = if records_heading { b"heading" } else { b"" };
     for part in [
         environment.as_bytes(),
         environment_bytes,
         canonical(settings).as_bytes(),
         seed.to_string().as_bytes(),
         env!("CARGO_PKG_VERSION").as_bytes(),
-    ] {
+    ]
+    .into_iter()
+    .chain((!heading.is_empty()).then_some(heading))
+    {
         h.update((part.len() as u64).to_le_bytes());
         h.update(part);
     }
@@ -225,16 +232,17 @@ mod tests {
     #[test]
     fn fingerprints_change_with_any_input_and_are_stable() {
         let s = checked(&Settings::default());
-        let f = condition_fingerprint("e.toml", b"walls", &s, 1);
+        let f = condition_fingerprint("e.toml", b"walls", &s, 1, false);
         assert_eq!(f.len(), 16);
-        assert_eq!(f, condition_fingerprint("e.toml", b"walls", &s, 1));
-        assert_ne!(f, condition_fingerprint("e.toml", b"wall", &s, 1));
-        assert_ne!(f, condition_fingerprint("e.toml", b"walls", &s, 2));
+        assert_eq!(f, condition_fingerprint("e.toml", b"walls", &s, 1, false));
+        assert_ne!(f, condition_fingerprint("e.toml", b"wall", &s, 1, false));
+        assert_ne!(f, condition_fingerprint("e.toml", b"walls", &s, 2, false));
+        assert_ne!(f, condition_fingerprint("e.toml", b"walls", &s, 1, true));
         let mut other = Settings::default();
         other.protocol.runs = 399;
         assert_ne!(
             f,
-            condition_fingerprint("e.toml", b"walls", &checked(&other), 1)
+            condition_fingerprint("e.toml", b"walls", &checked(&other), 1, false)
         );
     }
 }

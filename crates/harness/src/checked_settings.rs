@@ -87,8 +87,8 @@ impl SimulationSettings {
     }
 
     /// Whether the condition has a heading to estimate: the compass errs or registration
-    /// searches rotations. Otherwise every heading error is exactly 0 and the protocol records
-    /// none (so studies without a compass keep their rows).
+    /// searches rotations. Otherwise every heading error is exactly 0 (see
+    /// [`Experiment::records_heading`](crate::Experiment::records_heading)).
     pub fn has_heading(&self) -> bool {
         self.robot.compass_error_deg > 0.0 || !self.rotations().is_off()
     }

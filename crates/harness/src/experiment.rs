@@ -400,6 +400,14 @@ impl Experiment {
         &self.file.name
     }
 
+    /// Whether the study records heading errors: some condition has a heading to estimate
+    /// ([`SimulationSettings::has_heading`](crate::SimulationSettings::has_heading)). Then
+    /// every condition records them, 0 where the compass is perfect and no rotation is searched;
+    /// otherwise none does, and the study's rows are those of the paper's protocol.
+    pub fn records_heading(&self) -> bool {
+        self.conditions.iter().any(|c| c.settings.has_heading())
+    }
+
     /// The sweep keys, in axis order.
     pub fn sweep_keys(&self) -> Vec<String> {
         self.file.sweep.iter().map(|a| a.key.clone()).collect()

@@ -28,8 +28,8 @@ pub enum Measure {
     /// their true place: `|θ̂ − (e_case − e_test)|` (wrapped to `[0, 180]`), where θ̂ is the
     /// rotation of the winning registration (0 when no rotation is searched) and `e_case`,
     /// `e_test` are the compass errors the winning case's and the test grid's grids were built
-    /// with. Recorded only when the condition has a heading to estimate (compass error or a
-    /// rotation search); otherwise it is exactly 0 and the CSV has no rows of it.
+    /// with. Recorded only in studies where some condition has a heading to estimate (compass
+    /// error or a rotation search); elsewhere it is exactly 0 and the CSV has no rows of it.
     HeadingErrorDeg,
     /// Per-run accuracy averaged over the whole curve (1 … n_train stored cases): the normalised
     /// area under the learning curve. One row per condition, at the largest n_train.

@@ -127,15 +127,23 @@ pub fn with_pooled_rows(mut rows: Vec<CurveRow>) -> Vec<CurveRow> {
     rows
 }
 
-/// The fingerprint of each condition of an experiment (environment, settings, seed, version):
-/// the key of its saved partial results.
+/// The fingerprint of each condition of an experiment (environment, settings, seed, version,
+/// and whether the study records heading errors): the key of its saved partial results.
 pub fn condition_fingerprints(exp: &Experiment) -> Result<Vec<String>> {
     let env_bytes = exp.environment.fingerprint_bytes()?;
     let env_name = exp.environment.to_string();
     Ok(exp
         .conditions
         .iter()
-        .map(|c| condition_fingerprint(&env_name, &env_bytes, &c.settings, exp.file.seed))
+        .map(|c| {
+            condition_fingerprint(
+                &env_name,
+                &env_bytes,
+                &c.settings,
+                exp.file.seed,
+                exp.records_heading(),
+            )
+        })
         .collect())
 }
 
@@ -345,8 +353,7 @@ impl StudyRunner {
             c.settings.protocol(),
             dataset_seed(exp.file.seed, d),
             &|t, s| *matrix.get(t, s),
-            c.settings
-                .has_heading()
+            exp.records_heading()
                 .then_some(&heading as &dyn Fn(usize, usize) -> f64),
         );
         Ok(curve_rows(&curve, d))
