@@ -52,8 +52,10 @@ pub(crate) fn describe(key: &str, value: &str, scans_per_position: Option<usize>
         },
         ("grid.cell_m", _) => format!("{value} m cells"),
         ("robot.compass_error_deg", Some(0)) => "perfect compass".into(),
+        ("robot.compass_error_deg", Some(n)) => format!("compass error up to ±{n}°"),
         ("robot.compass_error_deg", _) => format!("compass error up to ±{value}°"),
         ("learner.rotation_window_deg", Some(0)) => "no rotation search".into(),
+        ("learner.rotation_window_deg", Some(n)) => format!("rotation search ±{n}°"),
         ("learner.rotation_window_deg", _) => format!("rotation search ±{value}°"),
         ("learner.tau", _) => format!("τ = {value}"),
         ("learner.metric", _) => match value {
@@ -115,8 +117,12 @@ mod tests {
             "no rotation search"
         );
         assert_eq!(
-            describe("learner.rotation_window_deg", "25", None),
+            describe("learner.rotation_window_deg", "25.0", None),
             "rotation search ±25°"
+        );
+        assert_eq!(
+            describe("learner.rotation_window_deg", "2.5", None),
+            "rotation search ±2.5°"
         );
         assert_eq!(
             describe("robot.radius_m", "0.3", None),
