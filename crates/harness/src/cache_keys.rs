@@ -116,6 +116,8 @@ pub struct MatrixKey {
     pub metric: MetricKey,
     /// The registration window.
     pub window: RegistrationWindow,
+    /// The rotations searched: window and step (`f64` bits).
+    pub rotation_bits: [u64; 2],
 }
 
 impl MatrixKey {
@@ -125,7 +127,22 @@ impl MatrixKey {
             dataset,
             metric: settings.metric().into(),
             window: settings.window(),
+            rotation_bits: {
+                let r = settings.rotations();
+                [
+                    r.rotation_window_deg.to_bits(),
+                    r.rotation_step_deg.to_bits(),
+                ]
+            },
         }
+    }
+
+    /// Whether `other` registers with the same metric, window and rotations (its dataset may
+    /// differ).
+    pub fn same_registration(&self, other: &MatrixKey) -> bool {
+        self.metric == other.metric
+            && self.window == other.window
+            && self.rotation_bits == other.rotation_bits
     }
 }
 
@@ -133,15 +150,19 @@ impl MatrixKey {
 /// environment's identity and bytes, the checked settings, the seed and this build's version,
 /// and the method of a baselines study's condition (its canonical parameters).
 /// A rerun after any edit gets another fingerprint, so stale partial results are never reused.
+/// `records_heading` (the study records heading errors, which depends on its other conditions)
+/// adds a part only when true, so the fingerprints of studies without a heading are unchanged.
 pub fn condition_fingerprint(
     environment: &str,
     environment_bytes: &[u8],
     settings: &CheckedSettings,
     seed: u64,
     method: Option<&RecognizerSpec>,
+    records_heading: bool,
 ) -> String {
     let mut h = Sha256::new();
     let method = method.map(canonical);
+    let heading: &[u8] = if records_heading { b"heading" } else { b"" };
     for part in [
         environment.as_bytes(),
         environment_bytes,
@@ -151,6 +172,7 @@ pub fn condition_fingerprint(
     ]
     .into_iter()
     .chain(method.as_deref().map(str::as_bytes))
+    .chain((!heading.is_empty()).then_some(heading))
     {
         h.update((part.len() as u64).to_le_bytes());
         h.update(part);
@@ -194,22 +216,60 @@ mod tests {
     }
 
     #[test]
+    fn the_compass_changes_the_dataset_and_the_rotations_the_matrix() {
+        let a = Settings::default();
+        let key = |s: &Settings| DatasetKey::new("e.toml", &checked(s), 1);
+        let mut compass = a.clone();
+        compass.robot.compass_error_deg = 5.0;
+        assert_ne!(key(&a), key(&compass));
+        let mut gaussian = compass.clone();
+        gaussian.robot.compass_error_model = placelearn_sim::ErrorModel::Gaussian;
+        assert_ne!(key(&compass), key(&gaussian));
+        let mut rotated = a.clone();
+        rotated.learner.rotation_window_deg = 10.0;
+        assert_eq!(key(&a), key(&rotated));
+        let (ma, mr) = (
+            MatrixKey::new(key(&a), &checked(&a)),
+            MatrixKey::new(key(&rotated), &checked(&rotated)),
+        );
+        assert!(!ma.same_registration(&mr));
+        let mut step = rotated.clone();
+        step.learner.rotation_step_deg = 2.5;
+        assert!(!mr.same_registration(&MatrixKey::new(key(&step), &checked(&step))));
+        assert!(ma.same_registration(&ma.clone()));
+    }
+
+    #[test]
     fn fingerprints_change_with_any_input_and_are_stable() {
         let s = checked(&Settings::default());
-        let f = condition_fingerprint("e.toml", b"walls", &s, 1, None);
+        let f = condition_fingerprint("e.toml", b"walls", &s, 1, None, false);
         assert_eq!(f.len(), 16);
-        assert_eq!(f, condition_fingerprint("e.toml", b"walls", &s, 1, None));
-        assert_ne!(f, condition_fingerprint("e.toml", b"wall", &s, 1, None));
-        assert_ne!(f, condition_fingerprint("e.toml", b"walls", &s, 2, None));
+        assert_eq!(
+            f,
+            condition_fingerprint("e.toml", b"walls", &s, 1, None, false)
+        );
+        assert_ne!(
+            f,
+            condition_fingerprint("e.toml", b"wall", &s, 1, None, false)
+        );
+        assert_ne!(
+            f,
+            condition_fingerprint("e.toml", b"walls", &s, 2, None, false)
+        );
+        assert_ne!(
+            f,
+            condition_fingerprint("e.toml", b"walls", &s, 1, None, true)
+        );
         let mut other = Settings::default();
         other.protocol.runs = 399;
         assert_ne!(
             f,
-            condition_fingerprint("e.toml", b"walls", &checked(&other), 1, None)
+            condition_fingerprint("e.toml", b"walls", &checked(&other), 1, None, false)
         );
         let elden: RecognizerSpec = toml::from_str("kind = \"elden\"").unwrap();
         let sc: RecognizerSpec = toml::from_str("kind = \"scan-context\"").unwrap();
-        let with = |m: &RecognizerSpec| condition_fingerprint("e.toml", b"walls", &s, 1, Some(m));
+        let with =
+            |m: &RecognizerSpec| condition_fingerprint("e.toml", b"walls", &s, 1, Some(m), false);
         assert_ne!(f, with(&elden));
         assert_ne!(with(&elden), with(&sc));
         assert_eq!(with(&sc), with(&sc));

@@ -31,6 +31,7 @@ mod error;
 mod experiment;
 pub mod figures;
 mod generated_building_file;
+mod key_lines;
 mod map_environment_file;
 mod measure;
 mod method_answers;
@@ -86,8 +87,9 @@ pub use method_specs::{Method, MethodTable, method_of_kind, parse_methods};
 pub use occupancy_map_file::{MapYaml, load_occupancy_map, parse_map_yaml};
 pub use places_file::{FoundPlaces, find_places, write_automatic_places};
 pub use protocol::{
-    Answer, LearningCurve, PointStats, RunAnswers, TestAnswers, partition, recognition_trace,
-    run_protocol, run_protocol_answers, subsets,
+    Answer, HeadingLookup, LearningCurve, PointStats, RunAnswers, TestAnswers,
+    angle_difference_deg, heading_error_deg, partition, recognition_trace, run_protocol,
+    run_protocol_answers, run_protocol_with_heading, subsets,
 };
 pub use raster_file::{read_label_image, read_map_image};
 pub use recognition_timing::{RecognitionTiming, time_recognitions};

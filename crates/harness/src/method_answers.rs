@@ -176,6 +176,7 @@ impl MethodAnswers {
         TestAnswers {
             answers,
             true_place,
+            heading_error: Vec::new(),
         }
     }
 

@@ -128,6 +128,10 @@ pub struct TestAnswers {
     /// cases of the test grid's own place compete (`None` until one is stored). Empty when the
     /// method gives no such estimate.
     pub true_place: Vec<Option<Point2>>,
+    /// `heading_error[k]`: the heading error ([`heading_error_deg`]) of the answer after
+    /// `k + 1` stored cases when it is correct and the learner estimates a heading; empty when
+    /// the method estimates none.
+    pub heading_error: Vec<Option<f64>>,
 }
 
 /// The answers of one run: `answers(test, train)` gives, for each test grid in `test` order,
@@ -145,6 +149,8 @@ struct RunSums {
     correct_error: Vec<(f64, usize)>,
     wrong_error: Vec<(f64, usize)>,
     true_place_error: Vec<(f64, usize)>,
+    /// (sum, count) of the heading error over correctly recognised test grids.
+    heading_error: Vec<(f64, usize)>,
 }
 
 impl RunSums {
@@ -155,6 +161,7 @@ impl RunSums {
             correct_error: vec![(0.0, 0); n],
             wrong_error: vec![(0.0, 0); n],
             true_place_error: vec![(0.0, 0); n],
+            heading_error: vec![(0.0, 0); n],
         }
     }
 }
@@ -171,20 +178,56 @@ fn push_mean(stats: &mut RunningStats, (sum, count): (f64, usize)) {
     }
 }
 
-/// Runs the protocol with the paper's learner. `register(test, stored)` gives the registration
-/// of dataset grid `test` against stored grid `stored` (a lookup into a [`crate::ScoreMatrix`],
-/// or a fresh computation).
-///
-/// After each stored case every test grid is recognised by [`recognition_trace`]; the estimated
-/// position is the learner's [`estimated_position`]; the true-place estimate is the same rule
-/// restricted to the test grid's own place's stored cases. The rest is
-/// [`run_protocol_answers`].
+/// `|a − b|` for two angles in degrees, wrapped to `[0, 180]`.
+pub fn angle_difference_deg(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(360.0);
+    d.min(360.0 - d)
+}
+
+/// The heading error of a correct recognition ([`Measure::HeadingErrorDeg`]): the estimated
+/// heading correction against the true one, `e_case − e_test` (the compass errors the winning
+/// case's and the test grid's grids were built with).
+pub fn heading_error_deg(
+    estimated_correction_deg: f64,
+    case_error_deg: f64,
+    test_error_deg: f64,
+) -> f64 {
+    angle_difference_deg(estimated_correction_deg, case_error_deg - test_error_deg)
+}
+
+/// A registration's heading correction, degrees: `heading(test, stored)`.
+pub type HeadingLookup<'a> = &'a (dyn Fn(usize, usize) -> f64 + Sync);
+
+/// Runs the protocol with no heading to estimate (a perfect compass, translation-only
+/// registration): [`run_protocol_with_heading`] without heading errors.
 pub fn run_protocol(
     dataset: &Dataset,
     geometry: &GridGeometry,
     protocol: &CheckedProtocol,
     seed: u64,
     register: &(dyn Fn(usize, usize) -> Registration + Sync),
+) -> LearningCurve {
+    run_protocol_with_heading(dataset, geometry, protocol, seed, register, None)
+}
+
+/// Runs the protocol with the paper's learner. `register(test, stored)` gives the registration
+/// of dataset grid `test` against stored grid `stored` (a lookup into a [`crate::ScoreMatrix`],
+/// or a fresh computation).
+///
+/// After each stored case every test grid is recognised by [`recognition_trace`]; the estimated
+/// position is the learner's [`estimated_position`]; the true-place estimate is the same rule
+/// restricted to the test grid's own place's stored cases. With `heading = Some(h)`,
+/// `h(test, stored)` is the heading correction of that registration (degrees; 0 when no
+/// rotation is searched) and the curve also records the heading error of the correctly
+/// recognised test grids ([`heading_error_deg`]); the position estimate is the same rule, with
+/// the shift of the rotated registration. The rest is [`run_protocol_answers`].
+pub fn run_protocol_with_heading(
+    dataset: &Dataset,
+    geometry: &GridGeometry,
+    protocol: &CheckedProtocol,
+    seed: u64,
+    register: &(dyn Fn(usize, usize) -> Registration + Sync),
+    heading: Option<HeadingLookup<'_>>,
 ) -> LearningCurve {
     let answers = |test: &[usize], train: &[usize]| {
         let answered: Vec<TestAnswers> = test
@@ -211,12 +254,26 @@ pub fn run_protocol(
                         own_place.best().and_then(|(w, r)| answer(w, r).position)
                     })
                     .collect();
-                TestAnswers {
-                    answers: recognition_trace(&offers)
+                let trace = recognition_trace(&offers);
+                let heading_error = match heading {
+                    Some(h) => trace
                         .iter()
-                        .map(|(w, r)| answer(*w, r))
+                        .map(|(w, _)| {
+                            (dataset.grids[*w].place == truth).then(|| {
+                                heading_error_deg(
+                                    h(t, *w),
+                                    dataset.grids[*w].compass_error_deg,
+                                    dataset.grids[t].compass_error_deg,
+                                )
+                            })
+                        })
                         .collect(),
+                    None => Vec::new(),
+                };
+                TestAnswers {
+                    answers: trace.iter().map(|(w, r)| answer(*w, r)).collect(),
                     true_place,
+                    heading_error,
                 }
             })
             .collect();
@@ -288,6 +345,11 @@ pub fn run_protocol_answers<E: Send>(
                         add(&mut sums.true_place_error[k], error);
                     }
                 }
+                for (k, e) in test_answers.heading_error.iter().enumerate() {
+                    if let Some(e) = e {
+                        add(&mut sums.heading_error[k], *e);
+                    }
+                }
                 let nearest = train
                     .iter()
                     .filter(|&&j| dataset.grids[j].place == truth.place)
@@ -300,12 +362,13 @@ pub fn run_protocol_answers<E: Send>(
             }
             let n_test = test.len() as f64;
             for (k, point) in points.iter_mut().enumerate() {
-                let [acc, err, err_right, err_wrong, err_true] = &mut point.measures;
+                let [acc, err, err_right, err_wrong, err_true, heading] = &mut point.measures;
                 acc.push(sums.correct[k] as f64 / n_test);
                 push_mean(err, sums.error[k]);
                 push_mean(err_right, sums.correct_error[k]);
                 push_mean(err_wrong, sums.wrong_error[k]);
                 push_mean(err_true, sums.true_place_error[k]);
+                push_mean(heading, sums.heading_error[k]);
             }
             let total: usize = sums.correct.iter().sum();
             accuracy_area.push(total as f64 / (n_test * n_train as f64));
@@ -382,5 +445,16 @@ mod unbiased_partitions {
             (rate - expected).abs() < 0.005,
             "rate {rate}, expected {expected}"
         );
+    }
+
+    #[test]
+    fn angle_differences_wrap_to_half_a_turn() {
+        assert_eq!(angle_difference_deg(10.0, 4.0), 6.0);
+        assert_eq!(angle_difference_deg(-3.0, 4.0), 7.0);
+        assert_eq!(angle_difference_deg(179.0, -179.0), 2.0);
+        assert_eq!(angle_difference_deg(90.0, -90.0), 180.0);
+        // The true correction of a case built with error 2 against a test grid built with 7.
+        assert_eq!(heading_error_deg(-5.0, 2.0, 7.0), 0.0);
+        assert_eq!(heading_error_deg(0.0, 2.0, 7.0), 5.0);
     }
 }

@@ -23,8 +23,11 @@ pub struct LabelledCase {
     pub place: usize,
     /// Every position the robot scanned from (one or two); the first is the case's position.
     pub scan_positions: Vec<Point2>,
-    /// The grid and its readings (world frame).
+    /// The grid and its readings, both as the robot records them: in its believed frame (the
+    /// world frame for a perfect compass).
     pub case: SensedCase,
+    /// The compass error the grid was built with, degrees (0 for a perfect compass).
+    pub compass_error_deg: f64,
 }
 
 /// Labelled cases, `grids_per_place` per place, place-major (the order of [`Dataset`]).
@@ -50,6 +53,7 @@ impl SensedDataset {
                     position: c.case.position(),
                     scan_positions: c.scan_positions.clone(),
                     grid: c.case.grid().clone(),
+                    compass_error_deg: c.compass_error_deg,
                 })
                 .collect(),
         }
@@ -71,8 +75,9 @@ pub fn simulate_case(
     let grid = plan.grid(settings, &readings)?;
     Ok(LabelledCase {
         place: label,
+        case: SensedCase::new(grid, plan.believed(&readings)?.into_owned())?,
+        compass_error_deg: plan.compass_error_deg,
         scan_positions: plan.positions,
-        case: SensedCase::new(grid, readings)?,
     })
 }
 
@@ -118,8 +123,9 @@ pub fn build_sensed_dataset_sharing(
             progress.advance(1);
             Ok(LabelledCase {
                 place: label,
+                case: SensedCase::new(grid, plan.believed(&readings)?.into_owned())?,
+                compass_error_deg: plan.compass_error_deg,
                 scan_positions: plan.positions,
-                case: SensedCase::new(grid, readings)?,
             })
         })
         .collect::<Result<Vec<_>>>();

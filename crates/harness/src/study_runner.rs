@@ -11,7 +11,7 @@ use crate::experiment::{Condition, Experiment, StudyKind};
 use crate::method_answers::MethodAnswers;
 use crate::progress::Progress;
 use crate::progress::Silent;
-use crate::protocol::{run_protocol, run_protocol_answers};
+use crate::protocol::{run_protocol, run_protocol_answers, run_protocol_with_heading};
 use crate::results::{ConditionRows, CurveRow, StudyTable, curve_rows, pooled_rows};
 use crate::score_matrix::ScoreMatrix;
 use crate::seeds::dataset_seed;
@@ -143,8 +143,8 @@ pub fn with_pooled_rows(mut rows: Vec<CurveRow>) -> Vec<CurveRow> {
     rows
 }
 
-/// The fingerprint of each condition of an experiment (environment, settings, seed, version):
-/// the key of its saved partial results.
+/// The fingerprint of each condition of an experiment (environment, settings, seed, version,
+/// and whether the study records heading errors): the key of its saved partial results.
 pub fn condition_fingerprints(exp: &Experiment) -> Result<Vec<String>> {
     let env_bytes = exp.environment.fingerprint_bytes()?;
     let env_name = exp.environment.to_string();
@@ -153,7 +153,14 @@ pub fn condition_fingerprints(exp: &Experiment) -> Result<Vec<String>> {
         .iter()
         .map(|c| {
             let method = c.method.as_ref().map(|m| &m.spec);
-            condition_fingerprint(&env_name, &env_bytes, &c.settings, exp.file.seed, method)
+            condition_fingerprint(
+                &env_name,
+                &env_bytes,
+                &c.settings,
+                exp.file.seed,
+                method,
+                exp.records_heading(),
+            )
         })
         .collect())
 }
@@ -337,25 +344,26 @@ impl StudyRunner {
     ) -> Result<(Arc<Dataset>, Arc<ScoreMatrix>)> {
         let (dataset_key, dataset) = self.dataset(exp, c, d, progress)?;
         let key = MatrixKey {
-            dataset: dataset_key,
             metric: metric.into(),
-            window: c.settings.window(),
+            ..MatrixKey::new(dataset_key, &c.settings)
         };
         if let Some(m) = self.matrices.get(&key) {
             return Ok((dataset, m.clone()));
         }
-        let bigger = self.matrices.iter().find(|(k, _)| {
-            k.metric == key.metric && k.window == key.window && key.dataset.is_prefix_of(&k.dataset)
-        });
+        let bigger = self
+            .matrices
+            .iter()
+            .find(|(k, _)| k.same_registration(&key) && key.dataset.is_prefix_of(&k.dataset));
         if let Some((_, m)) = bigger {
             let m = Arc::new(m.prefix(dataset.grids.len()));
             self.matrices.insert(key, m.clone());
             return Ok((dataset, m));
         }
-        let m = Arc::new(ScoreMatrix::compute(
+        let m = Arc::new(ScoreMatrix::compute_rotated(
             &dataset,
             metric,
             c.settings.window(),
+            c.settings.rotations(),
             progress,
         )?);
         self.matrices.insert(key, m.clone());
@@ -443,12 +451,15 @@ impl StudyRunner {
         d: usize,
     ) -> Result<Vec<CurveRow>> {
         let (dataset, matrix) = self.matrix(exp, c, d, &Silent)?;
-        let curve = run_protocol(
+        let heading = |t, s| matrix.heading_correction_deg(t, s);
+        let curve = run_protocol_with_heading(
             &dataset,
             &c.settings.geometry(),
             c.settings.protocol(),
             dataset_seed(exp.file.seed, d),
             &|t, s| *matrix.get(t, s),
+            exp.records_heading()
+                .then_some(&heading as &(dyn Fn(usize, usize) -> f64 + Sync)),
         );
         Ok(curve_rows(&curve, d))
     }

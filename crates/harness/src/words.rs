@@ -55,6 +55,12 @@ pub(crate) fn describe(key: &str, value: &str, scans_per_position: Option<usize>
             other => format!("far echoes: {other}"),
         },
         ("grid.cell_m", _) => format!("{value} m cells"),
+        ("robot.compass_error_deg", Some(0)) => "perfect compass".into(),
+        ("robot.compass_error_deg", Some(n)) => format!("compass error up to ±{n}°"),
+        ("robot.compass_error_deg", _) => format!("compass error up to ±{value}°"),
+        ("learner.rotation_window_deg", Some(0)) => "no rotation search".into(),
+        ("learner.rotation_window_deg", Some(n)) => format!("rotation search ±{n}°"),
+        ("learner.rotation_window_deg", _) => format!("rotation search ±{value}°"),
         ("learner.tau", _) => format!("τ = {value}"),
         ("learner.mb_log_base", _) => format!("log base {value}"),
         ("learner.metric", _) => match value {
@@ -132,6 +138,8 @@ pub(crate) fn axis_title(key: &str) -> String {
         "learner.tau" => "Confidence threshold τ".into(),
         "learner.mb_log_base" => "Base of the Moravec/Blackwell logarithm".into(),
         "grid.clamp_log_odds" => "Log-odds clamp".into(),
+        "robot.compass_error_deg" => "Compass error (degrees, largest of a uniform error)".into(),
+        "learner.rotation_window_deg" => "Rotations searched either way (degrees)".into(),
         other => other.into(),
     }
 }
@@ -158,6 +166,26 @@ mod tests {
         assert_eq!(
             describe("learner.metric", "moravec-blackwell", None),
             "Moravec/Blackwell"
+        );
+        assert_eq!(
+            describe("robot.compass_error_deg", "0.0", None),
+            "perfect compass"
+        );
+        assert_eq!(
+            describe("robot.compass_error_deg", "10", None),
+            "compass error up to ±10°"
+        );
+        assert_eq!(
+            describe("learner.rotation_window_deg", "0", None),
+            "no rotation search"
+        );
+        assert_eq!(
+            describe("learner.rotation_window_deg", "25.0", None),
+            "rotation search ±25°"
+        );
+        assert_eq!(
+            describe("learner.rotation_window_deg", "2.5", None),
+            "rotation search ±2.5°"
         );
         assert_eq!(
             describe("robot.radius_m", "0.3", None),
