@@ -35,6 +35,7 @@ mod contour;
 mod environment;
 mod environment_spec;
 mod error;
+mod free_space;
 mod map_environment;
 mod occupancy_map;
 mod place_labels;
@@ -51,6 +52,7 @@ pub use environment_spec::{
     EnvironmentSpec, PlaceSpec, PointSpec, RectSpec, RegularSpec, ShapeSpec, WallSpec,
 };
 pub use error::SimError;
+pub use free_space::{FreeSpace, MAX_FREE_SPACE_CELLS};
 pub use map_environment::{MapGeometryOptions, has_free_pixel, map_environment, map_wall_rings};
 pub use occupancy_map::{
     MAX_MAP_PIXELS, MapImage, MapMetadata, MapMode, Occupancy, OccupancyMap, PixelChannels,
