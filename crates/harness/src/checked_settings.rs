@@ -4,6 +4,7 @@
 
 use crate::settings::{LearnerSettings, ProtocolSettings, Settings};
 use crate::settings_error::{InTable, SettingsError};
+use crate::tour_settings::{TourSettings, UnsupervisedSettings};
 use placelearn_grid::{GridGeometry, SensingStrategy, SensorModel};
 use placelearn_learner::{Metric, RegistrationWindow};
 use placelearn_sim::{RobotSpec, SonarParams};
@@ -115,6 +116,8 @@ impl CheckedProtocol {
 pub struct CheckedSettings {
     simulation: SimulationSettings,
     protocol: CheckedProtocol,
+    tour: TourSettings,
+    unsupervised: UnsupervisedSettings,
 }
 
 impl CheckedSettings {
@@ -125,6 +128,14 @@ impl CheckedSettings {
     /// The protocol.
     pub fn protocol(&self) -> &CheckedProtocol {
         &self.protocol
+    }
+    /// The tour (studies of `kind = "unsupervised"`).
+    pub fn tour(&self) -> &TourSettings {
+        &self.tour
+    }
+    /// Unsupervised place learning (studies of `kind = "unsupervised"`).
+    pub fn unsupervised(&self) -> &UnsupervisedSettings {
+        &self.unsupervised
     }
 }
 
@@ -275,9 +286,13 @@ impl Settings {
                 limit_mib: MAX_DATASET_MIB,
             });
         }
+        self.tour.check()?;
+        self.unsupervised.check()?;
         Ok(CheckedSettings {
             simulation,
             protocol: CheckedProtocol(p),
+            tour: self.tour,
+            unsupervised: self.unsupervised,
         })
     }
 }

@@ -56,6 +56,8 @@ mod study_runner;
 mod study_summary;
 mod synthetic_library;
 mod toml_file;
+mod tour;
+mod tour_settings;
 mod words;
 
 pub use atomic_file::write_atomic;
@@ -111,3 +113,5 @@ pub use study_runner::{
 pub use study_summary::{ConditionSummary, condition_words, summarise};
 pub use synthetic_library::{MAX_SHIFT_CELLS as SYNTHETIC_MAX_SHIFT_CELLS, perturbed_copies};
 pub use toml_file::{load_toml, parse_toml};
+pub use tour::{Tour, TourStop, simulate_tour};
+pub use tour_settings::{MAX_TOUR_STOPS, TourSettings, UnsupervisedSettings};

@@ -16,6 +16,12 @@ pub const STREAM_PLACE_CHECK: u64 = 4;
 pub const STREAM_DATASET: u64 = 5;
 /// Stream tag: the places a dataset draws when the protocol gives a place count.
 pub const STREAM_PLACE_CHOICE: u64 = 6;
+/// Stream tag: the route and stop poses of a tour (with the tour's index).
+pub const STREAM_TOUR: u64 = 7;
+/// Stream tag: the sonar noise of a tour's stops (with the tour's index and the stop).
+pub const STREAM_TOUR_NOISE: u64 = 8;
+/// Stream tag: the odometry errors of a tour (with the tour's index).
+pub const STREAM_TOUR_ODOMETRY: u64 = 9;
 
 /// The seed of dataset `d` of a study with seed `study_seed`: every grid of the dataset (its
 /// positions, headings and noise) and every partition of its runs derive from it.

@@ -147,4 +147,8 @@ pub struct Settings {
     pub learner: LearnerSettings,
     /// Protocol.
     pub protocol: ProtocolSettings,
+    /// A tour through the environment (studies of `kind = "unsupervised"`).
+    pub tour: crate::tour_settings::TourSettings,
+    /// Unsupervised place learning (studies of `kind = "unsupervised"`).
+    pub unsupervised: crate::tour_settings::UnsupervisedSettings,
 }

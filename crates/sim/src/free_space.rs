@@ -248,7 +248,10 @@ mod tests {
             fs.path_length(Point2::new(2.0, 2.0), Point2::new(6.0, 2.0)),
             None
         );
-        assert!(fs.path_length(Point2::new(2.0, 2.0), Point2::new(1.0, 3.0)).is_some());
+        assert!(
+            fs.path_length(Point2::new(2.0, 2.0), Point2::new(1.0, 3.0))
+                .is_some()
+        );
         assert!(FreeSpace::new(&env, 0.229, 0.0).is_err());
     }
 }

@@ -63,4 +63,4 @@ pub use polygon::Polygon;
 pub use robot::RobotSpec;
 pub use room_segmentation::{RoomSegmentation, SegmentationParams, segment_rooms};
 pub use sampling::{MAX_SAMPLING_ATTEMPTS, sample_nearby_position, sample_position};
-pub use sonar::{ErrorModel, FarEcho, INCH_M, NoiseScope, SonarParams};
+pub use sonar::{ErrorModel, FarEcho, INCH_M, NoiseScope, SonarParams, standard_normal};
