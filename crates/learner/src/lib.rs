@@ -19,6 +19,10 @@
 //!   ternary match a branch and bound over rotations on top of the one over shifts), giving a
 //!   [`RotatedRegistration`] whose rotation is the heading correction;
 //!   [`PlaceLibrary::recognize_rotated`] adds position and heading estimates.
+//! - Without labels: [`UnsupervisedLearner`] starts a new place when the best match's
+//!   [normalised score](normalised_score) is below a threshold, links consecutive stops'
+//!   places in a [`TopologicalMap`] and, with expectations, first registers the expected
+//!   places' cases around their expected shift ([`register_ternary_around`]).
 //! - [`PlaceLibrary`] learns by storing cases and recognises by registered score; it saves to and
 //!   loads from a versioned binary format ([`library_format`]).
 //! - [`baselines`]: the methods it is compared with (ELDEN-style means and variances of raw
@@ -69,6 +73,7 @@ mod library_search;
 mod metric;
 mod moravec_blackwell;
 mod nearest_case;
+pub mod normalised_score;
 mod registration;
 mod rotated_grids;
 mod rotated_registration;
@@ -77,6 +82,9 @@ mod rotation_window;
 mod shift_tree;
 mod ternary;
 mod ternary_search;
+mod topological_map;
+mod unsupervised;
+mod window_around;
 
 pub use baselines::{PlaceGuess, PlaceRecognizer, RecognizerSpec, SensedCase};
 pub use cell_match::CellMatch;
@@ -100,3 +108,8 @@ pub use ternary::{
     DEFAULT_TAU, TernaryMatch, classify, classify_with_threshold, log_odds_threshold, validate_tau,
 };
 pub use ternary_search::{register_ternary, register_ternary_pair};
+pub use topological_map::{
+    GraphAttributes, MapEdge, NodeLink, NodeLinkLink, NodeLinkNode, TopologicalMap,
+};
+pub use unsupervised::{LearnedCase, StopOutcome, UnsupervisedLearner, UnsupervisedParams};
+pub use window_around::{WindowAround, register_ternary_around};
