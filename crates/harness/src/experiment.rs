@@ -106,6 +106,9 @@ pub enum StudyKind {
     /// cases after each stored case (the `protocol` table).
     #[default]
     LearningCurves,
+    /// Places learned without labels on a tour (the `tour` and `unsupervised` tables), with a
+    /// topological map and expectations, judged against the hidden true places.
+    Unsupervised,
 }
 
 /// A comparison the report states for a study: condition `a` against condition `b` (each

@@ -32,9 +32,11 @@ mod experiment;
 pub mod figures;
 mod generated_building_file;
 mod map_environment_file;
+mod map_json;
 mod measure;
 mod method_specs;
 mod occupancy_map_file;
+mod partition_scores;
 mod places_file;
 pub mod progress;
 mod protocol;
@@ -58,6 +60,7 @@ mod synthetic_library;
 mod toml_file;
 mod tour;
 mod tour_settings;
+mod unsupervised_study;
 mod words;
 
 pub use atomic_file::write_atomic;
@@ -80,9 +83,11 @@ pub use map_environment_file::{
     LabelsSpec, MapEnvironmentFile, SegmentationSpec, is_map_yaml, load_bare_map,
     load_map_environment, read_map_environment_file,
 };
+pub use map_json::{map_json, read_map_json};
 pub use measure::{Measure, NEAREST_BIN_EDGES_M, NEAREST_BINS, nearest_bin};
 pub use method_specs::{MethodTable, parse_methods};
 pub use occupancy_map_file::{MapYaml, load_occupancy_map, parse_map_yaml};
+pub use partition_scores::{adjusted_rand_index, majority_places, purity};
 pub use places_file::{FoundPlaces, find_places, write_automatic_places};
 pub use protocol::{
     LearningCurve, PointStats, partition, recognition_trace, run_protocol, subsets,
@@ -115,3 +120,7 @@ pub use synthetic_library::{MAX_SHIFT_CELLS as SYNTHETIC_MAX_SHIFT_CELLS, pertur
 pub use toml_file::{load_toml, parse_toml};
 pub use tour::{Tour, TourStop, simulate_tour};
 pub use tour_settings::{MAX_TOUR_STOPS, TourSettings, UnsupervisedSettings};
+pub use unsupervised_study::{
+    LEARNING_TOUR, TEST_TOUR, learn_tour, second_tour_accuracy, unsupervised_learner,
+    unsupervised_rows, unsupervised_table,
+};

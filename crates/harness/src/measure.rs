@@ -30,6 +30,27 @@ pub enum Measure {
     /// Accuracy after the last stored case of the test grids whose nearest stored case of their
     /// own place lies in distance bin `b` (see [`NEAREST_BIN_EDGES_M`]).
     AccuracyNearest(u8),
+    /// Unsupervised learning: number of places learned on the first tour.
+    PlacesFound,
+    /// Unsupervised learning: number of true places the first tour visited.
+    TruePlaces,
+    /// Unsupervised learning: purity of the learned places against the true ones.
+    Purity,
+    /// Unsupervised learning: adjusted Rand index of the learned places against the true ones.
+    AdjustedRand,
+    /// Unsupervised learning: the same with expectations.
+    AdjustedRandExpected,
+    /// Unsupervised learning: accuracy on a second tour, each learned place read as its
+    /// majority true place.
+    SecondTourAccuracy,
+    /// Unsupervised learning: registrations per stop without expectations.
+    RegistrationsPerStop,
+    /// Unsupervised learning: registrations per stop with expectations.
+    RegistrationsPerStopExpected,
+    /// Unsupervised learning: shifts searched per stop without expectations.
+    ShiftsPerStop,
+    /// Unsupervised learning: shifts searched per stop with expectations.
+    ShiftsPerStopExpected,
 }
 
 impl Measure {
@@ -42,12 +63,27 @@ impl Measure {
         Measure::PositionErrorTruePlaceM,
     ];
 
+    /// The measures of a study of `kind = "unsupervised"`, in CSV order.
+    pub const UNSUPERVISED: [Measure; 10] = [
+        Measure::PlacesFound,
+        Measure::TruePlaces,
+        Measure::Purity,
+        Measure::AdjustedRand,
+        Measure::AdjustedRandExpected,
+        Measure::SecondTourAccuracy,
+        Measure::RegistrationsPerStop,
+        Measure::RegistrationsPerStopExpected,
+        Measure::ShiftsPerStop,
+        Measure::ShiftsPerStopExpected,
+    ];
+
     /// Every measure.
     pub fn all() -> impl Iterator<Item = Measure> {
         Self::CURVE
             .into_iter()
             .chain([Measure::AccuracyArea])
             .chain((0..NEAREST_BINS as u8).map(Measure::AccuracyNearest))
+            .chain(Self::UNSUPERVISED)
     }
 
     /// The name used in CSV and experiment files.
@@ -66,6 +102,16 @@ impl Measure {
                     None => format!("accuracy_nearest_{lo:.1}m_up"),
                 }
             }
+            Measure::PlacesFound => "places_found".into(),
+            Measure::TruePlaces => "true_places".into(),
+            Measure::Purity => "purity".into(),
+            Measure::AdjustedRand => "ari".into(),
+            Measure::AdjustedRandExpected => "ari_expected".into(),
+            Measure::SecondTourAccuracy => "second_tour_accuracy".into(),
+            Measure::RegistrationsPerStop => "registrations_per_stop".into(),
+            Measure::RegistrationsPerStopExpected => "registrations_per_stop_expected".into(),
+            Measure::ShiftsPerStop => "shifts_per_stop".into(),
+            Measure::ShiftsPerStopExpected => "shifts_per_stop_expected".into(),
         }
     }
 
@@ -98,6 +144,18 @@ impl Measure {
                 (lo, Some(hi)) => format!("nearest same-place case {lo}–{hi} m away"),
                 (lo, None) => format!("nearest same-place case ≥ {lo} m away"),
             },
+            Measure::PlacesFound => "places found".into(),
+            Measure::TruePlaces => "true places".into(),
+            Measure::Purity => "purity".into(),
+            Measure::AdjustedRand => "adjusted Rand index".into(),
+            Measure::AdjustedRandExpected => "adjusted Rand index, with expectations".into(),
+            Measure::SecondTourAccuracy => "accuracy on a second tour".into(),
+            Measure::RegistrationsPerStop => "registrations per stop".into(),
+            Measure::RegistrationsPerStopExpected => {
+                "registrations per stop, with expectations".into()
+            }
+            Measure::ShiftsPerStop => "shifts searched per stop".into(),
+            Measure::ShiftsPerStopExpected => "shifts searched per stop, with expectations".into(),
         }
     }
 }

@@ -7,9 +7,11 @@
 use crate::atomic_file::write_atomic;
 use crate::claims::{Claim, ClaimCheck, Judgement, Verdict, evidence};
 use crate::error::Result;
+use crate::experiment::StudyKind;
 use crate::experiment::{Experiment, Scale};
 use crate::study_runner::StudyOutcome;
 use crate::study_summary::{headline, table};
+use crate::unsupervised_study::unsupervised_table;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -120,7 +122,10 @@ pub fn write_report(
             datasets(exp),
             exp.name()
         );
-        md.push_str(&table(exp, &o.results));
+        md.push_str(&match exp.file.kind {
+            StudyKind::LearningCurves => table(exp, &o.results),
+            StudyKind::Unsupervised => unsupervised_table(&o.results),
+        });
         md.push('\n');
         md.push_str(&figure_list(exp));
         md.push('\n');

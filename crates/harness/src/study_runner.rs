@@ -15,6 +15,8 @@ use crate::results::{ConditionRows, CurveRow, StudyTable, curve_rows, pooled_row
 use crate::score_matrix::ScoreMatrix;
 use crate::seeds::dataset_seed;
 use crate::simulation_cache::SimulationCache;
+use crate::tour::{Tour, simulate_tour};
+use crate::unsupervised_study::{LEARNING_TOUR, TEST_TOUR, unsupervised_rows};
 use placelearn_sim::Environment;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -88,6 +90,9 @@ pub struct StudyRunner {
     matrices: HashMap<MatrixKey, Arc<ScoreMatrix>>,
     /// Ray casts and first-position evidence shared by all datasets.
     simulation: SimulationCache,
+    /// Tours of unsupervised studies, by environment, grid-making settings, places, stops and
+    /// seed.
+    tours: HashMap<String, Arc<(Tour, Tour)>>,
 }
 
 impl std::fmt::Debug for StudyRunner {
@@ -325,7 +330,51 @@ impl StudyRunner {
     ) -> Result<Vec<CurveRow>> {
         match exp.file.kind {
             StudyKind::LearningCurves => self.learning_curve_rows(exp, c, d),
+            StudyKind::Unsupervised => self.unsupervised_rows(exp, c, d),
         }
+    }
+
+    /// The learning and test tours of dataset `d` of a condition, simulated once (conditions
+    /// that differ only in drift or in the learner share them).
+    pub fn tours(
+        &mut self,
+        exp: &Experiment,
+        c: &Condition,
+        d: usize,
+    ) -> Result<Arc<(Tour, Tour)>> {
+        let seed = dataset_seed(exp.file.seed, d);
+        let identity = exp.environment.identity(exp.file.seed, d);
+        let t = c.settings.tour();
+        let key = format!(
+            "{identity}|{}|{:?}|{}|{}|{seed}",
+            DatasetKey::new(&identity, &c.settings, seed).grid_making,
+            crate::dataset::dataset_places(c.settings.protocol(), seed),
+            t.stops,
+            t.raster_cell_m.to_bits(),
+        );
+        if let Some(t) = self.tours.get(&key) {
+            return Ok(t.clone());
+        }
+        let env = self.condition_environment(exp, c, d)?;
+        let places = crate::dataset::dataset_places(c.settings.protocol(), seed)
+            .iter()
+            .map(|name| env.place_index(name))
+            .collect::<std::result::Result<Vec<_>, _>>()?;
+        let tour = |index| simulate_tour(&env, &c.settings, t, &places, seed, index);
+        let tours = Arc::new((tour(LEARNING_TOUR)?, tour(TEST_TOUR)?));
+        self.tours.insert(key, tours.clone());
+        Ok(tours)
+    }
+
+    /// Unsupervised place learning inside dataset `d` of a condition.
+    fn unsupervised_rows(
+        &mut self,
+        exp: &Experiment,
+        c: &Condition,
+        d: usize,
+    ) -> Result<Vec<CurveRow>> {
+        let tours = self.tours(exp, c, d)?;
+        unsupervised_rows(&c.settings, &tours.0, &tours.1, d)
     }
 
     /// The paper's protocol inside dataset `d` of a condition.

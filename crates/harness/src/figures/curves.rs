@@ -85,7 +85,15 @@ pub(crate) fn measure_label(measure: Measure) -> &'static str {
     match measure {
         Measure::Accuracy | Measure::AccuracyNearest(_) => "Recognition accuracy",
         m if m.is_position_error() => "Error in estimated position (m)",
-        _ => "Mean accuracy over the curve",
+        Measure::AccuracyArea => "Mean accuracy over the curve",
+        Measure::PlacesFound | Measure::TruePlaces => "Number of places",
+        Measure::Purity => "Purity",
+        Measure::AdjustedRand | Measure::AdjustedRandExpected => "Adjusted Rand index",
+        Measure::SecondTourAccuracy => "Accuracy on a second tour",
+        Measure::RegistrationsPerStop | Measure::RegistrationsPerStopExpected => {
+            "Registrations per stop"
+        }
+        _ => "Shifts searched per stop",
     }
 }
 

@@ -11,10 +11,17 @@ use crate::results::CurveRow;
 use crate::study_runner::StudyResults;
 use crate::words::axis_title;
 
-/// The pooled row of `measure` after `n_train` cases.
+/// The pooled row of `measure` after `n_train` cases, or, for a measure without a row there
+/// (those of an unsupervised study, recorded once after the last stop), its pooled row of the
+/// largest `n_train`.
 fn pooled(rows: &[CurveRow], measure: Measure, n_train: usize) -> Option<&CurveRow> {
-    rows.iter()
-        .find(|r| r.dataset.is_none() && r.measure == measure && r.n_train == n_train)
+    let of_measure = || {
+        rows.iter()
+            .filter(move |r| r.dataset.is_none() && r.measure == measure)
+    };
+    of_measure()
+        .find(|r| r.n_train == n_train)
+        .or_else(|| of_measure().max_by_key(|r| r.n_train))
 }
 
 /// `spec.measure` after the last stored case against `spec.x`, one line per series.
