@@ -11,7 +11,9 @@ mod sim_args;
 mod site;
 
 use clap::{Parser, Subcommand};
-use commands::{generate, grid, merge, places, plot, recognize, render, run, scan, train};
+use commands::{
+    generate, grid, learn, merge, places, plot, recognize, render, run, scan, tour, train,
+};
 use error_line::{clap_line, error_line};
 use std::process::ExitCode;
 
@@ -41,6 +43,12 @@ enum Command {
     /// The grid geometry and clamp are the library's; the sensor model, robot and sonar come from
     /// --settings.
     Recognize(recognize::RecognizeArgs),
+    /// Simulate a tour of an environment (stops with true pose and place, path lengths,
+    /// odometry with drift) and write it as CSV
+    Tour(tour::TourArgs),
+    /// Learn places without labels on a simulated tour: write the topological map as node-link
+    /// JSON, print places found, purity, ARI and accuracy on a second tour
+    Learn(learn::LearnArgs),
     /// Run one experiment file with a progress bar, writing its CSV and figures
     Run(run::RunArgs),
     /// Join the parts of a study run in shards (`run --shard I/N`) into its CSV and figures
@@ -77,6 +85,8 @@ fn main() -> ExitCode {
         Command::Grid(a) => grid::run(a),
         Command::Train(a) => train::run(a),
         Command::Recognize(a) => recognize::run(a),
+        Command::Tour(a) => tour::run(a),
+        Command::Learn(a) => learn::run(a),
         Command::Run(a) => run::run(a),
         Command::Merge(a) => merge::run(a),
         Command::Plot(a) => plot::run(a),

@@ -59,6 +59,7 @@ mod study_summary;
 mod synthetic_library;
 mod toml_file;
 mod tour;
+mod tour_csv;
 mod tour_settings;
 mod unsupervised_study;
 mod words;
@@ -119,6 +120,7 @@ pub use study_summary::{ConditionSummary, condition_words, summarise};
 pub use synthetic_library::{MAX_SHIFT_CELLS as SYNTHETIC_MAX_SHIFT_CELLS, perturbed_copies};
 pub use toml_file::{load_toml, parse_toml};
 pub use tour::{Tour, TourStop, simulate_tour};
+pub use tour_csv::tour_csv;
 pub use tour_settings::{MAX_TOUR_STOPS, TourSettings, UnsupervisedSettings};
 pub use unsupervised_study::{
     LEARNING_TOUR, TEST_TOUR, learn_tour, second_tour_accuracy, unsupervised_learner,

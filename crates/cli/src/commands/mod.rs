@@ -2,6 +2,7 @@
 
 pub mod generate;
 pub mod grid;
+pub mod learn;
 pub mod merge;
 pub mod places;
 pub mod plot;
@@ -9,4 +10,5 @@ pub mod recognize;
 pub mod render;
 pub mod run;
 pub mod scan;
+pub mod tour;
 pub mod train;
