@@ -131,6 +131,21 @@ impl Measure {
         )
     }
 
+    /// True for the measures drawn on a 0–1 axis (accuracies, purity, the adjusted Rand index);
+    /// false for distances and counts, whose axis fits the data.
+    pub fn is_fraction(self) -> bool {
+        !self.is_position_error()
+            && !matches!(
+                self,
+                Measure::PlacesFound
+                    | Measure::TruePlaces
+                    | Measure::RegistrationsPerStop
+                    | Measure::RegistrationsPerStopExpected
+                    | Measure::ShiftsPerStop
+                    | Measure::ShiftsPerStopExpected
+            )
+    }
+
     /// A legend entry for the measure among others of its kind.
     pub fn words(self) -> String {
         match self {

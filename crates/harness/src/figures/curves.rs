@@ -137,7 +137,7 @@ impl Figure for CurvePlot {
             }
         };
         let y_max = match self.measure {
-            m if !m.is_position_error() => 1.0,
+            m if m.is_fraction() => 1.0,
             _ => {
                 let top = self
                     .lines
@@ -165,7 +165,7 @@ impl Figure for CurvePlot {
             }
         };
         let y_fmt = |y: &f64| match self.measure {
-            m if !m.is_position_error() => format!("{y:.1}"),
+            m if m.is_fraction() => format!("{y:.1}"),
             _ if y_max < 1.0 => format!("{y:.2}"),
             _ => format!("{y:.1}"),
         };
