@@ -118,6 +118,9 @@ pub enum StudyKind {
     /// each method is a condition (sweep key [`METHOD_KEY`], slowest), on the same datasets,
     /// partitions and storage orders.
     Baselines,
+    /// Places learned without labels on a tour (the `tour` and `unsupervised` tables), with a
+    /// topological map and expectations, judged against the hidden true places.
+    Unsupervised,
 }
 
 /// The condition column of a baselines study that names its method.
@@ -460,11 +463,13 @@ fn study_methods(path: &Path, text: &str, file: &ExperimentFile) -> Result<Vec<M
             }
             parse_methods(path, text, &file.methods)
         }
-        StudyKind::LearningCurves if !file.methods.is_empty() => Err(HarnessError::config(
-            path,
-            "[[methods]] tables belong to a study of kind = \"baselines\"",
-        )),
-        StudyKind::LearningCurves => Ok(Vec::new()),
+        StudyKind::LearningCurves | StudyKind::Unsupervised if !file.methods.is_empty() => {
+            Err(HarnessError::config(
+                path,
+                "[[methods]] tables belong to a study of kind = \"baselines\"",
+            ))
+        }
+        StudyKind::LearningCurves | StudyKind::Unsupervised => Ok(Vec::new()),
     }
 }
 
