@@ -131,6 +131,19 @@ pub fn write_report(
             StudyKind::Unsupervised => unsupervised_table(&o.results),
         });
         md.push('\n');
+        // A study that explains no claim states its own comparisons here (the others are
+        // cited under the claims they explain).
+        let comparisons = match exp.file.explains.is_empty() {
+            true => headline(exp, &o.results),
+            false => Vec::new(),
+        };
+        if !comparisons.is_empty() {
+            md.push_str("Paired comparisons (per-dataset differences, 95% CI over datasets):\n\n");
+            for line in comparisons {
+                let _ = writeln!(md, "- {line}.");
+            }
+            md.push('\n');
+        }
         md.push_str(&figure_list(exp));
         md.push('\n');
     }

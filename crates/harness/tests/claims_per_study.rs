@@ -57,3 +57,42 @@ fn a_claim_of_two_studies_gets_two_verdicts() {
     );
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn a_study_that_explains_no_claim_states_its_contrasts_in_its_section() {
+    let dir = common::scratch("report-contrasts");
+    let body = r#"
+[settings.protocol]
+datasets = 2
+grids_per_place = 3
+runs = 5
+n_train = 12
+n_test = 3
+
+[settings.strategy]
+scans_per_position = 5
+
+[[sweep]]
+key = "sonar.error"
+values = [0.0, 0.3]
+
+[[contrasts]]
+name = "quiet against noisy"
+a = { "sonar.error" = 0.0 }
+b = { "sonar.error" = 0.3 }
+"#;
+    let path = common::write_experiment(&dir, "noisy", body);
+    let exp = Experiment::load(&path, Scale::Full).unwrap();
+    let o = StudyRunner::new()
+        .run_study(&exp, &dir.join("out"), RunOptions::default(), &Silent)
+        .unwrap()
+        .unwrap();
+    placelearn_harness::write_report(&[(exp, o)], Scale::Full, &dir).unwrap();
+    let report = std::fs::read_to_string(dir.join("REPORT.md")).unwrap();
+    let section = &report[report.find("### noisy").expect("the study's section")..];
+    assert!(
+        section.contains("Paired comparisons") && section.contains("- quiet against noisy: "),
+        "{section}"
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
