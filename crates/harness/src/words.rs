@@ -61,6 +61,9 @@ pub(crate) fn describe(key: &str, value: &str, scans_per_position: Option<usize>
         ("learner.rotation_window_deg", Some(0)) => "no rotation search".into(),
         ("learner.rotation_window_deg", Some(n)) => format!("rotation search ±{n}°"),
         ("learner.rotation_window_deg", _) => format!("rotation search ±{value}°"),
+        ("tour.drift_translation", _) => format!("odometry drift {value} of the path"),
+        ("tour.drift_heading_deg", _) => format!("heading drift {value}° per leg"),
+        ("unsupervised.threshold", _) => format!("threshold {value}"),
         ("learner.tau", _) => format!("τ = {value}"),
         ("learner.mb_log_base", _) => format!("log base {value}"),
         ("learner.metric", _) => match value {
@@ -136,6 +139,8 @@ pub(crate) fn axis_title(key: &str) -> String {
         "protocol.place_scale" => "Scale of the place regions (1 = the environment file's)".into(),
         "sonar.critical_grazing_deg" => "Critical grazing angle (degrees)".into(),
         "learner.tau" => "Confidence threshold τ".into(),
+        "unsupervised.threshold" => "Threshold on the normalised score (new place below it)".into(),
+        "tour.drift_translation" => "Odometry drift (fraction of the path length)".into(),
         "learner.mb_log_base" => "Base of the Moravec/Blackwell logarithm".into(),
         "grid.clamp_log_odds" => "Log-odds clamp".into(),
         "robot.compass_error_deg" => "Compass error (degrees, largest of a uniform error)".into(),
@@ -161,6 +166,14 @@ mod tests {
         assert_eq!(describe("strategy.positions", "2", None), "two positions");
         assert_eq!(describe("protocol.subset_size", "4", None), "4 places");
         assert_eq!(describe("protocol.place_count", "64", None), "64 places");
+        assert_eq!(
+            describe("tour.drift_translation", "0.05", None),
+            "odometry drift 0.05 of the path"
+        );
+        assert_eq!(
+            describe("unsupervised.threshold", "0.5", None),
+            "threshold 0.5"
+        );
         assert_eq!(axis_title("protocol.place_count"), "Number of places");
         assert_eq!(describe("sonar.error", "0.15", None), "sonar error 0.15");
         assert_eq!(
