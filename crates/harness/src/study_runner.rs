@@ -135,6 +135,12 @@ pub(crate) fn read_saved_rows(file: &Path) -> Result<Vec<CurveRow>> {
         .unwrap_or_default())
 }
 
+/// The simulation cache's key of an environment, from its identity
+/// (`EnvironmentSource::identity`).
+fn environment_id(identity: &str) -> u64 {
+    crate::seeds::derive_seed(0, &identity.bytes().map(u64::from).collect::<Vec<_>>())
+}
+
 /// The CSV a study writes: `<out_dir>/<study>.csv`.
 pub fn study_csv(out_dir: &Path, study: &str) -> PathBuf {
     out_dir.join(format!("{study}.csv"))
@@ -281,8 +287,7 @@ impl StudyRunner {
             return Ok((key, d));
         }
         let env = self.condition_environment(exp, c, d)?;
-        let environment_id =
-            crate::seeds::derive_seed(0, &identity.bytes().map(u64::from).collect::<Vec<_>>());
+        let environment_id = environment_id(&identity);
         let d = Arc::new(build_dataset_sharing(
             &env,
             environment_id,
@@ -311,8 +316,7 @@ impl StudyRunner {
             return Ok(d.clone());
         }
         let env = self.condition_environment(exp, c, d)?;
-        let environment_id =
-            crate::seeds::derive_seed(0, &identity.bytes().map(u64::from).collect::<Vec<_>>());
+        let environment_id = environment_id(&identity);
         let d = Arc::new(build_sensed_dataset_sharing(
             &env,
             environment_id,
