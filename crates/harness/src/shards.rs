@@ -5,6 +5,7 @@
 //! edited experiment file, of the other scale, or of another split is refused.
 
 use crate::atomic_file::write_atomic;
+use crate::cache_keys::hex;
 use crate::error::{HarnessError, Result};
 use crate::experiment::{Condition, Experiment};
 use crate::progress::Progress;
@@ -134,19 +135,20 @@ struct PartManifest {
 /// One hash over every condition's fingerprint and the experiment's units: parts agree on it
 /// exactly when they were computed from the same study at the same scale by the same code.
 pub fn study_fingerprint(exp: &Experiment) -> Result<String> {
+    Ok(fingerprint_over(exp, &condition_fingerprints(exp)?))
+}
+
+/// [`study_fingerprint`] from the conditions' fingerprints, already computed.
+fn fingerprint_over(exp: &Experiment, condition_fingerprints: &[String]) -> String {
     let mut h = Sha256::new();
-    for f in condition_fingerprints(exp)? {
+    for f in condition_fingerprints {
         h.update(f.as_bytes());
         h.update(b"\n");
     }
     for u in study_units(exp) {
         h.update(format!("{}:{}\n", u.condition, u.dataset).as_bytes());
     }
-    Ok(hex(&h.finalize()[..8]))
-}
-
-fn hex(bytes: &[u8]) -> String {
-    bytes.iter().map(|b| format!("{b:02x}")).collect()
+    hex(&h.finalize()[..8])
 }
 
 /// How a shard went.
@@ -239,7 +241,7 @@ impl StudyRunner {
             study: exp.name().to_string(),
             shard: shard.index,
             of: shard.count,
-            fingerprint: study_fingerprint(exp)?,
+            fingerprint: fingerprint_over(exp, &fingerprints),
             csv_sha256: hex(&Sha256::digest(csv.as_bytes())),
             units: mine.to_vec(),
         };

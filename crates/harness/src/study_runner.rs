@@ -135,6 +135,14 @@ pub(crate) fn read_saved_rows(file: &Path) -> Result<Vec<CurveRow>> {
         .unwrap_or_default())
 }
 
+/// Dataset `d` of a condition: its seed, its environment's identity and its cache key.
+fn dataset_key(exp: &Experiment, c: &Condition, d: usize) -> (u64, String, DatasetKey) {
+    let seed = dataset_seed(exp.file.seed, d);
+    let identity = exp.environment.identity(exp.file.seed, d);
+    let key = DatasetKey::new(&identity, &c.settings, seed);
+    (seed, identity, key)
+}
+
 /// The simulation cache's key of an environment, from its identity
 /// (`EnvironmentSource::identity`).
 fn environment_id(identity: &str) -> u64 {
@@ -275,9 +283,7 @@ impl StudyRunner {
         d: usize,
         progress: &dyn Progress,
     ) -> Result<(DatasetKey, Arc<Dataset>)> {
-        let seed = dataset_seed(exp.file.seed, d);
-        let identity = exp.environment.identity(exp.file.seed, d);
-        let key = DatasetKey::new(&identity, &c.settings, seed);
+        let (seed, identity, key) = dataset_key(exp, c, d);
         if let Some(d) = self.datasets.get(&key) {
             return Ok((key, d.clone()));
         }
@@ -309,9 +315,7 @@ impl StudyRunner {
         d: usize,
         progress: &dyn Progress,
     ) -> Result<Arc<SensedDataset>> {
-        let seed = dataset_seed(exp.file.seed, d);
-        let identity = exp.environment.identity(exp.file.seed, d);
-        let key = DatasetKey::new(&identity, &c.settings, seed);
+        let (seed, identity, key) = dataset_key(exp, c, d);
         if let Some(d) = self.sensed.get(&key) {
             return Ok(d.clone());
         }
