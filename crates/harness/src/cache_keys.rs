@@ -3,7 +3,7 @@
 //! from one canonical serialisation (TOML of the checked settings), never from `Debug` strings.
 
 use crate::checked_settings::{CheckedSettings, SimulationSettings};
-use placelearn_learner::{Metric, RecognizerSpec, RegistrationWindow};
+use placelearn_learner::{Metric, RecognizerSpec, RegistrationWindow, RotationWindow};
 use serde::Serialize;
 use sha2::{Digest, Sha256};
 
@@ -107,6 +107,14 @@ impl From<Metric> for MetricKey {
     }
 }
 
+/// A rotation window as a key: its window and step, `f64` bits.
+pub fn rotation_bits(rotations: RotationWindow) -> [u64; 2] {
+    [
+        rotations.rotation_window_deg.to_bits(),
+        rotations.rotation_step_deg.to_bits(),
+    ]
+}
+
 /// Everything a score matrix depends on.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
 pub struct MatrixKey {
@@ -127,13 +135,7 @@ impl MatrixKey {
             dataset,
             metric: settings.metric().into(),
             window: settings.window(),
-            rotation_bits: {
-                let r = settings.rotations();
-                [
-                    r.rotation_window_deg.to_bits(),
-                    r.rotation_step_deg.to_bits(),
-                ]
-            },
+            rotation_bits: rotation_bits(settings.rotations()),
         }
     }
 

@@ -4,14 +4,14 @@
 //! stopped.
 
 use crate::atomic_file::write_atomic;
-use crate::cache_keys::{DatasetKey, MatrixKey, condition_fingerprint};
+use crate::cache_keys::{DatasetKey, MatrixKey, condition_fingerprint, rotation_bits};
 use crate::dataset::{Dataset, build_dataset_sharing};
 use crate::error::{HarnessError, Result};
 use crate::experiment::{Condition, Experiment, StudyKind};
 use crate::method_answers::MethodAnswers;
 use crate::progress::Progress;
 use crate::progress::Silent;
-use crate::protocol::{run_protocol, run_protocol_answers, run_protocol_with_heading};
+use crate::protocol::{run_protocol_answers, run_protocol_with_heading};
 use crate::results::{ConditionRows, CurveRow, StudyTable, curve_rows, pooled_rows};
 use crate::score_matrix::ScoreMatrix;
 use crate::seeds::dataset_seed;
@@ -19,7 +19,7 @@ use crate::sensed_dataset::{SensedDataset, build_sensed_dataset_sharing};
 use crate::simulation_cache::SimulationCache;
 use crate::tour::{Tour, simulate_tour};
 use crate::unsupervised_study::{LEARNING_TOUR, TEST_TOUR, unsupervised_rows};
-use placelearn_learner::{Metric, RecognizerSpec};
+use placelearn_learner::{Metric, RecognizerSpec, RotationWindow};
 use placelearn_sim::Environment;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -342,22 +342,24 @@ impl StudyRunner {
         d: usize,
         progress: &dyn Progress,
     ) -> Result<(Arc<Dataset>, Arc<ScoreMatrix>)> {
-        self.matrix_with(exp, c, d, c.settings.metric(), progress)
+        let registrar = (c.settings.metric(), c.settings.rotations());
+        self.matrix_with(exp, c, d, registrar, progress)
     }
 
-    /// The score matrix of dataset `d` of a condition under `metric` and the condition's
-    /// window, computed once.
+    /// The score matrix of dataset `d` of a condition under `metric`, the condition's window and
+    /// `rotations`, computed once.
     fn matrix_with(
         &mut self,
         exp: &Experiment,
         c: &Condition,
         d: usize,
-        metric: Metric,
+        (metric, rotations): (Metric, RotationWindow),
         progress: &dyn Progress,
     ) -> Result<(Arc<Dataset>, Arc<ScoreMatrix>)> {
         let (dataset_key, dataset) = self.dataset(exp, c, d, progress)?;
         let key = MatrixKey {
             metric: metric.into(),
+            rotation_bits: rotation_bits(rotations),
             ..MatrixKey::new(dataset_key, &c.settings)
         };
         if let Some(m) = self.matrices.get(&key) {
@@ -376,7 +378,7 @@ impl StudyRunner {
             &dataset,
             metric,
             c.settings.window(),
-            c.settings.rotations(),
+            rotations,
             progress,
         )?);
         self.matrices.insert(key, m.clone());
@@ -436,13 +438,21 @@ impl StudyRunner {
         let seed = dataset_seed(exp.file.seed, d);
         let protocol = c.settings.protocol();
         let curve = match method.spec {
-            RecognizerSpec::EvidenceGrid { metric, tau } => {
-                let metric = Metric::new(metric, tau);
-                let (dataset, matrix) = self.matrix_with(exp, c, d, metric, &Silent)?;
-                let geometry = c.settings.geometry();
-                run_protocol(&dataset, &geometry, protocol, seed, &|t, s| {
-                    *matrix.get(t, s)
-                })
+            RecognizerSpec::EvidenceGrid { metric, tau, .. } => {
+                // The method's own rotation window, or the study's.
+                let rotations = method.spec.rotations().unwrap_or(c.settings.rotations());
+                let registrar = (Metric::new(metric, tau), rotations);
+                let (dataset, matrix) = self.matrix_with(exp, c, d, registrar, &Silent)?;
+                let heading = |t, s| matrix.heading_correction_deg(t, s);
+                run_protocol_with_heading(
+                    &dataset,
+                    &c.settings.geometry(),
+                    protocol,
+                    seed,
+                    &|t, s| *matrix.get(t, s),
+                    exp.records_heading()
+                        .then_some(&heading as &(dyn Fn(usize, usize) -> f64 + Sync)),
+                )
             }
             spec => {
                 let (_, dataset) = self.dataset(exp, c, d, &Silent)?;

@@ -90,15 +90,24 @@ pub(crate) fn method_words(spec: &RecognizerSpec) -> String {
         true => String::new(),
         false => format!(" (τ = {tau})"),
     };
+    let rotation = match spec.rotations() {
+        Some(r) if !r.is_off() => format!(
+            ", rotation search ±{}° in steps of {}°",
+            r.rotation_window_deg, r.rotation_step_deg
+        ),
+        Some(_) => ", no rotation search".into(),
+        None => String::new(),
+    };
     match *spec {
         RecognizerSpec::EvidenceGrid {
             metric: MetricKind::Ternary,
             tau: t,
-        } => format!("evidence-grid library, ternary F{}", tau(t)),
+            ..
+        } => format!("evidence-grid library, ternary F{}{rotation}", tau(t)),
         RecognizerSpec::EvidenceGrid {
             metric: MetricKind::MoravecBlackwell,
             ..
-        } => "evidence-grid library, Moravec/Blackwell".into(),
+        } => format!("evidence-grid library, Moravec/Blackwell{rotation}"),
         RecognizerSpec::Elden(p) => format!(
             "ELDEN-style means and variances ({} bearing bins)",
             p.bearing_bins
@@ -220,6 +229,10 @@ mod tests {
         assert_eq!(
             words("kind = \"evidence-grid\"\nmetric = \"moravec-blackwell\""),
             "evidence-grid library, Moravec/Blackwell"
+        );
+        assert_eq!(
+            words("kind = \"evidence-grid\"\nrotation_window_deg = 10"),
+            "evidence-grid library, ternary F, rotation search ±10° in steps of 1°"
         );
         assert_eq!(
             words("kind = \"fft-correlation\"\ntau = 0.5"),

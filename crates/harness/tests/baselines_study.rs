@@ -39,8 +39,12 @@ fn methods() -> String {
         "[[methods]]\nname = \"MB\"\nkind = \"evidence-grid\"\nmetric = \"moravec-blackwell\"\n\n",
     );
     text.push_str("[[methods]]\nname = \"sc-prefilter\"\nkind = \"scan-context\"\ncandidates = 4\nmax_turn_sectors = 2\n\n");
+    text.push_str(F_ROTATION);
     text
 }
+
+/// The ternary library searching rotations of ±4° in steps of 2° (3 rotations: cheap).
+const F_ROTATION: &str = "[[methods]]\nname = \"F-rot\"\nkind = \"evidence-grid\"\nrotation_window_deg = 4.0\nrotation_step_deg = 2.0\n\n";
 
 fn run(dir: &Path, name: &str, body: &str) -> (Experiment, StudyResults) {
     let path = common::write_experiment(dir, name, body);
@@ -88,6 +92,7 @@ fn every_method_gives_rows_and_fft_equals_the_ternary_library() {
         "fft-correlation",
         "MB",
         "sc-prefilter",
+        "F-rot",
     ];
     assert_eq!(results.conditions.len(), names.len() * 2);
     for name in names {
@@ -194,7 +199,50 @@ fn replaying_pair_scores_answers_as_storing_and_recognising() {
             }
         }
     }
-    assert_eq!(replayed, 5);
+    assert_eq!(replayed, 6);
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn a_rotating_library_gives_the_rows_of_the_paper_study_searching_the_same_rotations() {
+    let dir = common::scratch("baselines-rotation");
+    let compass = SETTINGS
+        .replace("sonar.error", "robot.compass_error_deg")
+        .replace("values = [0.0, 0.45]", "values = [6.0]");
+    let (_, baselines) = run(
+        &dir,
+        "rotating",
+        &format!(
+            "kind = \"baselines\"\n{compass}\n[[methods]]\nname = \"F\"\nkind = \"evidence-grid\"\n\n{F_ROTATION}"
+        ),
+    );
+    let study = |name: &str, window: &str| {
+        let settings = format!(
+            "[settings.learner]\nrotation_window_deg = {window}\nrotation_step_deg = 2.0\n{compass}"
+        );
+        run(&dir, name, &settings).1
+    };
+    let (searching, fixed) = (study("searching", "4.0"), study("fixed", "0.0"));
+    assert_eq!(
+        rows(&baselines, &["F-rot", "6.0"]),
+        rows(&searching, &["6.0"])
+    );
+    assert_eq!(rows(&baselines, &["F", "6.0"]), rows(&fixed, &["6.0"]));
+    // The search changes the answers (the test can fail), and heading errors are recorded.
+    assert_ne!(
+        of(
+            rows(&baselines, &["F-rot", "6.0"]),
+            Measure::HeadingErrorDeg
+        ),
+        of(rows(&baselines, &["F", "6.0"]), Measure::HeadingErrorDeg)
+    );
+    assert!(
+        !of(
+            rows(&baselines, &["F-rot", "6.0"]),
+            Measure::HeadingErrorDeg
+        )
+        .is_empty()
+    );
     let _ = std::fs::remove_dir_all(dir);
 }
 

@@ -32,6 +32,8 @@ fn methods() -> Vec<(&'static str, RecognizerSpec)> {
             RecognizerSpec::EvidenceGrid {
                 metric: MetricKind::Ternary,
                 tau: DEFAULT_TAU,
+                rotation_window_deg: None,
+                rotation_step_deg: None,
             },
         ),
         (
@@ -39,6 +41,8 @@ fn methods() -> Vec<(&'static str, RecognizerSpec)> {
             RecognizerSpec::EvidenceGrid {
                 metric: MetricKind::MoravecBlackwell,
                 tau: DEFAULT_TAU,
+                rotation_window_deg: None,
+                rotation_step_deg: None,
             },
         ),
         (

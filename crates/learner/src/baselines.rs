@@ -5,6 +5,7 @@
 //! | method | input | learns | recognises | position |
 //! | --- | --- | --- | --- | --- |
 //! | [`PlaceLibrary`](crate::PlaceLibrary) (`evidence-grid`) | grid | stores cases | best registered F (or M/B) | case + shift |
+//! | [`RotatingLibrary`] (`evidence-grid` with `rotation_window_deg`) | grid | stores cases | best registered score over rotations and shifts | case + shift |
 //! | [`EldenLibrary`] (`elden`) | readings | per-place mean/variance per bearing bin | highest sum of Gaussians | none |
 //! | [`EldenNearestLibrary`] (`elden-nearest`) | readings | stores per-bin ranges | smallest RMS range difference | case |
 //! | [`ScanContextLibrary`] (`scan-context`) | grid | stores polar descriptors | ring-key prefilter, then min cosine distance over rotations | case |
@@ -46,6 +47,7 @@ mod evidence_grid_recognizer;
 mod fft_correlation;
 mod fft_library;
 mod recognizer;
+mod rotating_library;
 mod scan_context;
 mod scan_context_library;
 mod spec;
@@ -56,6 +58,7 @@ pub use elden_nearest::{EldenNearestLibrary, EldenNearestParams};
 pub use fft_correlation::{ScoreSurface, TernaryCorrelator, TernarySpectrum};
 pub use fft_library::FftCorrelationLibrary;
 pub use recognizer::{PairScore, PlaceGuess, PlaceRecognizer, SensedCase};
+pub use rotating_library::RotatingLibrary;
 pub use scan_context::{
     DEFAULT_CANDIDATES, DEFAULT_RINGS, DEFAULT_SECTORS, PolarLayout, ScanContext, ScanContextParams,
 };

@@ -8,6 +8,8 @@
 //! kind = "evidence-grid"                        # the paper's case library
 //! metric = "ternary"                           # or "moravec-blackwell"
 //! tau = 0.6667                                  # the ternary threshold, 0 < tau < 1
+//! # rotation_window_deg = 10                    # 0 to 180; absent: the study's learner.rotation_window_deg
+//! # rotation_step_deg = 1                       # > 0, ≤ the window; absent: 1
 //! [[methods]]
 //! kind = "elden"                                # ELDEN-style means and variances
 //! bearing_bins = 16                             # 1 to 360
@@ -33,12 +35,14 @@ use crate::baselines::elden::{EldenLibrary, EldenParams};
 use crate::baselines::elden_nearest::{EldenNearestLibrary, EldenNearestParams};
 use crate::baselines::fft_library::FftCorrelationLibrary;
 use crate::baselines::recognizer::PlaceRecognizer;
+use crate::baselines::rotating_library::RotatingLibrary;
 use crate::baselines::scan_context::ScanContextParams;
 use crate::baselines::scan_context_library::ScanContextLibrary;
-use crate::error::LearnerError;
+use crate::error::{LearnerError, invalid};
 use crate::library::PlaceLibrary;
 use crate::metric::{Metric, MetricKind};
 use crate::registration::RegistrationWindow;
+use crate::rotation_window::RotationWindow;
 use crate::ternary::{DEFAULT_TAU, validate_tau};
 use serde::{Deserialize, Serialize};
 
@@ -63,6 +67,14 @@ pub enum RecognizerSpec {
         /// The ternary match's threshold, 0 < tau < 1 (ignored by Moravec/Blackwell).
         #[serde(default = "default_tau")]
         tau: f32,
+        /// Rotations searched around every registration, ±degrees (registration over rotation
+        /// and translation, [`RotatingLibrary`]); absent: the study's
+        /// `learner.rotation_window_deg` (a recogniser built on its own searches none).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        rotation_window_deg: Option<f64>,
+        /// Spacing of the rotations searched, degrees; absent: 1.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        rotation_step_deg: Option<f64>,
     },
     /// ELDEN-style means and variances per place ([`EldenLibrary`]).
     Elden(EldenParams),
@@ -94,6 +106,23 @@ impl RecognizerSpec {
         }
     }
 
+    /// The rotation window of an evidence-grid method that names one (`rotation_window_deg`,
+    /// step `rotation_step_deg` or 1°); `None` for every other method and for an evidence-grid
+    /// method that leaves it to the study.
+    pub fn rotations(&self) -> Option<RotationWindow> {
+        match *self {
+            RecognizerSpec::EvidenceGrid {
+                rotation_window_deg: Some(window),
+                rotation_step_deg,
+                ..
+            } => Some(RotationWindow::new(
+                window,
+                rotation_step_deg.unwrap_or(1.0),
+            )),
+            _ => None,
+        }
+    }
+
     /// Whether the method reads the cases' raw sonar readings (otherwise only their grids).
     pub fn needs_readings(&self) -> bool {
         matches!(
@@ -106,7 +135,24 @@ impl RecognizerSpec {
     /// allowed range.
     pub fn validate(&self) -> Result<(), LearnerError> {
         match self {
-            RecognizerSpec::EvidenceGrid { metric, tau } => Metric::new(*metric, *tau).validate(),
+            RecognizerSpec::EvidenceGrid { metric, tau, .. } => {
+                Metric::new(*metric, *tau).validate()?;
+                match (self.rotations(), self) {
+                    (Some(rotations), _) => rotations.validate(),
+                    (
+                        None,
+                        RecognizerSpec::EvidenceGrid {
+                            rotation_step_deg: Some(step),
+                            ..
+                        },
+                    ) => Err(invalid(
+                        "rotation_step_deg",
+                        step,
+                        "absent unless rotation_window_deg is given",
+                    )),
+                    (None, _) => Ok(()),
+                }
+            }
             RecognizerSpec::Elden(p) => p.validate(),
             RecognizerSpec::EldenNearest(p) => p.validate(),
             RecognizerSpec::ScanContext(p) => p.validate(),
@@ -122,9 +168,16 @@ impl RecognizerSpec {
         &self,
         window: RegistrationWindow,
     ) -> Result<Box<dyn PlaceRecognizer>, LearnerError> {
+        self.validate()?;
         Ok(match *self {
-            RecognizerSpec::EvidenceGrid { metric, tau } => {
-                Box::new(PlaceLibrary::new(Metric::new(metric, tau), window)?)
+            RecognizerSpec::EvidenceGrid { metric, tau, .. } => {
+                let library = PlaceLibrary::new(Metric::new(metric, tau), window)?;
+                match self.rotations() {
+                    Some(rotations) if !rotations.is_off() => {
+                        Box::new(RotatingLibrary::new(library, rotations)?)
+                    }
+                    _ => Box::new(library),
+                }
             }
             RecognizerSpec::Elden(p) => Box::new(EldenLibrary::new(p)?),
             RecognizerSpec::EldenNearest(p) => Box::new(EldenNearestLibrary::new(p)?),
@@ -193,9 +246,17 @@ mod tests {
             parse("kind = \"evidence-grid\"\nmetric = \"moravec-blackwell\"").unwrap(),
             RecognizerSpec::EvidenceGrid {
                 metric: MetricKind::MoravecBlackwell,
-                tau: DEFAULT_TAU
+                tau: DEFAULT_TAU,
+                rotation_window_deg: None,
+                rotation_step_deg: None,
             }
         );
+        let rotating = parse("kind = \"evidence-grid\"\nrotation_window_deg = 10").unwrap();
+        assert_eq!(rotating.rotations(), Some(RotationWindow::new(10.0, 1.0)));
+        rotating.validate().unwrap();
+        assert!(rotating.build(window).unwrap().label().contains("rotation"));
+        let off = parse("kind = \"evidence-grid\"\nrotation_window_deg = 0").unwrap();
+        assert!(!off.build(window).unwrap().label().contains("rotation"));
     }
 
     #[test]
@@ -217,6 +278,18 @@ mod tests {
                 "bearing_bins",
             ),
             ("kind = \"fft-correlation\"\ntau = 1.0", "tau"),
+            (
+                "kind = \"evidence-grid\"\nrotation_window_deg = 200",
+                "rotation_window_deg",
+            ),
+            (
+                "kind = \"evidence-grid\"\nrotation_window_deg = 5\nrotation_step_deg = 0",
+                "rotation_step_deg",
+            ),
+            (
+                "kind = \"evidence-grid\"\nrotation_step_deg = 2",
+                "rotation_step_deg",
+            ),
         ];
         for (text, key) in bad {
             let spec = parse(text).unwrap();
