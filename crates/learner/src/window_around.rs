@@ -1,11 +1,13 @@
 //! Registration over a window of shifts centred on an expected shift rather than on no shift:
 //! the narrowed search of expectation-guided recognition. Same score, overlap and tie-break as
-//! every other registration ([`Registration::is_better_than`]); a plain loop over the window's
-//! shifts, which is small.
+//! every other registration ([`Registration::is_better_than`]); a loop over the window's
+//! shifts, which is small, each scored by the bit-plane kernel of the full search.
 
 use crate::error::LearnerError;
 use crate::fast_ternary::TernaryGrid;
-use crate::registration::{Registration, check_same_geometry, overlap};
+use crate::registration::{Registration, RegistrationWindow, overlap_cells};
+use crate::shift_tree::{Need, SetBound};
+use crate::ternary_search::search_bounds;
 
 /// The shifts `(d_row, d_col)` with `|d_row − centre_rows| ≤ half` and
 /// `|d_col − centre_cols| ≤ half`, clipped to shifts that leave the grids overlapping.
@@ -39,46 +41,30 @@ pub fn register_ternary_around(
     stored: &TernaryGrid,
     window: WindowAround,
 ) -> Result<(Option<Registration>, usize), LearnerError> {
-    check_same_geometry(short.geometry(), stored.geometry())?;
-    if short.tau().to_bits() != stored.tau().to_bits() {
-        return Err(LearnerError::MetricMismatch(format!(
-            "ternary grids of tau {} and {}",
-            short.tau(),
-            stored.tau()
-        )));
-    }
     let g = *short.geometry();
-    let classes = |t: &TernaryGrid| -> Vec<i8> {
-        (0..g.rows)
-            .flat_map(|r| (0..g.cols).map(move |c| (r, c)))
-            .map(|(r, c)| t.class_at(r, c))
-            .collect()
-    };
-    let (a, b) = (classes(short), classes(stored));
+    // Bounds over every overlapping shift: each shift of the window is scored exactly by the
+    // fast kernel, after the cheap row and column bounds have had their chance to rule it out.
+    let everywhere = RegistrationWindow::new(g.rows.saturating_sub(1), g.cols.saturating_sub(1));
+    let bounds = search_bounds(short, stored, everywhere)?;
     let mut best: Option<Registration> = None;
     let mut searched = 0;
     for dr in window.range(window.centre_rows, g.rows) {
         for dc in window.range(window.centre_cols, g.cols) {
             searched += 1;
-            let (r0, r1) = overlap(dr, g.rows);
-            let (c0, c1) = overlap(dc, g.cols);
-            let mut score = 0i64;
-            for r in r0..r1 {
-                let rs = (r as i64 + i64::from(dr)) as usize;
-                let row_a = &a[r * g.cols..(r + 1) * g.cols];
-                let row_b = &b[rs * g.cols..(rs + 1) * g.cols];
-                let cs0 = (c0 as i64 + i64::from(dc)) as usize;
-                score += row_a[c0..c1]
-                    .iter()
-                    .zip(&row_b[cs0..])
-                    .map(|(&x, &y)| i64::from(x * y))
-                    .sum::<i64>();
-            }
+            // A shift scoring less than the best so far cannot win; an equal one still can, by
+            // the tie-break.
+            let need = Need {
+                score: best.map_or(f64::NEG_INFINITY, |b| b.score),
+                strict: false,
+            };
+            let Some(score) = bounds.bound(dr, dc, 0, need) else {
+                continue;
+            };
             let candidate = Registration {
-                score: score as f64,
+                score,
                 shift_rows: dr,
                 shift_cols: dc,
-                overlap_cells: (r1 - r0) * (c1 - c0),
+                overlap_cells: overlap_cells(&g, dr, dc),
             };
             if best.is_none_or(|b| candidate.is_better_than(&b)) {
                 best = Some(candidate);
@@ -106,7 +92,51 @@ mod tests {
         TernaryGrid::new(&e, 2.0 / 3.0).unwrap()
     }
 
+    /// The window's best shift by a plain loop over its shifts and cells: the reference.
+    fn plain_loop(a: &TernaryGrid, b: &TernaryGrid, window: WindowAround) -> Option<Registration> {
+        let g = *a.geometry();
+        let mut best: Option<Registration> = None;
+        for dr in window.range(window.centre_rows, g.rows) {
+            for dc in window.range(window.centre_cols, g.cols) {
+                let mut score = 0i64;
+                for r in 0..g.rows as i32 {
+                    for c in 0..g.cols as i32 {
+                        let (rs, cs) = (r + dr, c + dc);
+                        if (0..g.rows as i32).contains(&rs) && (0..g.cols as i32).contains(&cs) {
+                            let x = a.class_at(r as usize, c as usize);
+                            let y = b.class_at(rs as usize, cs as usize);
+                            score += i64::from(x * y);
+                        }
+                    }
+                }
+                let candidate = Registration {
+                    score: score as f64,
+                    shift_rows: dr,
+                    shift_cols: dc,
+                    overlap_cells: overlap_cells(&g, dr, dc),
+                };
+                if best.is_none_or(|b| candidate.is_better_than(&b)) {
+                    best = Some(candidate);
+                }
+            }
+        }
+        best
+    }
+
     proptest! {
+        /// Anywhere, it is the plain loop's best shift, tie-break included.
+        #[test]
+        fn it_is_the_plain_loop_over_its_window(
+            a in prop::collection::vec(-1i8..=1, 144),
+            b in prop::collection::vec(-1i8..=1, 144),
+            cr in -14i32..14, cc in -14i32..14, half in 0usize..4,
+        ) {
+            let (a, b) = (grid(&a), grid(&b));
+            let w = WindowAround { centre_rows: cr, centre_cols: cc, half };
+            let (around, _) = register_ternary_around(&a, &b, w).unwrap();
+            prop_assert_eq!(around, plain_loop(&a, &b, w));
+        }
+
         /// Centred on no shift with the full half-width, it is the ordinary registration.
         #[test]
         fn centred_on_zero_it_is_the_ordinary_registration(
