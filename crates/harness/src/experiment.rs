@@ -44,6 +44,9 @@ pub enum FigureKind {
     /// Accuracy after the last stored case against the distance from the test grid to the
     /// nearest stored case of its own place, one line per series.
     ByDistance,
+    /// An unsupervised study's learned map of dataset 0 (without expectations) over the floor
+    /// plan, for the one condition its `filter` picks.
+    LearnedMap,
 }
 
 impl FigureKind {
@@ -54,6 +57,7 @@ impl FigureKind {
             FigureKind::Crossover => "crossover",
             FigureKind::Sweep => "sweep",
             FigureKind::ByDistance => "by-distance",
+            FigureKind::LearnedMap => "learned-map",
         }
     }
 }
@@ -397,6 +401,20 @@ impl Experiment {
         };
         if !file.baseline.is_empty() {
             unique("baseline".into(), &file.baseline)?;
+        }
+        for (i, f) in file.figures.iter().enumerate() {
+            if f.kind == FigureKind::LearnedMap {
+                if file.kind != StudyKind::Unsupervised {
+                    return Err(HarnessError::config(
+                        path,
+                        format!(
+                            "figures[{i}] ({}): a learned-map figure needs kind = \"unsupervised\"",
+                            f.file
+                        ),
+                    ));
+                }
+                unique(format!("figures[{i}] ({}).filter", f.file), &f.filter)?;
+            }
         }
         for (i, c) in file.contrasts.iter().enumerate() {
             unique(format!("contrasts[{i}].a"), &c.a)?;

@@ -14,6 +14,7 @@ mod csv_plot;
 mod curves;
 mod environment;
 mod grids;
+mod learned_map;
 mod map_layers;
 mod room_overlay;
 mod select;
@@ -22,6 +23,7 @@ mod sweep;
 pub use csv_plot::plot_csv;
 pub use environment::{draw_office, render_environment};
 pub use grids::{draw_example_grids, render_grid_png};
+pub use learned_map::render_learned_map;
 pub use room_overlay::{OverlayLabel, render_room_overlay};
 
 use crate::atomic_file::write_atomic;
@@ -104,6 +106,39 @@ pub fn draw_study_figures(exp: &Experiment, results: &StudyResults, out_dir: &Pa
                 write_figure(&plot, &png)?;
                 write_figure(&plot, &svg)?;
             }
+            // Drawn by `draw_learned_maps`: it needs the study's tours, not only its rows.
+            FigureKind::LearnedMap => {}
+        }
+    }
+    Ok(())
+}
+
+/// Draws the learned-map figures an unsupervised study's file asks for into `out_dir`
+/// (`<file>.png` and `<file>.svg`): dataset 0's learning tour of the condition the figure's
+/// filter picks, learned without expectations, over that dataset's floor plan.
+pub fn draw_learned_maps(runner: &mut StudyRunner, exp: &Experiment, out_dir: &Path) -> Result<()> {
+    for spec in exp
+        .file
+        .figures
+        .iter()
+        .filter(|f| f.kind == FigureKind::LearnedMap)
+    {
+        let Some(c) = exp.conditions.iter().find(|c| c.matches(&spec.filter)) else {
+            continue;
+        };
+        let tours = runner.tours(exp, c, 0)?;
+        let env = runner.condition_environment(exp, c, 0)?;
+        let (learner, outcomes) =
+            crate::unsupervised_study::learn_tour(&c.settings, &tours.0, false)?;
+        let stops: Vec<_> = outcomes
+            .iter()
+            .zip(&tours.0.stops)
+            .map(|(o, s)| (o.place, s.position()))
+            .collect();
+        let layout = crate::map_layout::map_layout(learner.map(), &stops);
+        for ext in ["png", "svg"] {
+            let path = out_dir.join(format!("{}.{ext}", spec.file));
+            render_learned_map(&env, &layout, &spec.title, &path)?;
         }
     }
     Ok(())

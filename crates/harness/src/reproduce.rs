@@ -37,6 +37,7 @@ pub fn run_experiment(
     let outcome = runner.run_study(exp, out_dir, options, progress)?;
     if let Some(o) = &outcome {
         crate::figures::draw_study_figures(exp, &o.results, out_dir)?;
+        crate::figures::draw_learned_maps(runner, exp, out_dir)?;
     }
     Ok(outcome)
 }
@@ -56,6 +57,7 @@ pub fn merge_experiment(
         results.to_csv().as_bytes(),
     )?;
     crate::figures::draw_study_figures(exp, &results, out_dir)?;
+    crate::figures::draw_learned_maps(&mut StudyRunner::new(), exp, out_dir)?;
     Ok((results, count))
 }
 

@@ -1,11 +1,12 @@
 //! Studies of `kind = "unsupervised"`: the threshold's extremes, determinism, the map as
-//! node-link JSON, and checked keys.
+//! node-link JSON and over the floor plan, and checked keys.
 
 mod common;
 
 use placelearn_harness::progress::Silent;
 use placelearn_harness::{
     Experiment, Measure, RunOptions, Scale, StudyRunner, learn_tour, map_json, read_map_json,
+    run_experiment,
 };
 use std::path::Path;
 
@@ -94,6 +95,64 @@ fn the_map_is_node_link_json_that_parses_back() {
     assert!(value["links"][0]["source"].is_u64());
     let e = read_map_json(Path::new("map.json"), "{\n \"nodes\": 3").unwrap_err();
     assert!(e.to_string().contains("map.json: line 2"), "{e}");
+}
+
+const MAP_FIGURE: &str = r#"
+[[figures]]
+file = "learned"
+title = "Learned map"
+kind = "learned-map"
+filter = { "unsupervised.threshold" = 0.5 }
+"#;
+
+#[test]
+fn the_study_draws_its_learned_map_over_the_floor_plan() {
+    let dir = common::scratch("unsupervised-figure");
+    let path = common::write_experiment(&dir, "unsup", &format!("{STUDY}{MAP_FIGURE}"));
+    let exp = Experiment::load(&path, Scale::Full).unwrap();
+    let out = dir.join("out");
+    run_experiment(
+        &mut StudyRunner::new(),
+        &exp,
+        &out,
+        RunOptions::default(),
+        &Silent,
+    )
+    .unwrap()
+    .unwrap();
+    let png = std::fs::read(out.join("learned.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    assert!(png.len() > 20_000, "{} bytes", png.len());
+    let svg = std::fs::read_to_string(out.join("learned.svg")).unwrap();
+    // The legend in words, the floor plan's place names, and one numbered disc per place.
+    assert!(svg.contains("blue discs: the learned places"), "legend");
+    assert!(svg.contains("moves between stops in two learned places"));
+    assert!(svg.contains("lower-left-room"), "floor plan");
+    assert!(svg.matches("<circle").count() >= 2, "nodes");
+}
+
+#[test]
+fn a_learned_map_figure_must_pick_one_condition_of_an_unsupervised_study() {
+    let dir = common::scratch("unsupervised-figure-bad");
+    let unfiltered = MAP_FIGURE.replace("filter = { \"unsupervised.threshold\" = 0.5 }\n", "");
+    let path = common::write_experiment(&dir, "bad", &format!("{STUDY}{unfiltered}"));
+    let e = Experiment::load(&path, Scale::Full)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("bad.toml") && e.contains("figures[0] (learned)") && e.contains("picks 3"),
+        "{e}"
+    );
+    let curves = format!(
+        "{}{}",
+        common::TINY_STUDY,
+        MAP_FIGURE.replace("unsupervised.threshold\" = 0.5", "sonar.error\" = 0.3")
+    );
+    let path = common::write_experiment(&dir, "bad", &curves);
+    let e = Experiment::load(&path, Scale::Full)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("needs kind = \"unsupervised\""), "{e}");
 }
 
 #[test]

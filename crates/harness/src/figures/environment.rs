@@ -2,8 +2,10 @@
 //! optionally robot poses with their sonar cones, in metres with equal aspect ratio.
 
 use super::canvas::{Figure, centred, colour, msg, text, title_band, write_figure};
+use super::learned_map::draw_layout;
 use super::map_layers::{draw_map_pixels, label_anchor, px_per_m, wrap_name};
 use crate::error::Result;
+use crate::map_layout::MapLayout;
 use placelearn_grid::Point2;
 use placelearn_sim::{Environment, RobotSpec};
 use plotters::coord::Shift;
@@ -23,7 +25,7 @@ const MAX_PLOT_W: f64 = 1600.0;
 const MAX_PLOT_H: f64 = 6000.0;
 /// Pixels around the plot: title band, margins, axis label areas.
 const TITLE_H: u32 = 40;
-/// Extra band under the title for the note on grey places.
+/// Extra band under the title for each line of notes (grey places, a learned map's legend).
 const NOTE_H: u32 = 18;
 const MARGIN_TOP: u32 = 8;
 const MARGIN_BOTTOM: u32 = 8;
@@ -45,8 +47,10 @@ pub(crate) struct EnvironmentMap<'a> {
     title: String,
     /// Places drawn in colour (the ones the studies use); empty = every place.
     studied: Vec<String>,
-    /// Some place is not studied (and drawn grey).
-    greyed: bool,
+    /// Lines under the title saying what the marks mean.
+    notes: Vec<String>,
+    /// A learned map drawn over everything else.
+    layout: Option<&'a MapLayout>,
     /// World rectangle drawn: (min, max).
     view: (Point2, Point2),
     size: (u32, u32),
@@ -81,18 +85,32 @@ impl<'a> EnvironmentMap<'a> {
         let plot_w = (span.0 * scale).round().max(50.0) as u32;
         let plot_h = (span.1 * scale).round().max(50.0) as u32;
         let greyed = !studied.is_empty() && env.places().iter().any(|p| !studied.contains(&p.name));
-        let note_h = if greyed { NOTE_H } else { 0 };
-        let height = TITLE_H + note_h + MARGIN_TOP + plot_h + X_LABEL_H + MARGIN_BOTTOM;
+        let notes: Vec<String> = greyed
+            .then(|| "coloured: the places the studies use; grey: other places".to_string())
+            .into_iter()
+            .collect();
+        let height =
+            TITLE_H + NOTE_H * notes.len() as u32 + MARGIN_TOP + plot_h + X_LABEL_H + MARGIN_BOTTOM;
         Self {
             env,
             poses,
             cones,
             title,
             studied,
-            greyed,
+            notes,
+            layout: None,
             view,
             size: (plot_w + fixed_w, height),
         }
+    }
+
+    /// The same map with `layout` drawn over it and `legend` (one note per line) under the
+    /// title.
+    pub fn with_layout(mut self, layout: &'a MapLayout, legend: Vec<String>) -> Self {
+        self.size.1 += NOTE_H * legend.len() as u32;
+        self.notes.extend(legend);
+        self.layout = Some(layout);
+        self
     }
 }
 
@@ -118,22 +136,16 @@ impl Figure for EnvironmentMap<'_> {
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
         root.fill(&WHITE).map_err(msg)?;
-        let area = if self.greyed {
-            let area = title_band(root, &self.title, TITLE_H, 19.0)?;
+        let mut area = title_band(root, &self.title, TITLE_H, 19.0)?;
+        for line in &self.notes {
             let (note, rest) = area.split_vertically(NOTE_H);
             let mut style = centred(13.0);
             style.color = RGBColor(100, 100, 100).to_backend_color();
             let w = note.dim_in_pixel().0 as i32;
-            note.draw_text(
-                "coloured: the places the studies use; grey: other places",
-                &style,
-                (w / 2, NOTE_H as i32 / 2),
-            )
-            .map_err(msg)?;
-            rest
-        } else {
-            title_band(root, &self.title, TITLE_H, 19.0)?
-        };
+            note.draw_text(line, &style, (w / 2, NOTE_H as i32 / 2))
+                .map_err(msg)?;
+            area = rest;
+        }
         let (lo, hi) = self.view;
         let mut chart = ChartBuilder::on(&area)
             .margin_top(MARGIN_TOP)
@@ -324,6 +336,9 @@ impl Figure for EnvironmentMap<'_> {
                     red.stroke_width(3),
                 )))
                 .map_err(msg)?;
+        }
+        if let Some(layout) = self.layout {
+            draw_layout(&mut chart, layout)?;
         }
         Ok(())
     }
