@@ -34,6 +34,7 @@ mod generated_building_file;
 mod key_lines;
 mod map_environment_file;
 mod map_json;
+mod map_layout;
 mod measure;
 mod method_answers;
 mod method_specs;
@@ -45,6 +46,7 @@ mod protocol;
 mod raster_file;
 pub mod readings_csv;
 mod recognition_timing;
+mod recorded_tour;
 mod report;
 mod reproduce;
 mod results;
@@ -64,6 +66,7 @@ mod toml_file;
 mod tour;
 mod tour_csv;
 mod tour_settings;
+mod tour_timing;
 mod unsupervised_study;
 mod words;
 
@@ -88,6 +91,7 @@ pub use map_environment_file::{
     load_map_environment, read_map_environment_file,
 };
 pub use map_json::{map_json, read_map_json};
+pub use map_layout::{LayoutEdge, LayoutNode, MapLayout, map_layout};
 pub use measure::{Measure, NEAREST_BIN_EDGES_M, NEAREST_BINS, nearest_bin};
 pub use method_answers::MethodAnswers;
 pub use method_specs::{Method, MethodTable, method_of_kind, parse_methods};
@@ -101,6 +105,7 @@ pub use protocol::{
 };
 pub use raster_file::{read_label_image, read_map_image};
 pub use recognition_timing::{RecognitionTiming, time_recognitions};
+pub use recorded_tour::{ODOMETRY_COLUMNS, RecordedStop, parse_recorded_tour, read_recorded_tour};
 pub use report::{check_claims, write_report, write_timings};
 pub use reproduce::{experiment_files, load_all, merge_experiment, reproduce, run_experiment};
 pub use results::{
@@ -130,7 +135,8 @@ pub use toml_file::{load_toml, parse_toml};
 pub use tour::{Tour, TourStop, simulate_tour};
 pub use tour_csv::tour_csv;
 pub use tour_settings::{MAX_TOUR_STOPS, TourSettings, UnsupervisedSettings};
+pub use tour_timing::{TourTiming, mean_duration, median_duration, time_tour_learning};
 pub use unsupervised_study::{
-    LEARNING_TOUR, TEST_TOUR, learn_tour, second_tour_accuracy, unsupervised_learner,
+    LEARNING_TOUR, TEST_TOUR, learn_stops, learn_tour, second_tour_accuracy, unsupervised_learner,
     unsupervised_rows, unsupervised_table,
 };

@@ -4,12 +4,14 @@
 //! [`Measure::UNSUPERVISED`], each one value (`n = 1`) at `n_train` = the number of stops;
 //! the existing machinery pools them over datasets.
 
-use crate::checked_settings::CheckedSettings;
+use crate::checked_settings::{CheckedSettings, SimulationSettings};
 use crate::error::Result;
 use crate::measure::Measure;
 use crate::partition_scores::{adjusted_rand_index, majority_places, purity};
 use crate::results::CurveRow;
 use crate::tour::Tour;
+use crate::tour_settings::UnsupervisedSettings;
+use placelearn_grid::EvidenceGrid;
 use placelearn_learner::{StopOutcome, UnsupervisedLearner, UnsupervisedParams};
 
 /// The tour index of the tour places are learned on.
@@ -17,9 +19,11 @@ pub const LEARNING_TOUR: u64 = 0;
 /// The tour index of the tour recognition is tested on.
 pub const TEST_TOUR: u64 = 1;
 
-/// A learner with the condition's metric, window and unsupervised settings.
-pub fn unsupervised_learner(settings: &CheckedSettings) -> Result<UnsupervisedLearner> {
-    let u = settings.unsupervised();
+/// A learner with the metric and window of `settings` and the unsupervised settings `u`.
+pub fn unsupervised_learner(
+    settings: &SimulationSettings,
+    u: &UnsupervisedSettings,
+) -> Result<UnsupervisedLearner> {
     Ok(UnsupervisedLearner::new(
         settings.metric(),
         UnsupervisedParams {
@@ -37,13 +41,23 @@ pub fn learn_tour(
     tour: &Tour,
     expectations: bool,
 ) -> Result<(UnsupervisedLearner, Vec<StopOutcome>)> {
-    let mut learner = unsupervised_learner(settings)?;
-    let odometry = tour.odometry(settings.tour());
-    let outcomes = tour
-        .stops
-        .iter()
-        .zip(odometry)
-        .map(|(stop, odo)| learner.observe(&stop.grid, odo, expectations))
+    let grids = tour.stops.iter().map(|s| &s.grid);
+    let stops = grids.zip(tour.odometry(settings.tour()));
+    learn_stops(settings, settings.unsupervised(), stops, expectations)
+}
+
+/// Learns places from `stops` in order, each a grid and the odometry that reached it (metres,
+/// east and north, from the previous stop); returns the learner and each stop's outcome.
+pub fn learn_stops<'a>(
+    settings: &SimulationSettings,
+    unsupervised: &UnsupervisedSettings,
+    stops: impl IntoIterator<Item = (&'a EvidenceGrid, (f64, f64))>,
+    expectations: bool,
+) -> Result<(UnsupervisedLearner, Vec<StopOutcome>)> {
+    let mut learner = unsupervised_learner(settings, unsupervised)?;
+    let outcomes = stops
+        .into_iter()
+        .map(|(grid, odometry)| learner.observe(grid, odometry, expectations))
         .collect::<std::result::Result<Vec<_>, _>>()?;
     Ok((learner, outcomes))
 }
