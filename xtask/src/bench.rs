@@ -45,6 +45,13 @@ pub struct Args {
     /// experiments/baselines.toml against the number of cases stored, on one thread.
     #[arg(long)]
     baselines: bool,
+    /// Instead of the table: wall time per stop of unsupervised learning without and with the
+    /// map's expectations, on the learning tours of every unsupervised study in experiments/.
+    #[arg(long)]
+    tour: bool,
+    /// With --tour: datasets (learning tours) timed per condition.
+    #[arg(long, default_value_t = 8, requires = "tour")]
+    tour_datasets: usize,
 }
 
 /// Median wall time of `reps` calls of `f`.
@@ -77,6 +84,9 @@ pub fn run(args: Args, root: &Path) -> anyhow::Result<()> {
     }
     if args.building {
         return crate::bench_building::run();
+    }
+    if args.tour {
+        return crate::bench_tour::run(root, args.tour_datasets, args.reps);
     }
     if args.baselines {
         return crate::bench_baselines::run(root, args.reps);

@@ -6,6 +6,7 @@ mod bench_building;
 mod bench_library;
 mod bench_pairs;
 mod bench_scaling;
+mod bench_tour;
 mod export_grids;
 mod reproduce_figures;
 
