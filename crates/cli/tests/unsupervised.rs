@@ -37,11 +37,22 @@ fn tour_writes_one_row_per_stop_with_truth_and_odometry() {
 fn learn_writes_a_node_link_map_and_prints_the_evaluation() {
     let dir = TempDir::new("learn");
     let map = dir.file("map.json");
+    let plot = dir.file("map.svg");
     let out = ok(args!(
-        "learn {} --stops 6 --seed 2 --threshold 1.5 --map {}",
+        "learn {} --stops 6 --seed 2 --threshold 1.5 --map {} --plot {}",
         office(),
-        map
+        map,
+        plot
     ));
+    assert!(out.contains("wall time per stop: "), "{out}");
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    assert!(
+        svg.contains("blue discs: the learned places"),
+        "legend in words"
+    );
+    assert!(svg.contains("Map learned on a tour of 6 stops (threshold 1.5)"));
+    // One disc per place: six places, each numbered.
+    assert!(svg.matches("<circle").count() >= 6, "{}", svg.len());
     // Threshold above every normalised score: every stop is a place of its own.
     assert!(out.contains("places found: 6"), "{out}");
     assert!(out.contains("purity: 1.000"), "{out}");
@@ -78,4 +89,109 @@ fn bad_tour_and_learning_values_are_one_line_errors() {
     assert!(e.contains("unsupervised.threshold = 7"), "{e}");
     let e = fails(args!("learn {}", dir.file("missing.toml")));
     assert!(e.contains("missing.toml"), "{e}");
+}
+
+/// `configs/example-readings.csv` (9 cases, 3 places) as a recorded tour: each row gains the
+/// odometry of its stop (the true displacement from the previous case's first scan), the
+/// place column kept (`labelled`) or emptied.
+fn recorded_tour(labelled: bool) -> String {
+    let text =
+        std::fs::read_to_string(common::workspace().join("configs/example-readings.csv")).unwrap();
+    let mut lines = text.lines();
+    let mut out = format!("{},odometry_dx_m,odometry_dy_m\n", lines.next().unwrap());
+    let (mut case, mut here, mut previous) = (None, (0.0, 0.0), None::<(f64, f64)>);
+    for l in lines {
+        let f: Vec<&str> = l.split(',').collect();
+        if case != Some(f[0]) {
+            case = Some(f[0]);
+            let at = (f[2].parse::<f64>().unwrap(), f[3].parse::<f64>().unwrap());
+            here = previous.map_or((0.0, 0.0), |p| (at.0 - p.0, at.1 - p.1));
+            previous = Some(at);
+        }
+        let place = if labelled { f[7] } else { "" };
+        out.push_str(&format!(
+            "{},{place},{},{}\n",
+            f[..7].join(","),
+            here.0,
+            here.1
+        ));
+    }
+    out
+}
+
+#[test]
+fn learn_runs_on_a_recorded_tour_and_writes_a_library() {
+    let dir = TempDir::new("learn-recorded");
+    let (tour, lib, map) = (
+        dir.file("tour.csv"),
+        dir.file("lib.plb"),
+        dir.file("map.json"),
+    );
+    std::fs::write(&tour, recorded_tour(true)).unwrap();
+    let out = ok(args!(
+        "learn {} -o {} --map {} --expectations",
+        tour,
+        lib,
+        map
+    ));
+    assert!(out.contains("(true places visited: 3)"), "{out}");
+    assert!(
+        out.contains("purity: ") && out.contains("adjusted Rand index: "),
+        "{out}"
+    );
+    assert!(out.contains("wall time per stop: "), "{out}");
+    let graph: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&map).unwrap()).unwrap();
+    let cases: u64 = graph["nodes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|n| n["cases"].as_u64().unwrap())
+        .sum();
+    assert_eq!(cases, 9);
+    // The library holds the learned places, named in the order found; it recognises its own
+    // stops (the readings columns of the tour).
+    let recognised = ok(args!("recognize {} --readings {}", lib, tour));
+    assert!(recognised.contains("place place-0"), "{recognised}");
+    // Without labels: learned, not evaluated.
+    std::fs::write(&tour, recorded_tour(false)).unwrap();
+    let out = ok(args!("learn {}", tour));
+    assert!(
+        out.contains("not evaluated") && !out.contains("purity"),
+        "{out}"
+    );
+}
+
+#[test]
+fn bad_recorded_tours_name_file_line_and_column() {
+    let dir = TempDir::new("learn-recorded-bad");
+    let tour = dir.file("tour.csv");
+    let text = recorded_tour(true);
+    let head = text.lines().next().unwrap().to_string();
+    let cases = [
+        // No stops.
+        (format!("{head}\n"), "tour.csv:1:", "no readings"),
+        // Odometry columns missing.
+        (
+            std::fs::read_to_string(common::workspace().join("configs/example-readings.csv"))
+                .unwrap(),
+            "tour.csv:1:",
+            "missing column \"odometry_dx_m\"",
+        ),
+        // A non-finite odometry value on the second data line.
+        (
+            text.replacen(",0,0\n", ",0,NaN\n", 2)
+                .replacen(",0,NaN\n", ",0,0\n", 1),
+            "tour.csv:3:",
+            "column odometry_dy_m: found \"NaN\"",
+        ),
+    ];
+    for (body, at, what) in cases {
+        std::fs::write(&tour, body).unwrap();
+        let e = fails(args!("learn {}", tour));
+        assert!(e.contains(at) && e.contains(what), "{e}");
+    }
+    std::fs::write(&tour, &text).unwrap();
+    let e = fails(args!("learn {} --plot m.png", tour));
+    assert!(e.contains("--plot needs a simulated tour"), "{e}");
 }
