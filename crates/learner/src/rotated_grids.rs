@@ -62,10 +62,11 @@ impl Metric {
     /// metric: exactly [`register_rotated_naive`](crate::register_rotated_naive) with this
     /// metric's cell match, and for a window of no rotation exactly [`Metric::register`].
     ///
-    /// The ternary match searches rotations by an exact branch and bound (`rotation_search.rs`):
-    /// each rotation is bounded from its top-level sets of shifts, rotations are searched best
-    /// bound first, and the search stops when none left can beat the best so far. The
-    /// Moravec/Blackwell match registers every rotation with its fast translation path.
+    /// The ternary match searches all rotations by one exact branch and bound
+    /// (`rotation_search.rs`): one tree over the window's sets of shifts carries the rotations
+    /// still alive at each set, bounded together by batched kernels, and a rotation is dropped
+    /// from a set as soon as it cannot beat the best so far. The Moravec/Blackwell match
+    /// registers every rotation with its fast translation path.
     ///
     /// Errors as [`Metric::register`].
     pub fn register_rotated(

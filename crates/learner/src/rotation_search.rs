@@ -1,129 +1,176 @@
 //! The exact branch and bound over rotations and translations for the ternary match, in the
-//! spirit of Cartographer's correlative scan matcher: bound every rotation from the coarse
-//! top-level sets of shifts, search the rotations best bound first with the existing
-//! translation branch and bound, and stop as soon as no rotation left can beat the best so far
-//! under the tie-break of [`RotatedRegistration::is_better_than`].
+//! spirit of Cartographer's correlative scan matcher, searching every rotation at once.
 //!
-//! Each rotation's translation search ([`best_shift`] over the bounds of
-//! [`register_ternary`](crate::register_ternary)) runs behind an adapter that drops every set of
-//! shifts that cannot beat the incumbent from the rotations searched before. Against an
-//! incumbent of another rotation, the tie-break is the same for every shift of a rotation (the
-//! rotation key decides ties), so the adapter asks for "more than the incumbent's score" when
-//! the rotation loses ties and "at least it" when it wins them. What survives is exactly the
-//! rotation's own best shift if that beats the incumbent, and nothing otherwise: the pruning
-//! never changes the answer, which is the exhaustive search's (a property test holds them equal).
+//! One tree over the window's shifts (the square sets of `shift_tree.rs`, split into quadrants
+//! down to single shifts) carries at each set the rotations still alive there, each with its
+//! bound. A set's children are bounded for all its alive rotations by one batched kernel
+//! (`ternary_search/batch.rs`: the stored grid's planes are shifted once and every rotation is
+//! matched against them), after each rotation's cheap row and column bounds; a rotation whose
+//! bound cannot beat the incumbent is dropped from the set. Sets are visited best bound first,
+//! so the incumbent, shared by all rotations, is good early.
+//!
+//! Pruning never changes the answer. The order of [`RotatedRegistration::is_better_than`] is a
+//! total order on (score, rotation, shift): a higher score, then the smaller rotation key
+//! ([`RotationCandidate::tie_key`]), then the smaller shift key. A rotation is dropped from a
+//! set only when its bound is below the incumbent's score, or equal to it while every (rotation,
+//! shift) of the set has a larger key than the incumbent's; the best pair is never dropped, so
+//! the search ends with exactly the exhaustive search's result (a property test holds them
+//! equal, ties included).
 //!
 //! What it buys depends on how sharply the score peaks over rotation. On the office's 64 × 64
-//! grids it hardly peaks: over ±10° the best score of a pair changes by 5–10%, while the
-//! top-level bounds exceed the best score by 50–90% and the finer ones by more than that 5–10%,
-//! so nearly every rotation is searched down to its best shifts. Measured (benches/rotation.rs
-//! in the harness): ±10° in 1° steps costs about 15–19 times a translation-only registration,
-//! the exhaustive search over rotations 18–25 times.
+//! grids it hardly peaks (over ±10° the best score of a pair changes by 5–10%, less than the
+//! bounds' slack), so nearly every rotation is searched down to its best shifts; the batching
+//! makes each of those searches cheaper than a translation-only registration. Measured figures
+//! are in ARCHITECTURE.md.
 
 use crate::error::LearnerError;
 use crate::fast_ternary::TernaryGrid;
-use crate::registration::{Registration, RegistrationWindow, overlap_cells};
+use crate::registration::{Registration, RegistrationWindow, overlap_cells, tie_key};
 use crate::rotated_registration::RotatedRegistration;
 use crate::rotation_window::RotationCandidate;
-use crate::shift_tree::{Need, SetBound, TOP_LEVEL, best_shift};
-use crate::ternary_search::search_bounds;
+use crate::shift_tree::{Need, TOP_LEVEL};
+use crate::ternary_search::Batch;
 
-/// Any score will do: no pruning.
-const NO_PRUNING: Need = Need {
-    score: f64::NEG_INFINITY,
-    strict: false,
-};
+/// The total tie-break key of a (rotation, shift): smaller wins among equal scores.
+type Key = ((u32, i32), (i64, i32, i32));
 
-/// The more demanding of two needs: a set hopeless under either is hopeless under it.
-fn stronger(a: Need, b: Need) -> Need {
-    if a.score > b.score {
-        a
-    } else if b.score > a.score {
-        b
-    } else {
-        Need {
-            score: a.score,
-            strict: a.strict || b.strict,
-        }
+/// The best (rotation, shift) so far.
+#[derive(Debug, Clone, Copy)]
+struct Best {
+    score: i64,
+    rotation: usize,
+    d_row: i32,
+    d_col: i32,
+    key: Key,
+}
+
+/// What a (rotation, set of shifts whose smallest shift key is `shift_key`) must score to matter
+/// against the best so far: at least its score, or more when every pair of the set loses ties.
+fn need(best: Option<Best>, rotation: RotationCandidate, shift_key: (i64, i32, i32)) -> Need {
+    match best {
+        None => Need {
+            score: f64::NEG_INFINITY,
+            strict: false,
+        },
+        Some(b) => Need {
+            score: b.score as f64,
+            strict: (rotation.tie_key(), shift_key) >= b.key,
+        },
     }
 }
 
-/// One rotation's translation search, with its top-level set bounds computed once.
-struct RotationPlan<B> {
-    rotation: RotationCandidate,
-    bounds: B,
+/// The alive rotations of a set, each with its bound (its exact score for a single shift).
+type Alive = Vec<(usize, i64)>;
+
+/// The state of one search over rotations.
+struct Joint<'a> {
+    rotations: Vec<RotationCandidate>,
+    /// The rotations' short-term grids against the stored grid.
+    batch: Batch<'a>,
     rows: (i32, i32),
     cols: (i32, i32),
-    /// Top-level set bounds, row-major over the sets anchored at `rows.0 + i·side`,
-    /// `cols.0 + j·side`.
-    top: Vec<Option<f64>>,
-    top_cols: usize,
-    /// The largest top-level bound: no shift of this rotation scores more.
-    upper: f64,
+    best: Option<Best>,
+    /// The rotations of one batched call.
+    picked: Vec<usize>,
 }
 
-impl<B: SetBound> RotationPlan<B> {
-    fn new(rotation: RotationCandidate, bounds: B, rows: (i32, i32), cols: (i32, i32)) -> Self {
-        let side = 1i32 << TOP_LEVEL;
-        let anchors = |(lo, hi): (i32, i32)| (lo..=hi).step_by(side as usize);
-        let top_cols = anchors(cols).count();
-        let top: Vec<Option<f64>> = anchors(rows)
-            .flat_map(|r0| anchors(cols).map(move |c0| (r0, c0)))
-            .map(|(r0, c0)| bounds.bound(r0, c0, TOP_LEVEL, NO_PRUNING))
-            .collect();
-        let upper = top
+impl<'a> Joint<'a> {
+    /// The window's part of the set `[r0, r0 + side) × [c0, c0 + side)`, inclusive, if any.
+    fn clip(&self, r0: i32, c0: i32, side: i32) -> Option<(i32, i32, i32, i32)> {
+        let (r_lo, r_hi) = (r0.max(self.rows.0), (r0 + side - 1).min(self.rows.1));
+        let (c_lo, c_hi) = (c0.max(self.cols.0), (c0 + side - 1).min(self.cols.1));
+        (r_lo <= r_hi && c_lo <= c_hi).then_some((r_lo, r_hi, c_lo, c_hi))
+    }
+
+    /// The smallest shift key of the window's part of a set (the shift nearest (0, 0)).
+    fn min_key(&self, r0: i32, c0: i32, side: i32) -> (i64, i32, i32) {
+        match self.clip(r0, c0, side) {
+            Some((r_lo, r_hi, c_lo, c_hi)) => {
+                tie_key(0i32.clamp(r_lo, r_hi), 0i32.clamp(c_lo, c_hi))
+            }
+            None => (i64::MAX, i32::MAX, i32::MAX),
+        }
+    }
+
+    /// What rotation `j` must score on a set whose smallest shift key is `shift_key` to matter.
+    fn need(&self, j: usize, shift_key: (i64, i32, i32)) -> Need {
+        need(self.best, self.rotations[j], shift_key)
+    }
+
+    /// The alive rotations among `rotations` on the set of side `2^level` at `(r0, c0)`, with
+    /// their bounds (exact scores at level 0).
+    fn bound(&mut self, r0: i32, c0: i32, level: usize, rotations: &[(usize, i64)]) -> Alive {
+        let side = 1i32 << level;
+        let shift_key = self.min_key(r0, c0, side);
+        self.picked.clear();
+        self.picked.extend(rotations.iter().map(|&(j, _)| j));
+        let bounds = self.batch.run(&self.picked, r0, c0, level);
+        let (best, candidates) = (self.best, &self.rotations);
+        self.picked
             .iter()
-            .flatten()
-            .copied()
-            .fold(f64::NEG_INFINITY, f64::max);
-        Self {
-            rotation,
-            bounds,
-            rows,
-            cols,
-            top,
-            top_cols,
-            upper,
+            .zip(bounds)
+            .filter(|&(&j, &b)| !need(best, candidates[j], shift_key).hopeless(b as f64))
+            .map(|(&j, &b)| (j, b))
+            .collect()
+    }
+
+    /// Keeps `(rotation j, shift (r, c))` scoring `score` if it beats the best so far.
+    fn offer(&mut self, j: usize, score: i64, r: i32, c: i32) {
+        let key = (self.rotations[j].tie_key(), tie_key(r, c));
+        if self
+            .best
+            .is_none_or(|b| score > b.score || (score == b.score && key < b.key))
+        {
+            self.best = Some(Best {
+                score,
+                rotation: j,
+                d_row: r,
+                d_col: c,
+                key,
+            });
         }
     }
 
-    /// The precomputed bound of a top-level set, if `(r0, c0)` anchors one.
-    fn cached_top(&self, r0: i32, c0: i32) -> Option<Option<f64>> {
-        let side = 1i32 << TOP_LEVEL;
-        let (dr, dc) = (r0 - self.rows.0, c0 - self.cols.0);
-        if dr < 0 || dc < 0 || dr % side != 0 || dc % side != 0 {
-            return None;
+    /// Searches the sets `sets` (each with its alive rotations and bounds) of side `2^level`,
+    /// best bound first.
+    fn visit_all(&mut self, mut sets: Vec<(i32, i32, Alive)>, level: usize) {
+        let side = 1i32 << level;
+        let top = |alive: &Alive| alive.iter().map(|&(_, b)| b).max().unwrap_or(i64::MIN);
+        sets.sort_by_cached_key(|(r, c, alive)| {
+            (std::cmp::Reverse(top(alive)), self.min_key(*r, *c, side))
+        });
+        for (r0, c0, mut alive) in sets {
+            let shift_key = self.min_key(r0, c0, side);
+            if level == 0 {
+                for (j, score) in alive {
+                    self.offer(j, score, r0, c0);
+                }
+                continue;
+            }
+            alive.retain(|&(j, b)| !self.need(j, shift_key).hopeless(b as f64));
+            if alive.is_empty() {
+                continue;
+            }
+            let half = side / 2;
+            let mut kids = Vec::with_capacity(4);
+            for (dr, dc) in [(0, 0), (0, half), (half, 0), (half, half)] {
+                let (r, c) = (r0 + dr, c0 + dc);
+                if self.clip(r, c, half).is_some() {
+                    let kid = self.bound(r, c, level - 1, &alive);
+                    if !kid.is_empty() {
+                        kids.push((r, c, kid));
+                    }
+                }
+            }
+            self.visit_all(kids, level - 1);
         }
-        let (i, j) = ((dr / side) as usize, (dc / side) as usize);
-        (j < self.top_cols)
-            .then(|| self.top.get(i * self.top_cols + j).copied())
-            .flatten()
-    }
-}
-
-/// A rotation's bounds, dropping every set that cannot beat the incumbent.
-struct AgainstIncumbent<'p, B> {
-    plan: &'p RotationPlan<B>,
-    incumbent: Need,
-}
-
-impl<B: SetBound> SetBound for AgainstIncumbent<'_, B> {
-    fn bound(&self, r0: i32, c0: i32, level: usize, need: Need) -> Option<f64> {
-        let need = stronger(need, self.incumbent);
-        let cached = (level == TOP_LEVEL)
-            .then(|| self.plan.cached_top(r0, c0))
-            .flatten();
-        let bound = match cached {
-            Some(bound) => bound?,
-            None => self.plan.bounds.bound(r0, c0, level, need)?,
-        };
-        (!need.hopeless(bound)).then_some(bound)
     }
 }
 
 /// The best rotated registration of the short-term grid's rotations (`short`, each with its
 /// rotation) against `stored`: exactly the exhaustive search's result under
-/// [`RotatedRegistration::is_better_than`], found by branch and bound over rotations.
+/// [`RotatedRegistration::is_better_than`], found by one branch and bound over rotations and
+/// shifts.
 ///
 /// Errors when a pair differs in geometry or threshold, or when `short` is empty.
 pub(crate) fn register_rotated_ternary(
@@ -131,50 +178,42 @@ pub(crate) fn register_rotated_ternary(
     stored: &TernaryGrid,
     window: RegistrationWindow,
 ) -> Result<RotatedRegistration, LearnerError> {
-    let g = stored.geometry();
-    let (rows, cols) = (window.row_shifts(g), window.col_shifts(g));
-    let (rows, cols) = ((*rows.start(), *rows.end()), (*cols.start(), *cols.end()));
-    let mut plans = short
-        .iter()
-        .map(|&(rotation, grid)| {
-            let bounds = search_bounds(grid, stored, window)?;
-            Ok(RotationPlan::new(rotation, bounds, rows, cols))
-        })
-        .collect::<Result<Vec<_>, LearnerError>>()?;
-    // Best bound first; among equal bounds the rotation that wins ties.
-    plans.sort_by(|a, b| {
-        b.upper
-            .total_cmp(&a.upper)
-            .then_with(|| a.rotation.tie_key().cmp(&b.rotation.tie_key()))
-    });
-    let mut best: Option<RotatedRegistration> = None;
-    for plan in &plans {
-        let incumbent = match &best {
-            None => NO_PRUNING,
-            Some(b) => Need {
-                score: b.score(),
-                // This rotation's shifts lose ties against the incumbent when its key is larger.
-                strict: plan.rotation.tie_key() > b.rotation.tie_key(),
-            },
-        };
-        if incumbent.hopeless(plan.upper) {
-            // Every rotation left is hopeless too: its bound is lower, or equal with a larger
-            // tie key (the sort order), so it also loses ties against the incumbent.
-            break;
-        }
-        let search = AgainstIncumbent { plan, incumbent };
-        let (score, d_row, d_col) = best_shift(&search, plan.rows, plan.cols);
-        if !incumbent.hopeless(score) {
-            best = Some(RotatedRegistration {
-                registration: Registration {
-                    score,
-                    shift_rows: d_row,
-                    shift_cols: d_col,
-                    overlap_cells: overlap_cells(stored.geometry(), d_row, d_col),
-                },
-                rotation: plan.rotation,
-            });
+    let batch = Batch::new(
+        short.iter().map(|&(_, grid)| grid).collect(),
+        stored,
+        window,
+    )?;
+    let (rows, cols) = batch.window();
+    let mut joint = Joint {
+        rotations: short.iter().map(|&(rotation, _)| rotation).collect(),
+        batch,
+        rows,
+        cols,
+        best: None,
+        picked: Vec::new(),
+    };
+    let all: Alive = (0..short.len()).map(|j| (j, i64::MAX)).collect();
+    let side = 1i32 << TOP_LEVEL;
+    let mut tiles = Vec::new();
+    for r0 in (rows.0..=rows.1).step_by(side as usize) {
+        for c0 in (cols.0..=cols.1).step_by(side as usize) {
+            let alive = joint.bound(r0, c0, TOP_LEVEL, &all);
+            if !alive.is_empty() {
+                tiles.push((r0, c0, alive));
+            }
         }
     }
-    best.ok_or_else(|| LearnerError::GeometryMismatch("no rotation searched".into()))
+    joint.visit_all(tiles, TOP_LEVEL);
+    let best = joint
+        .best
+        .ok_or_else(|| LearnerError::GeometryMismatch("no rotation searched".into()))?;
+    Ok(RotatedRegistration {
+        registration: Registration {
+            score: best.score as f64,
+            shift_rows: best.d_row,
+            shift_cols: best.d_col,
+            overlap_cells: overlap_cells(stored.geometry(), best.d_row, best.d_col),
+        },
+        rotation: joint.rotations[best.rotation],
+    })
 }

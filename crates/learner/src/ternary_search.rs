@@ -19,6 +19,9 @@ use crate::fast_ternary::{LEVELS, PAD, TernaryGrid, funnel};
 use crate::registration::{Registration, RegistrationWindow, check_same_geometry, overlap_cells};
 use crate::shift_tree::{LineMax, Need, SetBound, TOP_LEVEL, best_shift, best_shift_pair};
 
+mod batch;
+pub(crate) use batch::Batch;
+
 const _: () = assert!(TOP_LEVEL == LEVELS, "one dilation level per tree level");
 
 /// Registers two prepared grids with the ternary match: exactly the result of
@@ -53,6 +56,29 @@ pub(crate) fn search_bounds<'a>(
 ) -> Result<Search<'a>, LearnerError> {
     check_pair(short, stored)?;
     Ok(Search::new(short, stored, window, Tier::detect()))
+}
+
+/// Rows of `a` that can meet a confident cell of `b` for row shifts `[r0, r0 + k)`.
+fn row_range(a: &TernaryGrid, b: &TernaryGrid, r0: i32, k: i32) -> (usize, usize) {
+    let rows = a.geometry.rows as i64;
+    let (r0, k) = (i64::from(r0), i64::from(k));
+    let (b_lo, b_hi) = (b.known_rows.0 as i64, b.known_rows.1 as i64);
+    let lo = 0
+        .max(1 - r0 - k)
+        .max(a.known_rows.0 as i64)
+        .max(b_lo - r0 - k + 1);
+    let hi = rows
+        .min(rows - r0)
+        .min(a.known_rows.1 as i64)
+        .min(b_hi - r0);
+    (lo as usize, hi.max(lo) as usize)
+}
+
+/// The window's row and column shifts, inclusive, for grids of `a`'s geometry.
+fn window_shifts(a: &TernaryGrid, window: RegistrationWindow) -> ((i32, i32), (i32, i32)) {
+    let g = &a.geometry;
+    let (mr, mc) = (*window.row_shifts(g).end(), *window.col_shifts(g).end());
+    ((-mr, mr), (-mc, mc))
 }
 
 /// Errors unless two grids share geometry and threshold.
@@ -251,13 +277,13 @@ impl<'a> Search<'a> {
     }
 
     fn new(a: &'a TernaryGrid, b: &'a TernaryGrid, window: RegistrationWindow, tier: Tier) -> Self {
-        let g = &a.geometry;
-        let (mr, mc) = (*window.row_shifts(g).end(), *window.col_shifts(g).end());
+        let (rows, cols) = window_shifts(a, window);
+        let (mr, mc) = (rows.1, cols.1);
         Self {
             a,
             b,
-            rows: (-mr, mr),
-            cols: (-mc, mc),
+            rows,
+            cols,
             row_bound: line_bounds(tier, mr, (&a.row_occ, &a.row_emp), (&b.row_occ, &b.row_emp)),
             col_bound: line_bounds(tier, mc, (&a.col_occ, &a.col_emp), (&b.col_occ, &b.col_emp)),
             tier,
@@ -266,18 +292,7 @@ impl<'a> Search<'a> {
 
     /// Short-term rows that can meet a confident stored cell for row shifts `[r0, r0 + k)`.
     fn row_range(&self, r0: i32, k: i32) -> (usize, usize) {
-        let rows = self.a.geometry.rows as i64;
-        let (r0, k) = (i64::from(r0), i64::from(k));
-        let (b_lo, b_hi) = (self.b.known_rows.0 as i64, self.b.known_rows.1 as i64);
-        let lo = 0
-            .max(1 - r0 - k)
-            .max(self.a.known_rows.0 as i64)
-            .max(b_lo - r0 - k + 1);
-        let hi = rows
-            .min(rows - r0)
-            .min(self.a.known_rows.1 as i64)
-            .min(b_hi - r0);
-        (lo as usize, hi.max(lo) as usize)
+        row_range(self.a, self.b, r0, k)
     }
 }
 

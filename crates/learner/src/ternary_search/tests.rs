@@ -112,6 +112,51 @@ fn set_bounds_bound_every_shift_of_the_set_and_are_exact_for_one_shift() {
 }
 
 #[test]
+fn batched_kernels_equal_the_single_pair_kernels() {
+    let tau = 2.0 / 3.0;
+    let no_pruning = Need {
+        score: f64::NEG_INFINITY,
+        strict: false,
+    };
+    for (rows, cols, seed) in [(30, 30, 7), (20, 70, 8), (12, 140, 9)] {
+        let stored = TernaryGrid::new(&room(rows, cols, 6, 1, seed), tau).unwrap();
+        let empty = EvidenceGrid::new(*room(rows, cols, 0, 0, 0).geometry(), Point2::new(0.0, 0.0))
+            .unwrap();
+        let shorts: Vec<TernaryGrid> = [
+            room(rows, cols, 2, 3, seed + 1),
+            empty,
+            room(rows, cols, rows / 3, cols / 3, seed + 2),
+            room(rows, cols, 1, 0, seed + 3),
+        ]
+        .iter()
+        .map(|g| TernaryGrid::new(g, tau).unwrap())
+        .collect();
+        let window = RegistrationWindow::new(rows - 1, cols - 1);
+        let mut batch = Batch::new(shorts.iter().collect(), &stored, window).unwrap();
+        for tier in tiers() {
+            batch.tier = tier;
+            for picked in [vec![0, 1, 2, 3], vec![2], vec![3, 0], vec![1], vec![]] {
+                for level in 0..=LEVELS {
+                    for r0 in (-(rows as i32) + 1..rows as i32).step_by(3) {
+                        for c0 in (-(cols as i32) + 1..cols as i32).step_by(5) {
+                            let got = batch.run(&picked, r0, c0, level).to_vec();
+                            let want: Vec<i64> = picked
+                                .iter()
+                                .map(|&k| {
+                                    let search = Search::new(&shorts[k], &stored, window, tier);
+                                    search.bound(r0, c0, level, no_pruning).unwrap() as i64
+                                })
+                                .collect();
+                            assert_eq!(got, want, "{tier:?} level {level} ({r0}, {c0})");
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
 fn every_kernel_variant_equals_naive_on_room_grids() {
     let tau = 2.0 / 3.0;
     for (rows, cols, seed) in [(40, 40, 1), (33, 70, 2), (24, 130, 3)] {
