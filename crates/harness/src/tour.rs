@@ -8,7 +8,10 @@
 //!   centroids first among equal counts: a random walk that prefers the nearest unvisited
 //!   places and revisits once every place has been seen.
 //! - **Stop**: a uniform collision-free position in the place (`sample_position`) and a uniform
-//!   turret heading; further positions of a multi-position strategy nearby.
+//!   turret heading; further positions of a multi-position strategy nearby. A position with no
+//!   collision-free path from the previous stop (a pocket of the place the robot cannot drive
+//!   into) is drawn again, up to [`MAX_STOP_DRAWS`] times; the draws of a tour whose every
+//!   position is reachable are unchanged by this rule.
 //! - **Path length**: the shortest collision-free path on a raster of `tour.raster_cell_m`
 //!   (default 0.1 m) of free space inflated by the robot radius ([`FreeSpace`]).
 //! - **Odometry** of the leg into stop `i`: the true displacement `d` turned by a heading error
@@ -27,6 +30,11 @@ use placelearn_grid::{EvidenceGrid, Point2};
 use placelearn_sim::{Environment, FreeSpace, sample_position, standard_normal};
 use rand::RngExt;
 use rayon::prelude::*;
+
+/// How many positions a stop draws in its place before a tour gives up for want of a
+/// collision-free path from the previous stop (a place split by furniture, or a room whose
+/// doors are narrower than the robot).
+pub const MAX_STOP_DRAWS: usize = 100;
 
 /// One stop of a tour.
 #[derive(Debug, Clone)]
@@ -143,22 +151,33 @@ pub fn simulate_tour(
     let mut plans: Vec<(usize, ScanPlan, f64)> = Vec::with_capacity(order.len());
     for &place in &order {
         let region = &env.places()[place];
-        let first = sample_position(env, settings.robot(), region, &mut rng)?;
-        let heading = rng.random_range(0.0..std::f64::consts::TAU);
-        let plan = ScanPlan::starting_at(env, settings, region, first, heading, &mut rng)?;
-        let path_m = match plans.last() {
-            None => 0.0,
-            Some((from, prev, _)) => free.path_length(prev.positions[0], first).ok_or_else(|| {
-                HarnessError::config(
-                    env.name(),
-                    format!(
-                        "no collision-free path for the robot from {} to {} on a raster of {} m",
-                        env.places()[*from].name,
-                        region.name,
-                        tour.raster_cell_m
-                    ),
-                )
-            })?,
+        let mut draws = 0;
+        let (plan, path_m) = loop {
+            let first = sample_position(env, settings.robot(), region, &mut rng)?;
+            let heading = rng.random_range(0.0..std::f64::consts::TAU);
+            let plan = ScanPlan::starting_at(env, settings, region, first, heading, &mut rng)?;
+            let path_m = match plans.last() {
+                None => Some(0.0),
+                Some((_, prev, _)) => free.path_length(prev.positions[0], first),
+            };
+            draws += 1;
+            match (path_m, plans.last()) {
+                (Some(path_m), _) => break (plan, path_m),
+                (None, Some((from, _, _))) if draws == MAX_STOP_DRAWS => {
+                    return Err(HarnessError::config(
+                        env.name(),
+                        format!(
+                            "no collision-free path for the robot from {} to {} on a raster of {} m \
+                             ({MAX_STOP_DRAWS} positions drawn in {})",
+                            env.places()[*from].name,
+                            region.name,
+                            tour.raster_cell_m,
+                            region.name
+                        ),
+                    ));
+                }
+                (None, _) => continue,
+            }
         };
         plans.push((place, plan, path_m));
     }

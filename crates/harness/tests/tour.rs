@@ -107,3 +107,31 @@ fn zero_drift_is_the_true_displacement_and_drift_grows_with_its_setting() {
     // The same deviates scaled: three times the drift, three times the error.
     assert!((large / small - 3.0).abs() < 1e-9, "{small} {large}");
 }
+
+#[test]
+fn a_tour_of_the_real_willow_floor_redraws_stops_it_cannot_drive_to() {
+    // The rooms found on the Willow Garage map hold pockets the Nomad's disc cannot reach from
+    // the corridors; a stop drawn in one is drawn again, so a long tour through many rooms gets
+    // a collision-free path for every leg.
+    let map = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../configs/maps/willow-full-0.10.yaml");
+    let env = load_environment(&map).unwrap();
+    let settings = Settings::default().check_simulation().unwrap();
+    let tour = TourSettings {
+        stops: 40,
+        ..TourSettings::default()
+    };
+    let places: Vec<usize> = (0..env.places().len())
+        .filter(|&p| env.places()[p].name != "room-54")
+        .step_by(3)
+        .collect();
+    let t = simulate_tour(&env, &settings, &tour, &places, 2027, 0).unwrap();
+    assert_eq!(t.stops.len(), 40);
+    for (i, s) in t.stops.iter().enumerate().skip(1) {
+        assert!(s.path_m.is_finite() && s.path_m > 0.0, "stop {i}");
+        assert!(
+            env.places()[s.place].region.contains(s.position()),
+            "stop {i}"
+        );
+    }
+}
