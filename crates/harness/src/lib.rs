@@ -25,6 +25,7 @@ mod cache_keys;
 mod checked_settings;
 pub mod claims;
 mod dataset;
+mod durations;
 mod environment_file;
 mod environment_source;
 mod error;
@@ -78,6 +79,7 @@ pub use checked_settings::{
 };
 pub use claims::{Claim, ClaimCheck, Judgement, Verdict};
 pub use dataset::{Dataset, LabelledGrid, build_dataset, build_dataset_sharing, dataset_places};
+pub use durations::{mean_duration, median_duration};
 pub use environment_file::{load_environment, place_names};
 pub use environment_source::{EnvironmentSource, GeneratedSpec};
 pub use error::{HarnessError, Result};
@@ -135,7 +137,7 @@ pub use toml_file::{load_toml, parse_toml};
 pub use tour::{Tour, TourStop, simulate_tour};
 pub use tour_csv::tour_csv;
 pub use tour_settings::{MAX_TOUR_STOPS, TourSettings, UnsupervisedSettings};
-pub use tour_timing::{TourTiming, mean_duration, median_duration, time_tour_learning};
+pub use tour_timing::{TourTiming, time_tour_learning};
 pub use unsupervised_study::{
     LEARNING_TOUR, TEST_TOUR, learn_stops, learn_tour, second_tour_accuracy, unsupervised_learner,
     unsupervised_rows, unsupervised_table,

@@ -6,6 +6,7 @@
 //! `N` training cases of run 0's storage order (the protocol's [`partition`]), and every test case
 //! of that run is recognised with the method's own `recognize`, as a robot would.
 
+use crate::durations::median_duration;
 use crate::error::{HarnessError, Result};
 use crate::experiment::Experiment;
 use crate::progress::Silent;
@@ -75,12 +76,11 @@ pub fn time_recognitions(
                 }
                 times.push(start.elapsed() / test.len() as u32);
             }
-            times.sort();
             out.push(RecognitionTiming {
                 method: method.name.clone(),
                 words: method_words(&method.spec),
                 library_size: n,
-                per_recognition: times[times.len() / 2],
+                per_recognition: median_duration(&times),
             });
         }
     }

@@ -156,27 +156,25 @@ pub fn simulate_tour(
             let first = sample_position(env, settings.robot(), region, &mut rng)?;
             let heading = rng.random_range(0.0..std::f64::consts::TAU);
             let plan = ScanPlan::starting_at(env, settings, region, first, heading, &mut rng)?;
-            let path_m = match plans.last() {
-                None => Some(0.0),
-                Some((_, prev, _)) => free.path_length(prev.positions[0], first),
+            let Some((from, prev, _)) = plans.last() else {
+                break (plan, 0.0);
             };
+            if let Some(path_m) = free.path_length(prev.positions[0], first) {
+                break (plan, path_m);
+            }
             draws += 1;
-            match (path_m, plans.last()) {
-                (Some(path_m), _) => break (plan, path_m),
-                (None, Some((from, _, _))) if draws == MAX_STOP_DRAWS => {
-                    return Err(HarnessError::config(
-                        env.name(),
-                        format!(
-                            "no collision-free path for the robot from {} to {} on a raster of {} m \
-                             ({MAX_STOP_DRAWS} positions drawn in {})",
-                            env.places()[*from].name,
-                            region.name,
-                            tour.raster_cell_m,
-                            region.name
-                        ),
-                    ));
-                }
-                (None, _) => continue,
+            if draws == MAX_STOP_DRAWS {
+                return Err(HarnessError::config(
+                    env.name(),
+                    format!(
+                        "no collision-free path for the robot from {} to {} on a raster of {} m \
+                         ({MAX_STOP_DRAWS} positions drawn in {})",
+                        env.places()[*from].name,
+                        region.name,
+                        tour.raster_cell_m,
+                        region.name
+                    ),
+                ));
             }
         };
         plans.push((place, plan, path_m));

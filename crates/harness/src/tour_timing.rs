@@ -8,6 +8,7 @@
 //! starts, so the time is the learner's alone (preparing each stop's grid, registering it,
 //! updating the map).
 
+use crate::durations::{mean_duration, median_duration};
 use crate::error::{HarnessError, Result};
 use crate::experiment::{Experiment, StudyKind};
 use crate::study_runner::StudyRunner;
@@ -32,21 +33,6 @@ pub struct TourTiming {
     pub registrations_without: f64,
     /// Registrations per stop with expectations, mean over the datasets.
     pub registrations_with: f64,
-}
-
-/// The median of `times` (the upper middle one of an even count); zero when empty.
-pub fn median_duration(times: &[Duration]) -> Duration {
-    let mut sorted = times.to_vec();
-    sorted.sort();
-    sorted.get(sorted.len() / 2).copied().unwrap_or_default()
-}
-
-/// The mean of `times`; zero when empty.
-pub fn mean_duration(times: &[Duration]) -> Duration {
-    if times.is_empty() {
-        return Duration::ZERO;
-    }
-    times.iter().sum::<Duration>() / times.len() as u32
 }
 
 impl TourTiming {
@@ -117,13 +103,8 @@ mod tests {
     use super::*;
 
     #[test]
-    fn median_and_mean_of_durations() {
+    fn the_speed_up_is_the_ratio_of_mean_times_per_stop() {
         let ms = |v: u64| Duration::from_millis(v);
-        assert_eq!(median_duration(&[ms(5), ms(1), ms(3)]), ms(3));
-        assert_eq!(median_duration(&[ms(4), ms(1), ms(3), ms(2)]), ms(3));
-        assert_eq!(median_duration(&[]), Duration::ZERO);
-        assert_eq!(mean_duration(&[ms(1), ms(2), ms(6)]), ms(3));
-        assert_eq!(mean_duration(&[]), Duration::ZERO);
         let t = TourTiming {
             condition: "c".into(),
             stops: 2,

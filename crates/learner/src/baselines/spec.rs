@@ -135,22 +135,21 @@ impl RecognizerSpec {
     /// allowed range.
     pub fn validate(&self) -> Result<(), LearnerError> {
         match self {
-            RecognizerSpec::EvidenceGrid { metric, tau, .. } => {
+            RecognizerSpec::EvidenceGrid {
+                metric,
+                tau,
+                rotation_window_deg,
+                rotation_step_deg,
+            } => {
                 Metric::new(*metric, *tau).validate()?;
-                match (self.rotations(), self) {
-                    (Some(rotations), _) => rotations.validate(),
-                    (
-                        None,
-                        RecognizerSpec::EvidenceGrid {
-                            rotation_step_deg: Some(step),
-                            ..
-                        },
-                    ) => Err(invalid(
+                match (rotation_window_deg, rotation_step_deg, self.rotations()) {
+                    (None, Some(step), _) => Err(invalid(
                         "rotation_step_deg",
                         step,
                         "absent unless rotation_window_deg is given",
                     )),
-                    (None, _) => Ok(()),
+                    (_, _, Some(rotations)) => rotations.validate(),
+                    _ => Ok(()),
                 }
             }
             RecognizerSpec::Elden(p) => p.validate(),
