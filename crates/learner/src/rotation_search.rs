@@ -28,7 +28,7 @@ use crate::fast_ternary::TernaryGrid;
 use crate::registration::{Registration, RegistrationWindow, overlap_cells, tie_key};
 use crate::rotated_registration::RotatedRegistration;
 use crate::rotation_window::RotationCandidate;
-use crate::shift_tree::{Need, TOP_LEVEL};
+use crate::shift_tree::TOP_LEVEL;
 use crate::ternary_search::Batch;
 
 /// The total tie-break key of a (rotation, shift): smaller wins among equal scores.
@@ -44,27 +44,39 @@ struct Best {
     key: Key,
 }
 
-/// What a (rotation, set of shifts whose smallest shift key is `shift_key`) must score to matter
-/// against the best so far: at least its score, or more when every pair of the set loses ties.
-fn need(best: Option<Best>, rotation: RotationCandidate, shift_key: (i64, i32, i32)) -> Need {
-    match best {
-        None => Need {
-            score: f64::NEG_INFINITY,
-            strict: false,
-        },
-        Some(b) => Need {
-            score: b.score as f64,
-            strict: (rotation.tie_key(), shift_key) >= b.key,
-        },
-    }
+/// Whether a (rotation, set of shifts whose smallest shift key is `shift_key`) bounded by
+/// `bound` can still matter against the best so far: it can score more, or as much while some
+/// pair of the set wins the tie.
+#[inline]
+fn matters(
+    best: Option<Best>,
+    rotation: RotationKey,
+    shift_key: (i64, i32, i32),
+    bound: i64,
+) -> bool {
+    best.is_none_or(|b| bound > b.score || (bound == b.score && (rotation, shift_key) < b.key))
 }
 
-/// The alive rotations of a set, each with its bound (its exact score for a single shift).
-type Alive = Vec<(usize, i64)>;
+/// A rotation's tie-break key ([`RotationCandidate::tie_key`]).
+type RotationKey = (u32, i32);
+
+/// A set of shifts `[r0, r0 + 2^level) × [c0, c0 + 2^level)` and its alive rotations: the
+/// range `alive` of the search's arena, each `(rotation, bound)` (its exact score for a single
+/// shift).
+#[derive(Debug, Clone, Copy)]
+struct Set {
+    r0: i32,
+    c0: i32,
+    alive: (usize, usize),
+    /// The largest bound among the alive rotations.
+    top: i64,
+}
 
 /// The state of one search over rotations.
 struct Joint<'a> {
     rotations: Vec<RotationCandidate>,
+    /// The rotations' tie-break keys.
+    keys: Vec<RotationKey>,
     /// The rotations' short-term grids against the stored grid.
     batch: Batch<'a>,
     rows: (i32, i32),
@@ -72,6 +84,9 @@ struct Joint<'a> {
     best: Option<Best>,
     /// The rotations of one batched call.
     picked: Vec<usize>,
+    /// The alive rotations of the sets being searched, a stack of ranges (no allocation per
+    /// set).
+    arena: Vec<(usize, i64)>,
 }
 
 impl<'a> Joint<'a> {
@@ -92,26 +107,32 @@ impl<'a> Joint<'a> {
         }
     }
 
-    /// What rotation `j` must score on a set whose smallest shift key is `shift_key` to matter.
-    fn need(&self, j: usize, shift_key: (i64, i32, i32)) -> Need {
-        need(self.best, self.rotations[j], shift_key)
-    }
-
-    /// The alive rotations among `rotations` on the set of side `2^level` at `(r0, c0)`, with
-    /// their bounds (exact scores at level 0).
-    fn bound(&mut self, r0: i32, c0: i32, level: usize, rotations: &[(usize, i64)]) -> Alive {
+    /// The set of side `2^level` at `(r0, c0)` with the alive rotations among the arena's
+    /// `rotations` and their bounds (exact scores at level 0), pushed onto the arena; `None`
+    /// when none is alive.
+    fn bound(&mut self, r0: i32, c0: i32, level: usize, rotations: (usize, usize)) -> Option<Set> {
         let side = 1i32 << level;
         let shift_key = self.min_key(r0, c0, side);
         self.picked.clear();
-        self.picked.extend(rotations.iter().map(|&(j, _)| j));
-        let bounds = self.batch.run(&self.picked, r0, c0, level);
-        let (best, candidates) = (self.best, &self.rotations);
         self.picked
-            .iter()
-            .zip(bounds)
-            .filter(|&(&j, &b)| !need(best, candidates[j], shift_key).hopeless(b as f64))
-            .map(|(&j, &b)| (j, b))
-            .collect()
+            .extend(self.arena[rotations.0..rotations.1].iter().map(|&(j, _)| j));
+        let sums = self.batch.run(&self.picked, r0, c0, level);
+        let (best, keys) = (self.best, &self.keys);
+        let start = self.arena.len();
+        for &j in &self.picked {
+            let b = sums.get(j);
+            if matters(best, keys[j], shift_key, b) {
+                self.arena.push((j, b));
+            }
+        }
+        let alive = &self.arena[start..];
+        let top = alive.iter().map(|&(_, b)| b).max()?;
+        Some(Set {
+            r0,
+            c0,
+            alive: (start, self.arena.len()),
+            top,
+        })
     }
 
     /// Keeps `(rotation j, shift (r, c))` scoring `score` if it beats the best so far.
@@ -131,38 +152,65 @@ impl<'a> Joint<'a> {
         }
     }
 
-    /// Searches the sets `sets` (each with its alive rotations and bounds) of side `2^level`,
-    /// best bound first.
-    fn visit_all(&mut self, mut sets: Vec<(i32, i32, Alive)>, level: usize) {
+    /// Orders sets best bound first, then by their nearest shift (a stable sort).
+    fn sort(&self, sets: &mut [Set], side: i32) {
+        let key = |set: &Set| {
+            (
+                std::cmp::Reverse(set.top),
+                self.min_key(set.r0, set.c0, side),
+            )
+        };
+        for i in 1..sets.len() {
+            let mut j = i;
+            while j > 0 && key(&sets[j - 1]) > key(&sets[j]) {
+                sets.swap(j - 1, j);
+                j -= 1;
+            }
+        }
+    }
+
+    /// Searches the sets `sets` of side `2^level` (their alive rotations in the arena), best
+    /// bound first.
+    fn visit_all(&mut self, sets: &mut [Set], level: usize) {
         let side = 1i32 << level;
-        let top = |alive: &Alive| alive.iter().map(|&(_, b)| b).max().unwrap_or(i64::MIN);
-        sets.sort_by_cached_key(|(r, c, alive)| {
-            (std::cmp::Reverse(top(alive)), self.min_key(*r, *c, side))
-        });
-        for (r0, c0, mut alive) in sets {
-            let shift_key = self.min_key(r0, c0, side);
+        self.sort(sets, side);
+        for &set in sets.iter() {
+            let (start, end) = set.alive;
             if level == 0 {
-                for (j, score) in alive {
-                    self.offer(j, score, r0, c0);
+                for i in start..end {
+                    let (j, score) = self.arena[i];
+                    self.offer(j, score, set.r0, set.c0);
                 }
                 continue;
             }
-            alive.retain(|&(j, b)| !self.need(j, shift_key).hopeless(b as f64));
-            if alive.is_empty() {
+            // The rotations still alive against the best so far, compacted in place.
+            let shift_key = self.min_key(set.r0, set.c0, side);
+            let mut kept = start;
+            for i in start..end {
+                let (j, b) = self.arena[i];
+                if matters(self.best, self.keys[j], shift_key, b) {
+                    self.arena[kept] = (j, b);
+                    kept += 1;
+                }
+            }
+            if kept == start {
                 continue;
             }
+            let mark = self.arena.len();
             let half = side / 2;
-            let mut kids = Vec::with_capacity(4);
+            let mut kids = [set; 4];
+            let mut n = 0;
             for (dr, dc) in [(0, 0), (0, half), (half, 0), (half, half)] {
-                let (r, c) = (r0 + dr, c0 + dc);
-                if self.clip(r, c, half).is_some() {
-                    let kid = self.bound(r, c, level - 1, &alive);
-                    if !kid.is_empty() {
-                        kids.push((r, c, kid));
-                    }
+                let (r, c) = (set.r0 + dr, set.c0 + dc);
+                if self.clip(r, c, half).is_some()
+                    && let Some(kid) = self.bound(r, c, level - 1, (start, kept))
+                {
+                    kids[n] = kid;
+                    n += 1;
                 }
             }
-            self.visit_all(kids, level - 1);
+            self.visit_all(&mut kids[..n], level - 1);
+            self.arena.truncate(mark);
         }
     }
 }
@@ -186,24 +234,26 @@ pub(crate) fn register_rotated_ternary(
     let (rows, cols) = batch.window();
     let mut joint = Joint {
         rotations: short.iter().map(|&(rotation, _)| rotation).collect(),
+        keys: short
+            .iter()
+            .map(|(rotation, _)| rotation.tie_key())
+            .collect(),
         batch,
         rows,
         cols,
         best: None,
         picked: Vec::new(),
+        arena: (0..short.len()).map(|j| (j, i64::MAX)).collect(),
     };
-    let all: Alive = (0..short.len()).map(|j| (j, i64::MAX)).collect();
+    let all = (0, short.len());
     let side = 1i32 << TOP_LEVEL;
     let mut tiles = Vec::new();
     for r0 in (rows.0..=rows.1).step_by(side as usize) {
         for c0 in (cols.0..=cols.1).step_by(side as usize) {
-            let alive = joint.bound(r0, c0, TOP_LEVEL, &all);
-            if !alive.is_empty() {
-                tiles.push((r0, c0, alive));
-            }
+            tiles.extend(joint.bound(r0, c0, TOP_LEVEL, all));
         }
     }
-    joint.visit_all(tiles, TOP_LEVEL);
+    joint.visit_all(&mut tiles, TOP_LEVEL);
     let best = joint
         .best
         .ok_or_else(|| LearnerError::GeometryMismatch("no rotation searched".into()))?;

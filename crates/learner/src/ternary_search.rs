@@ -60,17 +60,17 @@ pub(crate) fn search_bounds<'a>(
 
 /// Rows of `a` that can meet a confident cell of `b` for row shifts `[r0, r0 + k)`.
 fn row_range(a: &TernaryGrid, b: &TernaryGrid, r0: i32, k: i32) -> (usize, usize) {
-    let rows = a.geometry.rows as i64;
+    rows_meeting(a.known_rows, b, r0, k)
+}
+
+/// Rows among `known` (a short-term grid's rows `[start, end)` holding its confident cells)
+/// that can meet a confident cell of `b` for row shifts `[r0, r0 + k)`.
+fn rows_meeting(known: (usize, usize), b: &TernaryGrid, r0: i32, k: i32) -> (usize, usize) {
+    let rows = b.geometry.rows as i64;
     let (r0, k) = (i64::from(r0), i64::from(k));
     let (b_lo, b_hi) = (b.known_rows.0 as i64, b.known_rows.1 as i64);
-    let lo = 0
-        .max(1 - r0 - k)
-        .max(a.known_rows.0 as i64)
-        .max(b_lo - r0 - k + 1);
-    let hi = rows
-        .min(rows - r0)
-        .min(a.known_rows.1 as i64)
-        .min(b_hi - r0);
+    let lo = 0.max(1 - r0 - k).max(known.0 as i64).max(b_lo - r0 - k + 1);
+    let hi = rows.min(rows - r0).min(known.1 as i64).min(b_hi - r0);
     (lo as usize, hi.max(lo) as usize)
 }
 

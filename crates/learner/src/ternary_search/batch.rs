@@ -3,31 +3,53 @@
 //!
 //! The single-pair kernels of `ternary_search.rs` funnel-shift the stored grid's planes to the
 //! set's column shift for every call; here they are shifted once into a buffer and every
-//! short-term grid is matched against the buffer, so a rotation costs the popcounts alone. The
-//! sums are the same integers as the single-pair kernels' (rows and words where a short-term
-//! grid has no confident cell add zero), so every bound and score is exactly theirs; a property
-//! test holds them equal.
+//! short-term grid is matched against the buffer. The short-term grids' planes are copied once
+//! per batch into one interleaved array, `LANES` grids side by side for each row, so that one
+//! pass over the rows matches four grids with one vector instruction, every grid's sums stay in
+//! registers, and a call costs no per-grid setup. The sums are the same integers as the
+//! single-pair kernels' (rows and words where a short-term grid has no confident cell add zero),
+//! so every bound and score is exactly theirs; a property test holds them equal.
 
-use super::{Job, Tier, check_pair, row_range, window_shifts};
+use super::{Job, Tier, check_pair, rows_meeting, window_shifts};
 use crate::error::LearnerError;
 use crate::fast_ternary::{PAD, TernaryGrid, funnel};
 use crate::registration::RegistrationWindow;
+
+/// Short-term grids matched side by side (one 256-bit vector of `u64` words).
+const LANES: usize = 4;
 
 /// Many short-term grids (the rotations of one) against one stored grid, scored a set of shifts
 /// at a time.
 #[derive(Debug)]
 pub(crate) struct Batch<'a> {
-    shorts: Vec<&'a TernaryGrid>,
     stored: &'a TernaryGrid,
     /// The kernel variant (the tests set each in turn).
     pub(super) tier: Tier,
     /// The window's row and column shifts, inclusive.
     rows: (i32, i32),
     cols: (i32, i32),
+    /// Rows `[start, end)` and data words `[start, end)` holding every short-term grid's
+    /// confident cells.
+    known_rows: (usize, usize),
+    known_words: (usize, usize),
+    /// The number of short-term grids, rounded up to `LANES`.
+    lanes: usize,
+    /// The short-term grids' base planes `[P, N]`, interleaved: word `w` of row `y` of grid `j`
+    /// of plane `p` at `((p·W + w − w₀)·R + y − y₀)·lanes + j`, with `W`, `R` the known words
+    /// and rows and `w₀`, `y₀` their first; grids past the last are zero.
+    planes: Vec<u64>,
     /// The stored planes funnel-shifted to one column shift, plane-major over rows.
     shifted: Vec<u64>,
-    /// The results of the last call.
-    out: Vec<i64>,
+    /// Per grid of the lanes searched: the sum so far.
+    sums: Vec<i64>,
+}
+
+/// Rows `[start, end)` covering every range of `ranges` that is not empty (`(0, 0)` if none).
+fn hull(ranges: impl Iterator<Item = (usize, usize)>) -> (usize, usize) {
+    ranges
+        .filter(|(lo, hi)| lo < hi)
+        .reduce(|(l, h), (lo, hi)| (l.min(lo), h.max(hi)))
+        .unwrap_or((0, 0))
 }
 
 impl<'a> Batch<'a> {
@@ -43,14 +65,33 @@ impl<'a> Batch<'a> {
             check_pair(a, stored)?;
         }
         let (rows, cols) = window_shifts(stored, window);
+        let known_rows = hull(shorts.iter().map(|a| a.known_rows));
+        let known_words = hull(shorts.iter().map(|a| a.known_words));
+        let lanes = shorts.len().div_ceil(LANES) * LANES;
+        let (n_rows, n_words) = (known_rows.1 - known_rows.0, known_words.1 - known_words.0);
+        let mut planes = vec![0u64; 2 * n_words * n_rows * lanes];
+        for (j, a) in shorts.iter().enumerate() {
+            for (p, plane) in a.base.iter().enumerate() {
+                for w in 0..n_words {
+                    let column = &plane[(a.words + known_words.0 + w) * a.prows + PAD..];
+                    for y in 0..n_rows {
+                        planes[((p * n_words + w) * n_rows + y) * lanes + j] =
+                            column[known_rows.0 + y];
+                    }
+                }
+            }
+        }
         Ok(Self {
-            shorts,
             stored,
             tier: Tier::detect(),
             rows,
             cols,
+            known_rows,
+            known_words,
+            lanes,
+            planes,
             shifted: Vec::new(),
-            out: Vec::new(),
+            sums: Vec::new(),
         })
     }
 
@@ -62,56 +103,92 @@ impl<'a> Batch<'a> {
     /// For the set of side `2^level` at `(r0, c0)` and every short-term grid `k` of `picked`:
     /// its bound, or for `level == 0` its exact score, as the single-pair
     /// [`SetBound::bound`](crate::shift_tree::SetBound) computes it after the cheap line
-    /// bounds. One per picked grid, in order.
-    pub(crate) fn run(&mut self, picked: &[usize], r0: i32, c0: i32, level: usize) -> &[i64] {
-        self.out.clear();
-        self.out.resize(picked.len(), 0);
-        let side = 1i32 << level;
-        // The hull of the grids' row and word ranges; outside its own, a grid adds zero.
-        let hull = |ranges: &mut dyn Iterator<Item = (usize, usize)>| {
-            ranges
-                .filter(|(lo, hi)| lo < hi)
-                .fold(None, |acc: Option<(usize, usize)>, (lo, hi)| {
-                    Some(acc.map_or((lo, hi), |(l, h)| (l.min(lo), h.max(hi))))
-                })
+    /// bounds; [`Sums::get`] gives grid `k`'s.
+    pub(crate) fn run(&mut self, picked: &[usize], r0: i32, c0: i32, level: usize) -> Sums<'_> {
+        let (Some(&first), Some(&last)) = (picked.iter().min(), picked.iter().max()) else {
+            return Sums {
+                first: 0,
+                sums: &[],
+            };
         };
-        let (shorts, b) = (&self.shorts, self.stored);
-        let rows = hull(&mut picked.iter().map(|&k| row_range(shorts[k], b, r0, side)));
-        let words = hull(&mut picked.iter().map(|&k| shorts[k].known_words));
-        let (Some((lo, hi)), Some(words)) = (rows, words) else {
-            return &self.out;
-        };
-        let job = Job {
-            lo,
-            hi,
-            r0,
-            c0,
-            level,
-        };
-        let grids = Grids { shorts, picked };
-        let (buf, out) = (&mut self.shifted, &mut self.out[..]);
-        // SAFETY (every `unsafe` below): the tier's CPU features were detected by `Tier::detect`.
-        match (self.tier, level) {
-            (Tier::Portable, 0) => exact_batch(grids, b, job, words, buf, out),
-            (Tier::Portable, _) => bound_batch(grids, b, job, words, buf, out),
-            #[cfg(target_arch = "x86_64")]
-            (Tier::Popcnt, 0) => unsafe { exact_popcnt(grids, b, job, words, buf, out) },
-            #[cfg(target_arch = "x86_64")]
-            (Tier::Popcnt, _) => unsafe { bound_popcnt(grids, b, job, words, buf, out) },
-            #[cfg(target_arch = "x86_64")]
-            (Tier::Avx2 | Tier::Avx512, 0) => unsafe { exact_avx2(grids, b, job, words, buf, out) },
-            #[cfg(target_arch = "x86_64")]
-            (Tier::Avx2 | Tier::Avx512, _) => unsafe { bound_avx2(grids, b, job, words, buf, out) },
+        // The lanes of the picked grids, whole vectors of them.
+        let lanes = (first / LANES * LANES, (last / LANES + 1) * LANES);
+        self.sums.clear();
+        self.sums.resize(lanes.1 - lanes.0, 0);
+        let b = self.stored;
+        let (lo, hi) = rows_meeting(self.known_rows, b, r0, 1 << level);
+        if lo < hi && self.known_words.0 < self.known_words.1 {
+            let job = Job {
+                lo,
+                hi,
+                r0,
+                c0,
+                level,
+            };
+            let grids = Interleaved {
+                planes: &self.planes,
+                lanes: self.lanes,
+                rows: self.known_rows,
+                words: self.known_words,
+                picked: lanes,
+            };
+            let (buf, sums) = (&mut self.shifted, &mut self.sums[..]);
+            // SAFETY (every `unsafe` below): the tier's CPU features were detected by
+            // `Tier::detect`.
+            match (self.tier, level) {
+                (Tier::Portable, 0) => exact_batch(grids, b, job, buf, sums),
+                (Tier::Portable, _) => bound_batch(grids, b, job, buf, sums),
+                #[cfg(target_arch = "x86_64")]
+                (Tier::Popcnt, 0) => unsafe { exact_popcnt(grids, b, job, buf, sums) },
+                #[cfg(target_arch = "x86_64")]
+                (Tier::Popcnt, _) => unsafe { bound_popcnt(grids, b, job, buf, sums) },
+                #[cfg(target_arch = "x86_64")]
+                (Tier::Avx2 | Tier::Avx512, 0) => unsafe { exact_avx2(grids, b, job, buf, sums) },
+                #[cfg(target_arch = "x86_64")]
+                (Tier::Avx2 | Tier::Avx512, _) => unsafe { bound_avx2(grids, b, job, buf, sums) },
+            }
         }
-        &self.out
+        Sums {
+            first: lanes.0,
+            sums: &self.sums,
+        }
     }
 }
 
-/// The short-term grids of one call: `shorts[k]`, `k` in `picked`.
+/// The results of one [`Batch::run`]: a bound (or score) per short-term grid picked.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Sums<'s> {
+    /// The first grid of `sums`.
+    first: usize,
+    sums: &'s [i64],
+}
+
+impl Sums<'_> {
+    /// Grid `k`'s bound or score (`k` one of the grids picked).
+    #[inline]
+    pub(crate) fn get(&self, k: usize) -> i64 {
+        self.sums[k - self.first]
+    }
+}
+
+/// The interleaved short-term planes of one call, and the lanes `[start, end)` it computes.
 #[derive(Clone, Copy)]
-struct Grids<'s, 'a> {
-    shorts: &'s [&'a TernaryGrid],
-    picked: &'s [usize],
+struct Interleaved<'s> {
+    planes: &'s [u64],
+    lanes: usize,
+    rows: (usize, usize),
+    words: (usize, usize),
+    picked: (usize, usize),
+}
+
+impl<'s> Interleaved<'s> {
+    /// Plane `p`'s rows `job.lo..job.hi` of data word `w`, `lanes` words per row.
+    #[inline(always)]
+    fn rows(&self, p: usize, w: usize, job: Job) -> &'s [u64] {
+        let (n_rows, n_words) = (self.rows.1 - self.rows.0, self.words.1 - self.words.0);
+        let start = ((p * n_words + w - self.words.0) * n_rows + job.lo - self.rows.0) * self.lanes;
+        &self.planes[start..][..(job.hi - job.lo) * self.lanes]
+    }
 }
 
 /// Generates a batch kernel compiled with the given CPU features.
@@ -120,14 +197,13 @@ macro_rules! with_features {
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = $features)]
         fn $name(
-            grids: Grids<'_, '_>,
+            grids: Interleaved<'_>,
             b: &TernaryGrid,
             job: Job,
-            words: (usize, usize),
             buf: &mut Vec<u64>,
-            out: &mut [i64],
+            sums: &mut [i64],
         ) {
-            $kernel(grids, b, job, words, buf, out)
+            $kernel(grids, b, job, buf, sums)
         }
     };
 }
@@ -136,12 +212,6 @@ with_features!(exact_popcnt, "popcnt", exact_batch);
 with_features!(exact_avx2, "popcnt,bmi2,avx2", exact_batch);
 with_features!(bound_popcnt, "popcnt", bound_batch);
 with_features!(bound_avx2, "popcnt,bmi2,avx2", bound_batch);
-
-/// Short-term word column `w` of `plane`, rows `job.lo..job.hi`.
-#[inline(always)]
-fn short_column<'p>(plane: &'p [u64], a: &TernaryGrid, job: Job, w: usize) -> &'p [u64] {
-    &plane[(a.words + w) * a.prows + job.lo + PAD..][..job.hi - job.lo]
-}
 
 /// Stored plane `plane` funnel-shifted to `job`'s shift: the word holding each short-term
 /// cell's partner, for word column `w`, rows `job.lo..job.hi`, written to `dst`.
@@ -159,41 +229,54 @@ fn shift_stored(plane: &[u64], geometry: &TernaryGrid, job: Job, w: usize, dst: 
     }
 }
 
+/// `buf` holding `planes` stretches of `n` words, without clearing what is overwritten anyway.
+#[inline(always)]
+fn stretches(buf: &mut Vec<u64>, planes: usize, n: usize) -> &mut [u64] {
+    if buf.len() < planes * n {
+        buf.resize(planes * n, 0);
+    }
+    &mut buf[..planes * n]
+}
+
 /// The exact scores at shift `(job.r0, job.c0)`:
 /// `Σ popcount(K) − 2·popcount(K & (P_A ^ P_B))` per grid.
 #[inline(always)]
 fn exact_batch(
-    grids: Grids<'_, '_>,
+    grids: Interleaved<'_>,
     b: &TernaryGrid,
     job: Job,
-    words: (usize, usize),
     buf: &mut Vec<u64>,
-    out: &mut [i64],
+    sums: &mut [i64],
 ) {
     let n = job.hi - job.lo;
-    buf.clear();
-    buf.resize(3 * n, 0);
-    for w in words.0..words.1 {
-        let (p_b, rest) = buf.split_at_mut(n);
-        let (n_b, _) = rest.split_at_mut(n);
+    let lanes = grids.lanes;
+    let buf = stretches(buf, 2, n);
+    for w in grids.words.0..grids.words.1 {
+        let (p_b, k_b) = buf.split_at_mut(n);
         shift_stored(&b.base[0], b, job, w, p_b);
-        shift_stored(&b.base[1], b, job, w, n_b);
-        for (p, k) in p_b.iter().zip(n_b.iter_mut()) {
+        shift_stored(&b.base[1], b, job, w, k_b);
+        for (p, k) in p_b.iter().zip(k_b.iter_mut()) {
             *k |= *p;
         }
-        let (p_b, k_b) = (&*p_b, &*n_b);
-        for (&k, acc) in grids.picked.iter().zip(out.iter_mut()) {
-            let a = grids.shorts[k];
-            let pa = short_column(&a.base[0], a, job, w);
-            let na = short_column(&a.base[1], a, job, w);
-            let mut agree = 0u64;
-            let mut differ = 0u64;
-            for i in 0..n {
-                let known = (pa[i] | na[i]) & k_b[i];
-                agree += u64::from(known.count_ones());
-                differ += u64::from((known & (pa[i] ^ p_b[i])).count_ones());
+        let (pa, na) = (grids.rows(0, w, job), grids.rows(1, w, job));
+        for (g, sum) in (grids.picked.0..grids.picked.1)
+            .step_by(LANES)
+            .zip(sums.chunks_exact_mut(LANES))
+        {
+            let mut agree = [0u64; LANES];
+            let mut differ = [0u64; LANES];
+            let rows = pa.chunks_exact(lanes).zip(na.chunks_exact(lanes));
+            for ((pa, na), (&p_b, &k_b)) in rows.zip(p_b.iter().zip(k_b.iter())) {
+                let (pa, na) = (&pa[g..g + LANES], &na[g..g + LANES]);
+                for l in 0..LANES {
+                    let known = (pa[l] | na[l]) & k_b;
+                    agree[l] += u64::from(known.count_ones());
+                    differ[l] += u64::from((known & (pa[l] ^ p_b)).count_ones());
+                }
             }
-            *acc += agree as i64 - 2 * differ as i64;
+            for l in 0..LANES {
+                sum[l] += agree[l] as i64 - 2 * differ[l] as i64;
+            }
         }
     }
 }
@@ -201,35 +284,42 @@ fn exact_batch(
 /// The dilation/erosion bounds of the set of side `2^job.level` at `(job.r0, job.c0)` per grid.
 #[inline(always)]
 fn bound_batch(
-    grids: Grids<'_, '_>,
+    grids: Interleaved<'_>,
     b: &TernaryGrid,
     job: Job,
-    words: (usize, usize),
     buf: &mut Vec<u64>,
-    out: &mut [i64],
+    sums: &mut [i64],
 ) {
     let n = job.hi - job.lo;
+    let lanes = grids.lanes;
     let planes = &b.levels[job.level - 1];
-    buf.clear();
-    buf.resize(4 * n, 0);
-    for w in words.0..words.1 {
+    let buf = stretches(buf, 4, n);
+    for w in grids.words.0..grids.words.1 {
         for (plane, dst) in planes.iter().zip(buf.chunks_exact_mut(n)) {
             shift_stored(plane, b, job, w, dst);
         }
-        let mut shifted = buf.chunks_exact(n);
-        let mut next = || shifted.next().unwrap_or_default();
-        let (d_p, d_n, e_p, e_n) = (next(), next(), next(), next());
-        for (&k, acc) in grids.picked.iter().zip(out.iter_mut()) {
-            let a = grids.shorts[k];
-            let pa = short_column(&a.base[0], a, job, w);
-            let na = short_column(&a.base[1], a, job, w);
-            let mut plus = 0u64;
-            let mut minus = 0u64;
-            for i in 0..n {
-                plus += u64::from(((pa[i] & d_p[i]) | (na[i] & d_n[i])).count_ones());
-                minus += u64::from(((pa[i] & e_n[i]) | (na[i] & e_p[i])).count_ones());
+        let (d, e) = buf.split_at(2 * n);
+        let (d_p, d_n) = d.split_at(n);
+        let (e_p, e_n) = e.split_at(n);
+        let (pa, na) = (grids.rows(0, w, job), grids.rows(1, w, job));
+        for (g, sum) in (grids.picked.0..grids.picked.1)
+            .step_by(LANES)
+            .zip(sums.chunks_exact_mut(LANES))
+        {
+            let mut plus = [0u64; LANES];
+            let mut minus = [0u64; LANES];
+            let rows = pa.chunks_exact(lanes).zip(na.chunks_exact(lanes));
+            let stored = d_p.iter().zip(d_n).zip(e_p.iter().zip(e_n));
+            for ((pa, na), ((&d_p, &d_n), (&e_p, &e_n))) in rows.zip(stored) {
+                let (pa, na) = (&pa[g..g + LANES], &na[g..g + LANES]);
+                for l in 0..LANES {
+                    plus[l] += u64::from(((pa[l] & d_p) | (na[l] & d_n)).count_ones());
+                    minus[l] += u64::from(((pa[l] & e_n) | (na[l] & e_p)).count_ones());
+                }
             }
-            *acc += plus as i64 - minus as i64;
+            for l in 0..LANES {
+                sum[l] += plus[l] as i64 - minus[l] as i64;
+            }
         }
     }
 }

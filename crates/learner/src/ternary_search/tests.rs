@@ -139,7 +139,8 @@ fn batched_kernels_equal_the_single_pair_kernels() {
                 for level in 0..=LEVELS {
                     for r0 in (-(rows as i32) + 1..rows as i32).step_by(3) {
                         for c0 in (-(cols as i32) + 1..cols as i32).step_by(5) {
-                            let got = batch.run(&picked, r0, c0, level).to_vec();
+                            let sums = batch.run(&picked, r0, c0, level);
+                            let got: Vec<i64> = picked.iter().map(|&k| sums.get(k)).collect();
                             let want: Vec<i64> = picked
                                 .iter()
                                 .map(|&k| {
