@@ -20,6 +20,7 @@ use crate::registration::{Registration, RegistrationWindow, check_same_geometry,
 use crate::shift_tree::{LineMax, Need, SetBound, TOP_LEVEL, best_shift, best_shift_pair};
 
 mod batch;
+mod batch_avx2;
 pub(crate) use batch::Batch;
 
 const _: () = assert!(TOP_LEVEL == LEVELS, "one dilation level per tree level");

@@ -16,7 +16,7 @@ use crate::fast_ternary::{PAD, TernaryGrid, funnel};
 use crate::registration::RegistrationWindow;
 
 /// Short-term grids matched side by side (one 256-bit vector of `u64` words).
-const LANES: usize = 4;
+pub(super) const LANES: usize = 4;
 
 /// Many short-term grids (the rotations of one) against one stored grid, scored a set of shifts
 /// at a time.
@@ -143,9 +143,13 @@ impl<'a> Batch<'a> {
                 #[cfg(target_arch = "x86_64")]
                 (Tier::Popcnt, _) => unsafe { bound_popcnt(grids, b, job, buf, sums) },
                 #[cfg(target_arch = "x86_64")]
-                (Tier::Avx2 | Tier::Avx512, 0) => unsafe { exact_avx2(grids, b, job, buf, sums) },
+                (Tier::Avx2 | Tier::Avx512, 0) => unsafe {
+                    super::batch_avx2::exact_avx2(grids, b, job, buf, sums)
+                },
                 #[cfg(target_arch = "x86_64")]
-                (Tier::Avx2 | Tier::Avx512, _) => unsafe { bound_avx2(grids, b, job, buf, sums) },
+                (Tier::Avx2 | Tier::Avx512, _) => unsafe {
+                    super::batch_avx2::bound_avx2(grids, b, job, buf, sums)
+                },
             }
         }
         Sums {
@@ -173,18 +177,21 @@ impl Sums<'_> {
 
 /// The interleaved short-term planes of one call, and the lanes `[start, end)` it computes.
 #[derive(Clone, Copy)]
-struct Interleaved<'s> {
+pub(super) struct Interleaved<'s> {
     planes: &'s [u64],
-    lanes: usize,
+    /// Words per row: the number of grids, rounded up to `LANES`.
+    pub(super) lanes: usize,
     rows: (usize, usize),
-    words: (usize, usize),
-    picked: (usize, usize),
+    /// Data words `[start, end)` holding every grid's confident cells.
+    pub(super) words: (usize, usize),
+    /// The lanes `[start, end)` computed, whole vectors of them.
+    pub(super) picked: (usize, usize),
 }
 
 impl<'s> Interleaved<'s> {
     /// Plane `p`'s rows `job.lo..job.hi` of data word `w`, `lanes` words per row.
     #[inline(always)]
-    fn rows(&self, p: usize, w: usize, job: Job) -> &'s [u64] {
+    pub(super) fn rows(&self, p: usize, w: usize, job: Job) -> &'s [u64] {
         let (n_rows, n_words) = (self.rows.1 - self.rows.0, self.words.1 - self.words.0);
         let start = ((p * n_words + w - self.words.0) * n_rows + job.lo - self.rows.0) * self.lanes;
         &self.planes[start..][..(job.hi - job.lo) * self.lanes]
@@ -209,14 +216,18 @@ macro_rules! with_features {
 }
 
 with_features!(exact_popcnt, "popcnt", exact_batch);
-with_features!(exact_avx2, "popcnt,bmi2,avx2", exact_batch);
 with_features!(bound_popcnt, "popcnt", bound_batch);
-with_features!(bound_avx2, "popcnt,bmi2,avx2", bound_batch);
 
 /// Stored plane `plane` funnel-shifted to `job`'s shift: the word holding each short-term
 /// cell's partner, for word column `w`, rows `job.lo..job.hi`, written to `dst`.
 #[inline(always)]
-fn shift_stored(plane: &[u64], geometry: &TernaryGrid, job: Job, w: usize, dst: &mut [u64]) {
+pub(super) fn shift_stored(
+    plane: &[u64],
+    geometry: &TernaryGrid,
+    job: Job,
+    w: usize,
+    dst: &mut [u64],
+) {
     let n = job.hi - job.lo;
     let s = job.c0.rem_euclid(64) as u32;
     let q = job.c0.div_euclid(64) as isize;
@@ -231,7 +242,7 @@ fn shift_stored(plane: &[u64], geometry: &TernaryGrid, job: Job, w: usize, dst: 
 
 /// `buf` holding `planes` stretches of `n` words, without clearing what is overwritten anyway.
 #[inline(always)]
-fn stretches(buf: &mut Vec<u64>, planes: usize, n: usize) -> &mut [u64] {
+pub(super) fn stretches(buf: &mut Vec<u64>, planes: usize, n: usize) -> &mut [u64] {
     if buf.len() < planes * n {
         buf.resize(planes * n, 0);
     }
