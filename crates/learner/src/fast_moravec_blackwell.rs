@@ -1,17 +1,18 @@
 //! The fast exact registration for the Moravec/Blackwell match.
 //!
 //! A grid is prepared once into per-cell certainties `c = 2p − 1`, the list of its cells off the
-//! prior row by row, and, for windows of side `k = 2, 4, 8, 16`, the largest and smallest
-//! certainty of the k × k window starting at each cell (cells outside the grid count as 0).
+//! prior row by row, the certainties again as dense `f32` rows, and, for windows of side
+//! `k = 2, 4, 8, 16`, the largest and smallest certainty of the k × k window starting at each
+//! cell (cells outside the grid count as 0).
 //!
 //! An exact score visits only cells off the prior in both grids, in the naive loop's row-major
 //! order, so the sum is bit for bit the naive one (a skipped term is exactly 0). The branch and
-//! bound over shifts (`shift_tree.rs`) gets its bounds from two facts. The term
+//! bound over shifts (`shift_tree.rs`) gets its bounds from one fact: the term
 //! `f(x) = log2(1 + x)`, `x = a·b`, is increasing in `b` for `a > 0` (decreasing for `a < 0`), so
-//! over a set of shifts a cell does at best `f(a · windowmax)` (or `f(a · windowmin)`); and `f` is
-//! concave, so any tangent line lies above it, and a table of tangents gives a cheap upper bound
-//! of `f` without a logarithm. Each bound carries a margin larger than any floating-point
-//! rounding of the sums, so pruning never changes the result.
+//! over a set of shifts a cell does at best `f(a · windowmax)` (or `f(a · windowmin)`). That
+//! upper bound is computed in `f32`, eight cells per vector instruction, by a logarithm of
+//! known error (`log2_bound.rs`); each bound carries a margin larger than any floating-point
+//! rounding of its sums, so pruning never changes the result.
 
 use crate::error::LearnerError;
 use crate::fast_ternary::TernaryGrid;
@@ -24,19 +25,22 @@ use crate::shift_tree::{
 };
 use crate::ternary::DEFAULT_TAU;
 use crate::ternary_search::register_ternary_pair;
+use log2_bound::{CHUNK, LOG2_ERROR, row_bound};
 use placelearn_grid::{EvidenceGrid, GridGeometry};
-use std::sync::OnceLock;
+
+mod log2_bound;
 
 /// Padding rows above and columns left of the window planes: the largest window side.
 const PAD: usize = 1 << TOP_LEVEL;
 
-/// Number of tangents in the table bounding `log2(1 + x)` on `[−1, 1]`.
-const TANGENTS: usize = 256;
+/// Largest magnitude of a bound term (`log2(4·10⁻⁷)` is −21.3), for the rounding margin.
+const TERM_MAX: f64 = 25.0;
 
-/// A grid prepared for Moravec/Blackwell registration: certainties, the cells off the prior, and
-/// the largest and smallest certainty of every square window of side 2, 4, 8 and 16 (about 50
-/// bytes per cell of the grid padded by 16 rows and columns: 300 KB for a 64 × 64 grid), and
-/// the grid prepared for the ternary match, whose registration gives the search its first shift.
+/// A grid prepared for Moravec/Blackwell registration: certainties, the cells off the prior, the
+/// certainties as dense `f32` rows, and the largest and smallest certainty of every square
+/// window of side 2, 4, 8 and 16 (about 50 bytes per cell of the grid padded by 16 rows and
+/// columns: 300 KB for a 64 × 64 grid), and the grid prepared for the ternary match, whose
+/// registration gives the search its first shift.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MbGrid {
     geometry: GridGeometry,
@@ -51,12 +55,18 @@ pub struct MbGrid {
     col_h: Vec<f64>,
     /// `h_suffix[r] = Σ row_h[r..]`.
     h_suffix: Vec<f64>,
-    /// Per level (side `2^(l+1)`): window `[maximum, minimum]`, rounded outward to `f32`, at
+    /// The certainties rounded to `f32`, row r at `r·(cols + CHUNK)`, zero past the row's end.
+    dense: Vec<f32>,
+    /// Per row, the columns `[first, end)` of its cells off the prior (`(0, 0)` if none).
+    extent: Vec<(u32, u32)>,
+    /// Per level `l` (window side `2^l`; level 0 is the cell itself): the window's maximum and
+    /// minimum certainty, rounded outward to `f32` (to nearest at level 0), at
     /// `(y + PAD)·(cols + PAD) + x + PAD` for windows starting at `y, x ≥ −PAD`.
-    windows: Vec<Vec<[f32; 2]>>,
+    window_max: Vec<Vec<f32>>,
+    window_min: Vec<Vec<f32>>,
     /// The grid prepared for the ternary match (τ = 2/3): its registration, a hundred times
-    /// cheaper, gives the search a good first shift to score.
-    ternary: TernaryGrid,
+    /// cheaper, gives the search a good first shift to score (boxed: it is as large as the rest).
+    ternary: Box<TernaryGrid>,
 }
 
 fn round_up(v: f64) -> f32 {
@@ -108,31 +118,58 @@ impl MbGrid {
                 cert[(y - PAD) * cols + x - PAD]
             }
         };
-        let mut windows: Vec<Vec<[f32; 2]>> = Vec::with_capacity(TOP_LEVEL);
-        for level in 0..TOP_LEVEL {
-            let k = 1usize << level;
-            let mut window = vec![[0f32; 2]; prows * pcols];
+        let level_0: Vec<f32> = (0..prows * pcols + CHUNK)
+            .map(|i| {
+                if i < prows * pcols {
+                    base(i / pcols, i % pcols) as f32
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let (mut window_max, mut window_min) = (vec![level_0.clone()], vec![level_0]);
+        for level in 1..=TOP_LEVEL {
+            let k = 1usize << (level - 1);
+            let mut hi_plane = vec![0f32; prows * pcols + CHUNK];
+            let mut lo_plane = vec![0f32; prows * pcols + CHUNK];
             for y in 0..prows {
                 for x in 0..pcols {
                     let mut hi = f64::NEG_INFINITY;
                     let mut lo = f64::INFINITY;
                     for (dy, dx) in [(0, 0), (0, k), (k, 0), (k, k)] {
                         let (yy, xx) = (y + dy, x + dx);
-                        let (h, l) = match windows.last() {
-                            None => (base(yy, xx), base(yy, xx)),
-                            Some(_) if yy >= prows || xx >= pcols => (0.0, 0.0),
-                            Some(prev) => {
-                                let [h, l] = prev[yy * pcols + xx];
-                                (f64::from(h), f64::from(l))
-                            }
+                        let (h, l) = if level == 1 {
+                            (base(yy, xx), base(yy, xx))
+                        } else if yy >= prows || xx >= pcols {
+                            (0.0, 0.0)
+                        } else {
+                            let i = yy * pcols + xx;
+                            (
+                                f64::from(window_max[level - 1][i]),
+                                f64::from(window_min[level - 1][i]),
+                            )
                         };
                         hi = hi.max(h);
                         lo = lo.min(l);
                     }
-                    window[y * pcols + x] = [round_up(hi), round_down(lo)];
+                    hi_plane[y * pcols + x] = round_up(hi);
+                    lo_plane[y * pcols + x] = round_down(lo);
                 }
             }
-            windows.push(window);
+            window_max.push(hi_plane);
+            window_min.push(lo_plane);
+        }
+        let pitch = cols + CHUNK;
+        let mut dense = vec![0f32; rows * pitch];
+        let mut extent = vec![(0u32, 0u32); rows];
+        for r in 0..rows {
+            let row = &cells[first[r * (cols + 1)] as usize..first[r * (cols + 1) + cols] as usize];
+            for &(c, a) in row {
+                dense[r * pitch + c as usize] = a as f32;
+            }
+            if let (Some(&(lo, _)), Some(&(hi, _))) = (row.first(), row.last()) {
+                extent[r] = (lo, hi + 1);
+            }
         }
         Self {
             geometry,
@@ -142,8 +179,11 @@ impl MbGrid {
             row_h,
             col_h,
             h_suffix,
-            windows,
-            ternary: TernaryGrid::build(grid, DEFAULT_TAU),
+            dense,
+            extent,
+            window_max,
+            window_min,
+            ternary: Box::new(TernaryGrid::build(grid, DEFAULT_TAU)),
         }
     }
 
@@ -165,7 +205,12 @@ impl MbGrid {
             + self.cells.len() * size_of::<(u32, f64)>()
             + self.first.len() * size_of::<u32>()
             + (self.row_h.len() + self.col_h.len() + self.h_suffix.len()) * size_of::<f64>()
-            + self.windows.iter().map(Vec::len).sum::<usize>() * size_of::<[f32; 2]>()
+            + self.dense.len() * size_of::<f32>()
+            + self.extent.len() * size_of::<(u32, u32)>()
+            + (self.window_max.iter().chain(&self.window_min))
+                .map(Vec::len)
+                .sum::<usize>()
+                * size_of::<f32>()
             + self.ternary.heap_bytes()
     }
 
@@ -182,28 +227,6 @@ impl MbGrid {
         let (start, end) = (at(lo), at(hi));
         &self.cells[start..end.max(start)]
     }
-}
-
-/// Tangents `(intercept, slope)` of `log2(1 + x)` at the centres of `TANGENTS` equal bins of
-/// `[−1, 1]`.
-fn tangents() -> &'static [(f64, f64); TANGENTS] {
-    static TABLE: OnceLock<[(f64, f64); TANGENTS]> = OnceLock::new();
-    TABLE.get_or_init(|| {
-        std::array::from_fn(|i| {
-            let x = -1.0 + (i as f64 + 0.5) * 2.0 / TANGENTS as f64;
-            let slope = std::f64::consts::LOG2_E / (1.0 + x);
-            (x.ln_1p() * std::f64::consts::LOG2_E - slope * x, slope)
-        })
-    })
-}
-
-/// An upper bound of `log2(1 + x)` (any tangent is one, as the function is concave; the bin's
-/// own tangent is the tight one).
-#[inline(always)]
-fn tangent_bound(table: &[(f64, f64); TANGENTS], x: f64) -> f64 {
-    let bin = (((x + 1.0) * (TANGENTS as f64 / 2.0)) as usize).min(TANGENTS - 1);
-    let (intercept, slope) = table[bin];
-    intercept + slope * x
 }
 
 /// Sums each profile's minimum over the overlapping lines, for every shift from `-m` to `m`.
@@ -224,9 +247,9 @@ fn line_bounds(m: i32, a: &[f64], b: &[f64]) -> Vec<f64> {
 /// Exact scores visit only cells off the prior in both grids, in the naive loop's order (so the
 /// sums are bit for bit the naive ones). The same branch and bound as
 /// [`register_ternary`](crate::register_ternary) prunes sets of shifts: the term is monotone in
-/// the stored certainty, so a cell does at best its term against the window's extreme, and a
-/// table of tangents bounds `log2(1 + x)` from above without a logarithm; every bound carries a
-/// margin above any rounding error of the sums.
+/// the stored certainty, so a cell does at best its term against the window's extreme, bounded
+/// from above in `f32` eight cells at a time by a logarithm of known error; every bound carries
+/// a margin above any rounding error of the sums.
 ///
 /// Errors when the grids differ in geometry.
 pub fn register_moravec_blackwell(
@@ -295,8 +318,12 @@ pub(crate) struct Search<'a> {
     cols: (i32, i32),
     row_bound: LineMax<f64>,
     col_bound: LineMax<f64>,
+    /// Above any rounding of an exact sum in `f64`.
     margin: f64,
-    table: &'static [(f64, f64); TANGENTS],
+    /// Above any rounding of a bound's sums in `f32`.
+    bound_margin: f64,
+    /// Whether the CPU runs AVX2 (the bound's kernel is compiled for it too).
+    avx2: bool,
 }
 
 impl<'a> Search<'a> {
@@ -327,10 +354,10 @@ impl<'a> Search<'a> {
             row_bound: LineMax::new(line_bounds(mr, &a.row_h, &b.row_h)),
             col_bound: LineMax::new(line_bounds(mc, &a.col_h, &b.col_h)),
             // Each term lies in [log2(1 − MAX²), 1], |term| < 21; rounding of a sum of n terms
-            // (or of n tangent bounds) is below n·ε·Σ|t| ≤ 21·n²·ε. Twice that, plus a constant,
-            // is safe.
+            // is below n·ε·Σ|t| ≤ 21·n²·ε. Twice that, plus a constant, is safe.
             margin: 42.0 * (n + 4.0) * (n + 4.0) * f64::EPSILON + 1e-9,
-            table: tangents(),
+            bound_margin: bound_margin(&g),
+            avx2: avx2(),
         }
     }
 
@@ -362,46 +389,79 @@ impl<'a> Search<'a> {
         Some(acc)
     }
 
-    /// A tangent bound for the shifts `[r0, r0 + k) × [c0, c0 + k)`: `Σ tangent(a · b)` over the
-    /// short-term cells off the prior, with `b = stored(i, a)` the best stored certainty the
-    /// cell can meet (`i` its index through `pitch = (row length, padding)`). Summed in four
-    /// lanes (the margin covers any order); `None` once the bound is shown hopeless.
+    /// The bound of the shifts `[r0, r0 + k) × [c0, c0 + k)` from the stored planes of window
+    /// side `k = 2^level` (the cell itself at level 0): `Σ upper_term(a, b)` over the
+    /// short-term cells, with `b` the window's maximum for `a > 0` and its minimum for `a < 0`,
+    /// eight cells a vector; `None` once the bound is shown hopeless.
     #[inline(always)]
-    fn tangent_sum(
+    fn dense_bound(&self, rck: (i64, i64, i64), level: usize, need: Need) -> Option<f64> {
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 {
+            // SAFETY: AVX2 was detected when the search was set up.
+            return self.dense_bound_kernel(rck, level, need, |a, h, l, n| unsafe {
+                log2_bound::row_bound_avx2(a, h, l, n)
+            });
+        }
+        self.dense_bound_kernel(rck, level, need, row_bound)
+    }
+
+    /// The kernel of [`Self::dense_bound`], with `row` summing one row's bound terms.
+    #[inline(always)]
+    fn dense_bound_kernel(
         &self,
         (r0, c0, k): (i64, i64, i64),
+        level: usize,
         need: Need,
-        stored: impl Fn(usize, f64) -> f64,
-        pitch: (usize, usize),
+        row: impl Fn(&[f32], &[f32], &[f32], usize) -> f32,
     ) -> Option<f64> {
         let cols = self.a.geometry.cols as i64;
-        let table = self.table;
-        let mut lanes = [0.0f64; 4];
+        let a_pitch = self.a.geometry.cols + CHUNK;
+        let b_pitch = (self.b.geometry.cols + PAD) as i64;
+        let (highs, lows) = (&self.b.window_max[level], &self.b.window_min[level]);
+        let mut acc = 0.0f64;
         for r in self.rows(r0, k) {
-            let base = (r as i64 + r0 + pitch.1 as i64) * pitch.0 as i64 + pitch.1 as i64 + c0;
-            let cells = self.a.row_cells(r, 1 - c0 - k, cols - c0);
-            let mut chunks = cells.chunks_exact(4);
-            for chunk in &mut chunks {
-                for (lane, &(c, a)) in lanes.iter_mut().zip(chunk) {
-                    let b = stored((base + i64::from(c)) as usize, a);
-                    if b != 0.0 {
-                        *lane += tangent_bound(table, a * b);
-                    }
-                }
+            let (first, end) = self.a.extent[r];
+            let lo = i64::from(first).max(1 - c0 - k);
+            let hi = i64::from(end).min(cols - c0);
+            if lo < hi {
+                let a_row = &self.a.dense[r * a_pitch + lo as usize..];
+                // The stored index of short-term column `lo`.
+                let at = ((r as i64 + r0 + PAD as i64) * b_pitch + PAD as i64 + c0 + lo) as usize;
+                let sum = row(a_row, &highs[at..], &lows[at..], (hi - lo) as usize);
+                acc += f64::from(sum);
             }
-            for (lane, &(c, a)) in lanes.iter_mut().zip(chunks.remainder()) {
-                let b = stored((base + i64::from(c)) as usize, a);
-                if b != 0.0 {
-                    *lane += tangent_bound(table, a * b);
-                }
-            }
-            let acc = (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]);
-            if need.hopeless(acc + self.a.h_suffix[r + 1] + self.margin) {
+            if need.hopeless(acc + self.a.h_suffix[r + 1] + self.bound_margin) {
                 return None;
             }
         }
-        Some((lanes[0] + lanes[1]) + (lanes[2] + lanes[3]))
+        Some(acc + self.bound_margin)
     }
+}
+
+/// Whether this CPU runs AVX2 (detection is cached by std).
+fn avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// More than the rounding of any bound's sums over grids of `geometry`, and more than what the
+/// bound of a cell can exceed the cell's share `log2(1 + |a|)` of `h_suffix` by (the
+/// logarithm's error and the slack of `upper_term`, under 10⁻⁶ bits), for every cell.
+///
+/// Per row, eight `f32` lanes of at most `m = cols/8 + 1` terms each (of magnitude below
+/// `TERM_MAX`) are summed, then the lanes; a sum of `n` terms is off by at most `n·ε·Σ|t|`.
+fn bound_margin(geometry: &GridGeometry) -> f64 {
+    let m = (geometry.cols / CHUNK + 1) as f64;
+    let lanes = CHUNK as f64;
+    let per_row = (lanes * m * m + lanes * lanes * m) * TERM_MAX * f64::from(f32::EPSILON);
+    let per_cell = f64::from(LOG2_ERROR) + 1e-6;
+    2.0 * geometry.rows as f64 * per_row + geometry.cells() as f64 * per_cell
 }
 
 impl SetBound for Search<'_> {
@@ -413,18 +473,11 @@ impl SetBound for Search<'_> {
             return None;
         }
         let (r0, c0) = (i64::from(r0), i64::from(c0));
+        let bound = self.dense_bound((r0, c0, i64::from(side)), level, need)?;
         if level > 0 {
-            // The window's maximum for a cell with a > 0, its minimum for a < 0.
-            let window = &self.b.windows[level - 1];
-            let pick = |i: usize, a: f64| f64::from(window[i][usize::from(a < 0.0)]);
-            let pitch = (self.b.geometry.cols + PAD, PAD);
-            let bound = self.tangent_sum((r0, c0, i64::from(side)), need, pick, pitch)?;
             return Some(bound + self.margin);
         }
-        // A single shift: first the cheap tangent bound, then, if it may win, the exact sum.
-        let cert = &self.b.cert;
-        let pitch = (self.b.geometry.cols, 0);
-        let bound = self.tangent_sum((r0, c0, 1), need, |i, _| cert[i], pitch)?;
+        // A single shift: the exact sum if the bound says it may win.
         if need.hopeless(bound + self.margin) {
             return None;
         }

@@ -6,16 +6,6 @@ use crate::registration::register_naive;
 use placelearn_grid::Point2;
 
 #[test]
-fn tangents_bound_the_term_from_above() {
-    let table = tangents();
-    for i in 0..=20_000 {
-        let x = -0.99999 + i as f64 * (1.99999 / 20_000.0);
-        let f = x.ln_1p() * std::f64::consts::LOG2_E;
-        assert!(tangent_bound(table, x) >= f - 1e-12, "{x}");
-    }
-}
-
-#[test]
 fn window_extremes_match_their_definition() {
     let geometry = GridGeometry {
         rows: 7,
@@ -34,8 +24,8 @@ fn window_extremes_match_their_definition() {
             m.cert[(y * 9 + x) as usize]
         }
     };
-    for (level, window) in m.windows.iter().enumerate() {
-        let k = 2i64 << level;
+    for level in 0..=TOP_LEVEL {
+        let k = 1i64 << level;
         for y in -(PAD as i64)..7 {
             for x in -(PAD as i64)..9 {
                 let vals: Vec<f64> = (0..k)
@@ -45,9 +35,16 @@ fn window_extremes_match_their_definition() {
                 let at = (y + PAD as i64) as usize * (9 + PAD) + (x + PAD as i64) as usize;
                 let hi = vals.iter().copied().fold(f64::NEG_INFINITY, f64::max);
                 let lo = vals.iter().copied().fold(f64::INFINITY, f64::min);
-                let [max, min] = window[at].map(f64::from);
-                assert!(max >= hi && max - hi < 1e-6);
-                assert!(min <= lo && lo - min < 1e-6);
+                let (max, min) = (
+                    f64::from(m.window_max[level][at]),
+                    f64::from(m.window_min[level][at]),
+                );
+                if level == 0 {
+                    assert_eq!((max, min), (hi as f32 as f64, lo as f32 as f64));
+                } else {
+                    assert!(max >= hi && max - hi < 1e-6);
+                    assert!(min <= lo && lo - min < 1e-6);
+                }
             }
         }
     }
@@ -88,7 +85,8 @@ fn set_bounds_bound_every_shift_of_the_set_and_are_exact_for_one_shift() {
         row_bound: LineMax::new(line_bounds(20, &a.row_h, &b.row_h)),
         col_bound: LineMax::new(line_bounds(25, &a.col_h, &b.col_h)),
         margin: 1e-9,
-        table: tangents(),
+        bound_margin: bound_margin(&geometry),
+        avx2: false,
     };
     let no_pruning = Need {
         score: f64::NEG_INFINITY,
