@@ -4,10 +4,12 @@
 //! One tree over the window's shifts (the square sets of `shift_tree.rs`, split into quadrants
 //! down to single shifts) carries at each set the rotations still alive there, each with its
 //! bound. A set's children are bounded for all its alive rotations by one batched kernel
-//! (`ternary_search/batch.rs`: the stored grid's planes are shifted once and every rotation is
-//! matched against them), after each rotation's cheap row and column bounds; a rotation whose
-//! bound cannot beat the incumbent is dropped from the set. Sets are visited best bound first,
-//! so the incumbent, shared by all rotations, is good early.
+//! (`ternary_search/batch.rs`: the stored grid's planes are shifted once and the rotations,
+//! interleaved four to a vector, are matched against them in one pass over the rows); a
+//! rotation whose bound cannot beat the incumbent is dropped from the set. The alive rotations
+//! of the sets on the current path live in one arena, a stack of ranges. Sets are visited best
+//! bound first, so the incumbent, shared by all rotations, is good early. (Per-rotation row and
+//! column count bounds, tried before the batched kernel, cost more than they pruned.)
 //!
 //! Pruning never changes the answer. The order of [`RotatedRegistration::is_better_than`] is a
 //! total order on (score, rotation, shift): a higher score, then the smaller rotation key
