@@ -398,11 +398,20 @@ impl<'a> Search<'a> {
         #[cfg(target_arch = "x86_64")]
         if self.avx2 {
             // SAFETY: AVX2 was detected when the search was set up.
-            return self.dense_bound_kernel(rck, level, need, |a, h, l, n| unsafe {
-                log2_bound::row_bound_avx2(a, h, l, n)
-            });
+            return unsafe { self.dense_bound_avx2(rck, level, need) };
         }
         self.dense_bound_kernel(rck, level, need, row_bound)
+    }
+
+    /// [`Self::dense_bound_kernel`] with the AVX2 row kernel, compiled for AVX2 as a whole (the
+    /// row kernel is inlined into it).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn dense_bound_avx2(&self, rck: (i64, i64, i64), level: usize, need: Need) -> Option<f64> {
+        // SAFETY: AVX2 is enabled in this function.
+        self.dense_bound_kernel(rck, level, need, |a, h, l, n| unsafe {
+            log2_bound::row_bound_avx2(a, h, l, n)
+        })
     }
 
     /// The kernel of [`Self::dense_bound`], with `row` summing one row's bound terms.

@@ -74,58 +74,62 @@ pub(super) fn row_bound(a: &[f32], high: &[f32], low: &[f32], n: usize) -> f32 {
 
 /// [`row_bound`] with AVX2 intrinsics, bit for bit (the same operations in the same order per
 /// lane; tested).
+///
+/// # Safety
+///
+/// The CPU must run AVX2; it is meant to be inlined into a function that enables it.
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-pub(super) fn row_bound_avx2(a: &[f32], high: &[f32], low: &[f32], n: usize) -> f32 {
+#[inline(always)]
+pub(super) unsafe fn row_bound_avx2(a: &[f32], high: &[f32], low: &[f32], n: usize) -> f32 {
     use std::arch::x86_64::*;
     let whole = n.next_multiple_of(CHUNK);
     assert!(a.len() >= whole && high.len() >= whole && low.len() >= whole);
-    let (zero, one) = (_mm256_setzero_ps(), _mm256_set1_ps(1.0));
-    let iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    let mut acc = zero;
-    for c in (0..n).step_by(CHUNK) {
-        // SAFETY: `c + CHUNK ≤ whole ≤ len` for every slice (asserted above); unaligned loads.
-        let (av, hv, lv) = unsafe {
-            (
+    // SAFETY (whole body): AVX2 by the contract above; every load reads eight values at
+    // `c + CHUNK ≤ whole ≤ len` (asserted), unaligned; the store writes eight `f32` to `lanes`.
+    unsafe {
+        let (zero, one) = (_mm256_setzero_ps(), _mm256_set1_ps(1.0));
+        let iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+        let mut acc = zero;
+        for c in (0..n).step_by(CHUNK) {
+            let (av, hv, lv) = (
                 _mm256_loadu_ps(a.as_ptr().add(c)),
                 _mm256_loadu_ps(high.as_ptr().add(c)),
                 _mm256_loadu_ps(low.as_ptr().add(c)),
-            )
-        };
-        let negative = _mm256_cmp_ps::<_CMP_LT_OQ>(av, zero);
-        let x = _mm256_mul_ps(av, _mm256_blendv_ps(hv, lv, negative));
-        let u = _mm256_add_ps(_mm256_add_ps(one, x), _mm256_set1_ps(U_SLACK));
-        // log2_approx, lane by lane the same operations.
-        let bits = _mm256_castps_si256(u);
-        let e = _mm256_sub_epi32(
-            _mm256_and_si256(_mm256_srli_epi32::<23>(bits), _mm256_set1_epi32(0xff)),
-            _mm256_set1_epi32(127),
-        );
-        let m = _mm256_castsi256_ps(_mm256_or_si256(
-            _mm256_and_si256(bits, _mm256_set1_epi32(0x007f_ffff)),
-            _mm256_set1_epi32(0x3f80_0000),
-        ));
-        let big = _mm256_cmp_ps::<_CMP_GT_OQ>(m, _mm256_set1_ps(std::f32::consts::SQRT_2));
-        let m = _mm256_blendv_ps(m, _mm256_mul_ps(m, _mm256_set1_ps(0.5)), big);
-        let e = _mm256_sub_epi32(e, _mm256_castps_si256(big));
-        let t = _mm256_sub_ps(m, one);
-        let mut p = _mm256_mul_ps(t, _mm256_set1_ps(C[6]));
-        for &k in C[1..6].iter().rev() {
-            p = _mm256_mul_ps(t, _mm256_add_ps(_mm256_set1_ps(k), p));
+            );
+            let negative = _mm256_cmp_ps::<_CMP_LT_OQ>(av, zero);
+            let x = _mm256_mul_ps(av, _mm256_blendv_ps(hv, lv, negative));
+            let u = _mm256_add_ps(_mm256_add_ps(one, x), _mm256_set1_ps(U_SLACK));
+            // log2_approx, lane by lane the same operations.
+            let bits = _mm256_castps_si256(u);
+            let e = _mm256_sub_epi32(
+                _mm256_and_si256(_mm256_srli_epi32::<23>(bits), _mm256_set1_epi32(0xff)),
+                _mm256_set1_epi32(127),
+            );
+            let m = _mm256_castsi256_ps(_mm256_or_si256(
+                _mm256_and_si256(bits, _mm256_set1_epi32(0x007f_ffff)),
+                _mm256_set1_epi32(0x3f80_0000),
+            ));
+            let big = _mm256_cmp_ps::<_CMP_GT_OQ>(m, _mm256_set1_ps(std::f32::consts::SQRT_2));
+            let m = _mm256_blendv_ps(m, _mm256_mul_ps(m, _mm256_set1_ps(0.5)), big);
+            let e = _mm256_sub_epi32(e, _mm256_castps_si256(big));
+            let t = _mm256_sub_ps(m, one);
+            let mut p = _mm256_mul_ps(t, _mm256_set1_ps(C[6]));
+            for &k in C[1..6].iter().rev() {
+                p = _mm256_mul_ps(t, _mm256_add_ps(_mm256_set1_ps(k), p));
+            }
+            let series = _mm256_add_ps(p, _mm256_set1_ps(C[0]));
+            let log = _mm256_add_ps(_mm256_cvtepi32_ps(e), series);
+            let bound = _mm256_add_ps(log, _mm256_set1_ps(LOG2_ERROR));
+            let counted = _mm256_and_ps(
+                _mm256_cmp_ps::<_CMP_NEQ_OQ>(x, zero),
+                _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32((n - c) as i32), iota)),
+            );
+            acc = _mm256_add_ps(acc, _mm256_and_ps(bound, counted));
         }
-        let series = _mm256_add_ps(p, _mm256_set1_ps(C[0]));
-        let log = _mm256_add_ps(_mm256_cvtepi32_ps(e), series);
-        let bound = _mm256_add_ps(log, _mm256_set1_ps(LOG2_ERROR));
-        let counted = _mm256_and_ps(
-            _mm256_cmp_ps::<_CMP_NEQ_OQ>(x, zero),
-            _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32((n - c) as i32), iota)),
-        );
-        acc = _mm256_add_ps(acc, _mm256_and_ps(bound, counted));
+        let mut lanes = [0f32; CHUNK];
+        _mm256_storeu_ps(lanes.as_mut_ptr(), acc);
+        lanes.iter().sum()
     }
-    let mut lanes = [0f32; CHUNK];
-    // SAFETY: `lanes` holds eight `f32`; unaligned store.
-    unsafe { _mm256_storeu_ps(lanes.as_mut_ptr(), acc) };
-    lanes.iter().sum()
 }
 
 #[cfg(test)]
