@@ -123,7 +123,8 @@ pub fn read_readings(
     parse_readings(path, &bytes, robot, sonar)
 }
 
-fn csv_error(path: &Path, line: u64, message: impl Into<String>) -> HarnessError {
+/// An error of line `line` of the CSV file `path`.
+pub(crate) fn csv_error(path: &Path, line: u64, message: impl Into<String>) -> HarnessError {
     HarnessError::Csv {
         path: path.to_path_buf(),
         line,

@@ -10,7 +10,7 @@
 //! against; empty, the tour is learned without evaluation.
 
 use crate::error::{HarnessError, Result};
-use crate::readings_csv::{RecordedCase, parse_readings};
+use crate::readings_csv::{RecordedCase, csv_error, parse_readings};
 use placelearn_sim::{RobotSpec, SonarParams};
 use std::collections::HashMap;
 use std::path::Path;
@@ -25,14 +25,6 @@ pub struct RecordedStop {
     pub case: RecordedCase,
     /// The odometry from the previous stop, metres (east, north).
     pub odometry_m: (f64, f64),
-}
-
-fn csv_error(path: &Path, line: u64, message: impl Into<String>) -> HarnessError {
-    HarnessError::Csv {
-        path: path.to_path_buf(),
-        line,
-        message: message.into(),
-    }
 }
 
 /// Reads a recorded tour (see the module's columns); errors name the file, line and column.
@@ -64,21 +56,19 @@ pub fn parse_recorded_tour(
         .map_err(|e| csv_error(path, 1, e.to_string()))?
         .clone();
     let column = |name: &str| {
-        let case_col = headers.iter().position(|h| h == "case_id");
-        match (headers.iter().position(|h| h == name), case_col) {
-            (Some(i), Some(c)) => Ok((i, c)),
-            _ => Err(csv_error(
+        headers.iter().position(|h| h == name).ok_or_else(|| {
+            csv_error(
                 path,
                 1,
                 format!(
                     "missing column {name:?}; a recorded tour's header names the readings' columns and {}",
                     ODOMETRY_COLUMNS.join(",")
                 ),
-            )),
-        }
+            )
+        })
     };
-    let (dx, case_col) = column(ODOMETRY_COLUMNS[0])?;
-    let (dy, _) = column(ODOMETRY_COLUMNS[1])?;
+    let case_col = column("case_id")?;
+    let (dx, dy) = (column(ODOMETRY_COLUMNS[0])?, column(ODOMETRY_COLUMNS[1])?);
     let mut odometry: HashMap<u64, ((f64, f64), u64)> = HashMap::new();
     for record in reader.records() {
         let record = record.map_err(|e| csv_error(path, 1, e.to_string()))?;

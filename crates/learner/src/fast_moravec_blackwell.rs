@@ -24,7 +24,7 @@ use crate::shift_tree::{
     LineMax, Need, SetBound, TOP_LEVEL, best_shift_hinted, best_shift_pair_hinted,
 };
 use crate::ternary::DEFAULT_TAU;
-use crate::ternary_search::register_ternary_pair;
+use crate::ternary_search::{Tier, register_ternary_pair};
 use log2_bound::{CHUNK, LOG2_ERROR, row_bound};
 use placelearn_grid::{EvidenceGrid, GridGeometry};
 
@@ -59,10 +59,11 @@ pub struct MbGrid {
     dense: Vec<f32>,
     /// Per row, the columns `[first, end)` of its cells off the prior (`(0, 0)` if none).
     extent: Vec<(u32, u32)>,
-    /// Per level `l` (window side `2^l`; level 0 is the cell itself): the window's maximum and
-    /// minimum certainty, rounded outward to `f32` (to nearest at level 0), at
+    /// Per level `l` (window side `2^l`; level 0 is the cell itself): the window's maximum
+    /// certainty, rounded up to `f32` (to nearest at level 0), at
     /// `(y + PAD)·(cols + PAD) + x + PAD` for windows starting at `y, x ≥ −PAD`.
     window_max: Vec<Vec<f32>>,
+    /// The same for the minimum, rounded down, from level 1 (at level 0 it is the maximum).
     window_min: Vec<Vec<f32>>,
     /// The grid prepared for the ternary match (τ = 2/3): its registration, a hundred times
     /// cheaper, gives the search a good first shift to score (boxed: it is as large as the rest).
@@ -109,68 +110,8 @@ impl MbGrid {
         for r in (0..rows).rev() {
             h_suffix[r] = h_suffix[r + 1] + row_h[r];
         }
-        let (prows, pcols) = (rows + PAD, cols + PAD);
-        let base = |y: usize, x: usize| {
-            // Padded coordinates; outside the grid a cell counts as 0.
-            if y < PAD || x < PAD || y >= prows || x >= pcols {
-                0.0
-            } else {
-                cert[(y - PAD) * cols + x - PAD]
-            }
-        };
-        let level_0: Vec<f32> = (0..prows * pcols + CHUNK)
-            .map(|i| {
-                if i < prows * pcols {
-                    base(i / pcols, i % pcols) as f32
-                } else {
-                    0.0
-                }
-            })
-            .collect();
-        let (mut window_max, mut window_min) = (vec![level_0.clone()], vec![level_0]);
-        for level in 1..=TOP_LEVEL {
-            let k = 1usize << (level - 1);
-            let mut hi_plane = vec![0f32; prows * pcols + CHUNK];
-            let mut lo_plane = vec![0f32; prows * pcols + CHUNK];
-            for y in 0..prows {
-                for x in 0..pcols {
-                    let mut hi = f64::NEG_INFINITY;
-                    let mut lo = f64::INFINITY;
-                    for (dy, dx) in [(0, 0), (0, k), (k, 0), (k, k)] {
-                        let (yy, xx) = (y + dy, x + dx);
-                        let (h, l) = if level == 1 {
-                            (base(yy, xx), base(yy, xx))
-                        } else if yy >= prows || xx >= pcols {
-                            (0.0, 0.0)
-                        } else {
-                            let i = yy * pcols + xx;
-                            (
-                                f64::from(window_max[level - 1][i]),
-                                f64::from(window_min[level - 1][i]),
-                            )
-                        };
-                        hi = hi.max(h);
-                        lo = lo.min(l);
-                    }
-                    hi_plane[y * pcols + x] = round_up(hi);
-                    lo_plane[y * pcols + x] = round_down(lo);
-                }
-            }
-            window_max.push(hi_plane);
-            window_min.push(lo_plane);
-        }
-        let pitch = cols + CHUNK;
-        let mut dense = vec![0f32; rows * pitch];
-        let mut extent = vec![(0u32, 0u32); rows];
-        for r in 0..rows {
-            let row = &cells[first[r * (cols + 1)] as usize..first[r * (cols + 1) + cols] as usize];
-            for &(c, a) in row {
-                dense[r * pitch + c as usize] = a as f32;
-            }
-            if let (Some(&(lo, _)), Some(&(hi, _))) = (row.first(), row.last()) {
-                extent[r] = (lo, hi + 1);
-            }
-        }
+        let (window_max, window_min) = window_extremes(&cert, rows, cols);
+        let (dense, extent) = dense_rows(&cert, rows, cols);
         Self {
             geometry,
             cert,
@@ -187,7 +128,6 @@ impl MbGrid {
         }
     }
 
-    /// The grid's geometry.
     /// The grid prepared for the ternary match (the search's first shift comes from it).
     pub(crate) fn ternary(&self) -> &TernaryGrid {
         &self.ternary
@@ -219,6 +159,17 @@ impl MbGrid {
         self.cells.len()
     }
 
+    /// The maximum and minimum planes of the windows of side `2^level` (see `window_max`).
+    #[inline(always)]
+    fn window(&self, level: usize) -> (&[f32], &[f32]) {
+        let min = if level == 0 {
+            &self.window_max[0]
+        } else {
+            &self.window_min[level - 1]
+        };
+        (&self.window_max[level], min)
+    }
+
     /// Row r's cells with columns in `[lo, hi)` (given as i64, clipped).
     #[inline(always)]
     fn row_cells(&self, r: usize, lo: i64, hi: i64) -> &[(u32, f64)] {
@@ -227,6 +178,84 @@ impl MbGrid {
         let (start, end) = (at(lo), at(hi));
         &self.cells[start..end.max(start)]
     }
+}
+
+/// The largest and smallest certainty of every window of side `2^l` (see `MbGrid::window_max`):
+/// `l = 0 ..= TOP_LEVEL` for the maxima, `l = 1 ..= TOP_LEVEL` for the minima, each plane padded
+/// with `CHUNK` zeros for the bound's last vector of a row.
+fn window_extremes(cert: &[f64], rows: usize, cols: usize) -> (Vec<Vec<f32>>, Vec<Vec<f32>>) {
+    let (prows, pcols) = (rows + PAD, cols + PAD);
+    let base = |y: usize, x: usize| {
+        // Padded coordinates; outside the grid a cell counts as 0.
+        if y < PAD || x < PAD || y >= prows || x >= pcols {
+            0.0
+        } else {
+            cert[(y - PAD) * cols + x - PAD]
+        }
+    };
+    let mut level_0 = vec![0f32; prows * pcols + CHUNK];
+    for (i, v) in level_0[..prows * pcols].iter_mut().enumerate() {
+        *v = base(i / pcols, i % pcols) as f32;
+    }
+    let (mut window_max, mut window_min) = (vec![level_0], Vec::<Vec<f32>>::new());
+    for level in 1..=TOP_LEVEL {
+        let k = 1usize << (level - 1);
+        let (hi_plane, lo_plane) = {
+            // The four windows of side k that make up one of side 2k (0 outside the planes).
+            let quarter = |yy: usize, xx: usize| -> (f64, f64) {
+                if level == 1 {
+                    (base(yy, xx), base(yy, xx))
+                } else if yy >= prows || xx >= pcols {
+                    (0.0, 0.0)
+                } else {
+                    let i = yy * pcols + xx;
+                    (
+                        f64::from(window_max[level - 1][i]),
+                        f64::from(window_min[level - 2][i]),
+                    )
+                }
+            };
+            let mut hi_plane = vec![0f32; prows * pcols + CHUNK];
+            let mut lo_plane = vec![0f32; prows * pcols + CHUNK];
+            for y in 0..prows {
+                for x in 0..pcols {
+                    let (mut hi, mut lo) = (f64::NEG_INFINITY, f64::INFINITY);
+                    for (dy, dx) in [(0, 0), (0, k), (k, 0), (k, k)] {
+                        let (h, l) = quarter(y + dy, x + dx);
+                        hi = hi.max(h);
+                        lo = lo.min(l);
+                    }
+                    hi_plane[y * pcols + x] = round_up(hi);
+                    lo_plane[y * pcols + x] = round_down(lo);
+                }
+            }
+            (hi_plane, lo_plane)
+        };
+        window_max.push(hi_plane);
+        window_min.push(lo_plane);
+    }
+    (window_max, window_min)
+}
+
+/// The certainties as dense `f32` rows of pitch `cols + CHUNK` (zeros past each row's end), and
+/// per row the columns `[first, end)` of its cells off the prior (`(0, 0)` if none).
+fn dense_rows(cert: &[f64], rows: usize, cols: usize) -> (Vec<f32>, Vec<(u32, u32)>) {
+    let pitch = cols + CHUNK;
+    let mut dense = vec![0f32; rows * pitch];
+    let mut extent = vec![(0u32, 0u32); rows];
+    for (r, row) in cert.chunks_exact(cols).enumerate() {
+        for (d, &a) in dense[r * pitch..][..cols].iter_mut().zip(row) {
+            *d = a as f32;
+        }
+        let known = |&(_, &a): &(usize, &f64)| a != 0.0;
+        if let (Some((lo, _)), Some((hi, _))) = (
+            row.iter().enumerate().find(known),
+            row.iter().enumerate().rfind(known),
+        ) {
+            extent[r] = (lo as u32, hi as u32 + 1);
+        }
+    }
+    (dense, extent)
 }
 
 /// Sums each profile's minimum over the overlapping lines, for every shift from `-m` to `m`.
@@ -357,7 +386,7 @@ impl<'a> Search<'a> {
             // is below n·ε·Σ|t| ≤ 21·n²·ε. Twice that, plus a constant, is safe.
             margin: 42.0 * (n + 4.0) * (n + 4.0) * f64::EPSILON + 1e-9,
             bound_margin: bound_margin(&g),
-            avx2: avx2(),
+            avx2: Tier::detect().has_avx2(),
         }
     }
 
@@ -426,7 +455,7 @@ impl<'a> Search<'a> {
         let cols = self.a.geometry.cols as i64;
         let a_pitch = self.a.geometry.cols + CHUNK;
         let b_pitch = (self.b.geometry.cols + PAD) as i64;
-        let (highs, lows) = (&self.b.window_max[level], &self.b.window_min[level]);
+        let (highs, lows) = self.b.window(level);
         let mut acc = 0.0f64;
         for r in self.rows(r0, k) {
             let (first, end) = self.a.extent[r];
@@ -447,24 +476,13 @@ impl<'a> Search<'a> {
     }
 }
 
-/// Whether this CPU runs AVX2 (detection is cached by std).
-fn avx2() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx2")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
-}
-
 /// More than the rounding of any bound's sums over grids of `geometry`, and more than what the
 /// bound of a cell can exceed the cell's share `log2(1 + |a|)` of `h_suffix` by (the
 /// logarithm's error and the slack of `upper_term`, under 10⁻⁶ bits), for every cell.
 ///
 /// Per row, eight `f32` lanes of at most `m = cols/8 + 1` terms each (of magnitude below
-/// `TERM_MAX`) are summed, then the lanes; a sum of `n` terms is off by at most `n·ε·Σ|t|`.
+/// `TERM_MAX`) are summed, then the lanes; a sum of `n` terms is off by at most `n·ε·Σ|t|`, and
+/// the margin is twice that.
 fn bound_margin(geometry: &GridGeometry) -> f64 {
     let m = (geometry.cols / CHUNK + 1) as f64;
     let lanes = CHUNK as f64;

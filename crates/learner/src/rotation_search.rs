@@ -30,11 +30,11 @@ use crate::fast_ternary::TernaryGrid;
 use crate::registration::{Registration, RegistrationWindow, overlap_cells, tie_key};
 use crate::rotated_registration::RotatedRegistration;
 use crate::rotation_window::RotationCandidate;
-use crate::shift_tree::TOP_LEVEL;
+use crate::shift_tree::{TOP_LEVEL, clip};
 use crate::ternary_search::Batch;
 
 /// The total tie-break key of a (rotation, shift): smaller wins among equal scores.
-type Key = ((u32, i32), (i64, i32, i32));
+type Key = (RotationKey, (i64, i32, i32));
 
 /// The best (rotation, shift) so far.
 #[derive(Debug, Clone, Copy)]
@@ -94,9 +94,7 @@ struct Joint<'a> {
 impl<'a> Joint<'a> {
     /// The window's part of the set `[r0, r0 + side) × [c0, c0 + side)`, inclusive, if any.
     fn clip(&self, r0: i32, c0: i32, side: i32) -> Option<(i32, i32, i32, i32)> {
-        let (r_lo, r_hi) = (r0.max(self.rows.0), (r0 + side - 1).min(self.rows.1));
-        let (c_lo, c_hi) = (c0.max(self.cols.0), (c0 + side - 1).min(self.cols.1));
-        (r_lo <= r_hi && c_lo <= c_hi).then_some((r_lo, r_hi, c_lo, c_hi))
+        clip(self.rows, self.cols, r0, c0, side)
     }
 
     /// The smallest shift key of the window's part of a set (the shift nearest (0, 0)).
@@ -139,17 +137,14 @@ impl<'a> Joint<'a> {
 
     /// Keeps `(rotation j, shift (r, c))` scoring `score` if it beats the best so far.
     fn offer(&mut self, j: usize, score: i64, r: i32, c: i32) {
-        let key = (self.rotations[j].tie_key(), tie_key(r, c));
-        if self
-            .best
-            .is_none_or(|b| score > b.score || (score == b.score && key < b.key))
-        {
+        let shift_key = tie_key(r, c);
+        if matters(self.best, self.keys[j], shift_key, score) {
             self.best = Some(Best {
                 score,
                 rotation: j,
                 d_row: r,
                 d_col: c,
-                key,
+                key: (self.keys[j], shift_key),
             });
         }
     }

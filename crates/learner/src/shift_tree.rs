@@ -34,6 +34,20 @@ impl Need {
     }
 }
 
+/// The part of the set `[r0, r0 + side) × [c0, c0 + side)` inside the window `rows × cols`
+/// (inclusive ranges), as inclusive `(r_lo, r_hi, c_lo, c_hi)`, if any.
+pub(crate) fn clip(
+    rows: (i32, i32),
+    cols: (i32, i32),
+    r0: i32,
+    c0: i32,
+    side: i32,
+) -> Option<(i32, i32, i32, i32)> {
+    let (r_lo, r_hi) = (r0.max(rows.0), (r0 + side - 1).min(rows.1));
+    let (c_lo, c_hi) = (c0.max(cols.0), (c0 + side - 1).min(cols.1));
+    (r_lo <= r_hi && c_lo <= c_hi).then_some((r_lo, r_hi, c_lo, c_hi))
+}
+
 /// A metric's bounds over sets of shifts.
 pub(crate) trait SetBound {
     /// For the set `[r0, r0 + 2^level) × [c0, c0 + 2^level)`: an upper bound on the score of
@@ -266,9 +280,7 @@ impl<'m, B: SetBound> Tree<'m, B> {
 
     /// The window's part of the set `[r0, r0 + side) × [c0, c0 + side)`, inclusive, if any.
     fn clip(&self, r0: i32, c0: i32, side: i32) -> Option<(i32, i32, i32, i32)> {
-        let (r_lo, r_hi) = (r0.max(self.rows.0), (r0 + side - 1).min(self.rows.1));
-        let (c_lo, c_hi) = (c0.max(self.cols.0), (c0 + side - 1).min(self.cols.1));
-        (r_lo <= r_hi && c_lo <= c_hi).then_some((r_lo, r_hi, c_lo, c_hi))
+        clip(self.rows, self.cols, r0, c0, side)
     }
 
     /// The smallest tie-break keys of the window's part of a set (the shift nearest (0, 0)):

@@ -149,7 +149,7 @@ fn registration(geometry: &placelearn_grid::GridGeometry, best: (f64, i32, i32))
 
 /// Which compiled variant of the row kernels the CPU can run.
 #[derive(Debug, Clone, Copy, PartialEq)]
-enum Tier {
+pub(crate) enum Tier {
     /// Plain code (software popcount).
     Portable,
     /// `popcnt` instruction.
@@ -164,8 +164,20 @@ enum Tier {
 }
 
 impl Tier {
+    /// Whether this tier runs AVX2 code (the Moravec/Blackwell bound's kernel needs it too).
+    pub(crate) fn has_avx2(self) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        {
+            matches!(self, Tier::Avx2 | Tier::Avx512)
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            false
+        }
+    }
+
     /// The best tier of this CPU (feature detection is cached by std).
-    fn detect() -> Self {
+    pub(crate) fn detect() -> Self {
         #[cfg(target_arch = "x86_64")]
         {
             if std::arch::is_x86_feature_detected!("popcnt") {

@@ -8,7 +8,6 @@
 use crate::baselines::recognizer::{PairScore, PlaceGuess, PlaceRecognizer, SensedCase};
 use crate::error::LearnerError;
 use crate::library::PlaceLibrary;
-use placelearn_grid::Point2;
 
 impl PlaceRecognizer for PlaceLibrary {
     fn label(&self) -> String {
@@ -43,15 +42,9 @@ impl PlaceRecognizer for PlaceLibrary {
             registrations
                 .iter()
                 .zip(self.cases())
-                .map(|(reg, stored)| {
-                    let (dx, dy) = reg.shift_m(stored.grid.geometry());
-                    PairScore {
-                        score: reg.score,
-                        estimated_position: Some(Point2::new(
-                            stored.position.x + dx,
-                            stored.position.y + dy,
-                        )),
-                    }
+                .map(|(reg, stored)| PairScore {
+                    score: reg.score,
+                    estimated_position: Some(stored.position_at(reg)),
                 })
                 .collect()
         }))

@@ -35,10 +35,8 @@ fn window_extremes_match_their_definition() {
                 let at = (y + PAD as i64) as usize * (9 + PAD) + (x + PAD as i64) as usize;
                 let hi = vals.iter().copied().fold(f64::NEG_INFINITY, f64::max);
                 let lo = vals.iter().copied().fold(f64::INFINITY, f64::min);
-                let (max, min) = (
-                    f64::from(m.window_max[level][at]),
-                    f64::from(m.window_min[level][at]),
-                );
+                let (highs, lows) = m.window(level);
+                let (max, min) = (f64::from(highs[at]), f64::from(lows[at]));
                 if level == 0 {
                     assert_eq!((max, min), (hi as f32 as f64, lo as f32 as f64));
                 } else {

@@ -185,7 +185,7 @@ pub(super) struct Interleaved<'s> {
     /// Data words `[start, end)` holding every grid's confident cells.
     pub(super) words: (usize, usize),
     /// The lanes `[start, end)` computed, whole vectors of them.
-    pub(super) picked: (usize, usize),
+    picked: (usize, usize),
 }
 
 impl<'s> Interleaved<'s> {
@@ -195,6 +195,17 @@ impl<'s> Interleaved<'s> {
         let (n_rows, n_words) = (self.rows.1 - self.rows.0, self.words.1 - self.words.0);
         let start = ((p * n_words + w - self.words.0) * n_rows + job.lo - self.rows.0) * self.lanes;
         &self.planes[start..][..(job.hi - job.lo) * self.lanes]
+    }
+
+    /// The groups of `LANES` grids computed, each as its first lane and its sums.
+    #[inline(always)]
+    pub(super) fn groups<'t>(
+        &self,
+        sums: &'t mut [i64],
+    ) -> impl Iterator<Item = (usize, &'t mut [i64])> + use<'t> {
+        (self.picked.0..self.picked.1)
+            .step_by(LANES)
+            .zip(sums.chunks_exact_mut(LANES))
     }
 }
 
@@ -221,13 +232,7 @@ with_features!(bound_popcnt, "popcnt", bound_batch);
 /// Stored plane `plane` funnel-shifted to `job`'s shift: the word holding each short-term
 /// cell's partner, for word column `w`, rows `job.lo..job.hi`, written to `dst`.
 #[inline(always)]
-pub(super) fn shift_stored(
-    plane: &[u64],
-    geometry: &TernaryGrid,
-    job: Job,
-    w: usize,
-    dst: &mut [u64],
-) {
+fn shift_stored(plane: &[u64], geometry: &TernaryGrid, job: Job, w: usize, dst: &mut [u64]) {
     let n = job.hi - job.lo;
     let s = job.c0.rem_euclid(64) as u32;
     let q = job.c0.div_euclid(64) as isize;
@@ -249,6 +254,43 @@ pub(super) fn stretches(buf: &mut Vec<u64>, planes: usize, n: usize) -> &mut [u6
     &mut buf[..planes * n]
 }
 
+/// The stored planes of the exact score for word column `w` at `job`'s shift, `[P_B, K_B]`
+/// with `K_B = P_B | N_B`, in `buf` (two stretches of the job's rows).
+#[inline(always)]
+pub(super) fn exact_stored<'b>(
+    b: &TernaryGrid,
+    job: Job,
+    w: usize,
+    buf: &'b mut [u64],
+) -> [&'b [u64]; 2] {
+    let (p_b, k_b) = buf.split_at_mut(job.hi - job.lo);
+    shift_stored(&b.base[0], b, job, w, p_b);
+    shift_stored(&b.base[1], b, job, w, k_b);
+    for (p, k) in p_b.iter().zip(k_b.iter_mut()) {
+        *k |= *p;
+    }
+    [p_b, k_b]
+}
+
+/// The stored planes of a set's bound for word column `w` at `job`'s shift and level,
+/// `[D(P), D(N), E(P), E(N)]`, in `buf` (four stretches of the job's rows).
+#[inline(always)]
+pub(super) fn bound_stored<'b>(
+    b: &TernaryGrid,
+    job: Job,
+    w: usize,
+    buf: &'b mut [u64],
+) -> [&'b [u64]; 4] {
+    let n = job.hi - job.lo;
+    for (plane, dst) in b.levels[job.level - 1].iter().zip(buf.chunks_exact_mut(n)) {
+        shift_stored(plane, b, job, w, dst);
+    }
+    let (d, e) = buf.split_at(2 * n);
+    let (d_p, d_n) = d.split_at(n);
+    let (e_p, e_n) = e.split_at(n);
+    [d_p, d_n, e_p, e_n]
+}
+
 /// The exact scores at shift `(job.r0, job.c0)`:
 /// `Σ popcount(K) − 2·popcount(K & (P_A ^ P_B))` per grid.
 #[inline(always)]
@@ -259,21 +301,12 @@ fn exact_batch(
     buf: &mut Vec<u64>,
     sums: &mut [i64],
 ) {
-    let n = job.hi - job.lo;
     let lanes = grids.lanes;
-    let buf = stretches(buf, 2, n);
+    let buf = stretches(buf, 2, job.hi - job.lo);
     for w in grids.words.0..grids.words.1 {
-        let (p_b, k_b) = buf.split_at_mut(n);
-        shift_stored(&b.base[0], b, job, w, p_b);
-        shift_stored(&b.base[1], b, job, w, k_b);
-        for (p, k) in p_b.iter().zip(k_b.iter_mut()) {
-            *k |= *p;
-        }
+        let [p_b, k_b] = exact_stored(b, job, w, buf);
         let (pa, na) = (grids.rows(0, w, job), grids.rows(1, w, job));
-        for (g, sum) in (grids.picked.0..grids.picked.1)
-            .step_by(LANES)
-            .zip(sums.chunks_exact_mut(LANES))
-        {
+        for (g, sum) in grids.groups(sums) {
             let mut agree = [0u64; LANES];
             let mut differ = [0u64; LANES];
             let rows = pa.chunks_exact(lanes).zip(na.chunks_exact(lanes));
@@ -301,22 +334,12 @@ fn bound_batch(
     buf: &mut Vec<u64>,
     sums: &mut [i64],
 ) {
-    let n = job.hi - job.lo;
     let lanes = grids.lanes;
-    let planes = &b.levels[job.level - 1];
-    let buf = stretches(buf, 4, n);
+    let buf = stretches(buf, 4, job.hi - job.lo);
     for w in grids.words.0..grids.words.1 {
-        for (plane, dst) in planes.iter().zip(buf.chunks_exact_mut(n)) {
-            shift_stored(plane, b, job, w, dst);
-        }
-        let (d, e) = buf.split_at(2 * n);
-        let (d_p, d_n) = d.split_at(n);
-        let (e_p, e_n) = e.split_at(n);
+        let [d_p, d_n, e_p, e_n] = bound_stored(b, job, w, buf);
         let (pa, na) = (grids.rows(0, w, job), grids.rows(1, w, job));
-        for (g, sum) in (grids.picked.0..grids.picked.1)
-            .step_by(LANES)
-            .zip(sums.chunks_exact_mut(LANES))
-        {
+        for (g, sum) in grids.groups(sums) {
             let mut plus = [0u64; LANES];
             let mut minus = [0u64; LANES];
             let rows = pa.chunks_exact(lanes).zip(na.chunks_exact(lanes));

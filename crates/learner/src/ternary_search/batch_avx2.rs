@@ -8,7 +8,7 @@
 #![cfg(target_arch = "x86_64")]
 
 use super::Job;
-use super::batch::{Interleaved, LANES, shift_stored, stretches};
+use super::batch::{Interleaved, LANES, bound_stored, exact_stored, stretches};
 use crate::fast_ternary::TernaryGrid;
 use std::arch::x86_64::*;
 
@@ -100,18 +100,9 @@ pub(super) fn exact_avx2(
     let n = job.hi - job.lo;
     let buf = stretches(buf, 2, n);
     for w in grids.words.0..grids.words.1 {
-        let (p_b, k_b) = buf.split_at_mut(n);
-        shift_stored(&b.base[0], b, job, w, p_b);
-        shift_stored(&b.base[1], b, job, w, k_b);
-        for (p, k) in p_b.iter().zip(k_b.iter_mut()) {
-            *k |= *p;
-        }
-        let (p_b, k_b) = (&*p_b, &*k_b);
+        let [p_b, k_b] = exact_stored(b, job, w, buf);
         let (pa, na) = (grids.rows(0, w, job), grids.rows(1, w, job));
-        for (g, sum) in (grids.picked.0..grids.picked.1)
-            .step_by(LANES)
-            .zip(sums.chunks_exact_mut(LANES))
-        {
+        for (g, sum) in grids.groups(sums) {
             let [agree, differ] = row_sums(pa, na, grids.lanes, g, n, |row, p, q| {
                 let pb = _mm256_set1_epi64x(p_b[row] as i64);
                 let kb = _mm256_set1_epi64x(k_b[row] as i64);
@@ -135,20 +126,11 @@ pub(super) fn bound_avx2(
     sums: &mut [i64],
 ) {
     let n = job.hi - job.lo;
-    let planes = &b.levels[job.level - 1];
     let buf = stretches(buf, 4, n);
     for w in grids.words.0..grids.words.1 {
-        for (plane, dst) in planes.iter().zip(buf.chunks_exact_mut(n)) {
-            shift_stored(plane, b, job, w, dst);
-        }
-        let (d, e) = buf.split_at(2 * n);
-        let (d_p, d_n) = d.split_at(n);
-        let (e_p, e_n) = e.split_at(n);
+        let [d_p, d_n, e_p, e_n] = bound_stored(b, job, w, buf);
         let (pa, na) = (grids.rows(0, w, job), grids.rows(1, w, job));
-        for (g, sum) in (grids.picked.0..grids.picked.1)
-            .step_by(LANES)
-            .zip(sums.chunks_exact_mut(LANES))
-        {
+        for (g, sum) in grids.groups(sums) {
             let [plus, minus] = row_sums(pa, na, grids.lanes, g, n, |row, p, q| {
                 let dp = _mm256_set1_epi64x(d_p[row] as i64);
                 let dn = _mm256_set1_epi64x(d_n[row] as i64);

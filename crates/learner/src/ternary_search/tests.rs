@@ -12,7 +12,7 @@ fn tiers() -> Vec<Tier> {
         if std::arch::is_x86_feature_detected!("popcnt") {
             out.push(Tier::Popcnt);
         }
-        if matches!(Tier::detect(), Tier::Avx2 | Tier::Avx512) {
+        if Tier::detect().has_avx2() {
             out.push(Tier::Avx2);
         }
         if Tier::detect() == Tier::Avx512 {
