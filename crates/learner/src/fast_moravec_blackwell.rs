@@ -10,8 +10,8 @@
 //! bound over shifts (`shift_tree.rs`) gets its bounds from one fact: the term
 //! `f(x) = log2(1 + x)`, `x = a·b`, is increasing in `b` for `a > 0` (decreasing for `a < 0`), so
 //! over a set of shifts a cell does at best `f(a · windowmax)` (or `f(a · windowmin)`). That
-//! upper bound is computed in `f32`, eight cells per vector instruction, by a logarithm of
-//! known error (`log2_bound.rs`); each bound carries a margin larger than any floating-point
+//! upper bound is computed in `f32`, eight cells per vector instruction, by an upper bound of
+//! the logarithm (`log2_bound.rs`); each bound carries a margin larger than any floating-point
 //! rounding of its sums, so pruning never changes the result.
 
 use crate::error::LearnerError;
@@ -25,7 +25,7 @@ use crate::shift_tree::{
 };
 use crate::ternary::DEFAULT_TAU;
 use crate::ternary_search::{Tier, register_ternary_pair};
-use log2_bound::{CHUNK, LOG2_ERROR, row_bound};
+use log2_bound::{CHUNK, TERM_OVER, row_bound};
 use placelearn_grid::{EvidenceGrid, GridGeometry};
 
 mod log2_bound;
@@ -55,13 +55,17 @@ pub struct MbGrid {
     col_h: Vec<f64>,
     /// `h_suffix[r] = Σ row_h[r..]`.
     h_suffix: Vec<f64>,
+    /// `bound_suffix[r]`: `h_suffix[r]` plus [`TERM_OVER`] for every cell off the prior in rows
+    /// `r..`: no bound term of those rows can add more.
+    bound_suffix: Vec<f64>,
     /// The certainties rounded to `f32`, row r at `r·(cols + CHUNK)`, zero past the row's end.
     dense: Vec<f32>,
     /// Per row, the columns `[first, end)` of its cells off the prior (`(0, 0)` if none).
     extent: Vec<(u32, u32)>,
     /// Per level `l` (window side `2^l`; level 0 is the cell itself): the window's maximum
     /// certainty, rounded up to `f32` (to nearest at level 0), at
-    /// `(y + PAD)·(cols + PAD) + x + PAD` for windows starting at `y, x ≥ −PAD`.
+    /// `(y + PAD)·plane_pitch(cols) + x + PAD` for windows starting at `y, x ≥ −PAD` (0 for
+    /// windows starting at `x ≥ cols`, in the last `CHUNK` columns of a plane row).
     window_max: Vec<Vec<f32>>,
     /// The same for the minimum, rounded down, from level 1 (at level 0 it is the maximum).
     window_min: Vec<Vec<f32>>,
@@ -106,9 +110,11 @@ impl MbGrid {
             }
             first.push(cells.len() as u32);
         }
-        let mut h_suffix = vec![0.0; rows + 1];
+        let (mut h_suffix, mut bound_suffix) = (vec![0.0; rows + 1], vec![0.0; rows + 1]);
         for r in (0..rows).rev() {
             h_suffix[r] = h_suffix[r + 1] + row_h[r];
+            let known = first[(r + 1) * (cols + 1) - 1] - first[r * (cols + 1)];
+            bound_suffix[r] = bound_suffix[r + 1] + row_h[r] + TERM_OVER * f64::from(known);
         }
         let (window_max, window_min) = window_extremes(&cert, rows, cols);
         let (dense, extent) = dense_rows(&cert, rows, cols);
@@ -120,6 +126,7 @@ impl MbGrid {
             row_h,
             col_h,
             h_suffix,
+            bound_suffix,
             dense,
             extent,
             window_max,
@@ -144,7 +151,8 @@ impl MbGrid {
         self.cert.len() * size_of::<f64>()
             + self.cells.len() * size_of::<(u32, f64)>()
             + self.first.len() * size_of::<u32>()
-            + (self.row_h.len() + self.col_h.len() + self.h_suffix.len()) * size_of::<f64>()
+            + (self.row_h.len() + self.col_h.len() + self.h_suffix.len() + self.bound_suffix.len())
+                * size_of::<f64>()
             + self.dense.len() * size_of::<f32>()
             + self.extent.len() * size_of::<(u32, u32)>()
             + (self.window_max.iter().chain(&self.window_min))
@@ -180,11 +188,17 @@ impl MbGrid {
     }
 }
 
+/// The row pitch of the window planes of a grid with `cols` columns: `PAD` columns of windows
+/// starting left of the grid, `cols`, and `CHUNK` of windows starting right of it (all 0), so that
+/// a bound's last vector of a row reads zeros past the grid's right edge.
+fn plane_pitch(cols: usize) -> usize {
+    PAD + cols + CHUNK
+}
+
 /// The largest and smallest certainty of every window of side `2^l` (see `MbGrid::window_max`):
-/// `l = 0 ..= TOP_LEVEL` for the maxima, `l = 1 ..= TOP_LEVEL` for the minima, each plane padded
-/// with `CHUNK` zeros for the bound's last vector of a row.
+/// `l = 0 ..= TOP_LEVEL` for the maxima, `l = 1 ..= TOP_LEVEL` for the minima.
 fn window_extremes(cert: &[f64], rows: usize, cols: usize) -> (Vec<Vec<f32>>, Vec<Vec<f32>>) {
-    let (prows, pcols) = (rows + PAD, cols + PAD);
+    let (prows, pcols, pitch) = (rows + PAD, cols + PAD, plane_pitch(cols));
     let base = |y: usize, x: usize| {
         // Padded coordinates; outside the grid a cell counts as 0.
         if y < PAD || x < PAD || y >= prows || x >= pcols {
@@ -193,9 +207,9 @@ fn window_extremes(cert: &[f64], rows: usize, cols: usize) -> (Vec<Vec<f32>>, Ve
             cert[(y - PAD) * cols + x - PAD]
         }
     };
-    let mut level_0 = vec![0f32; prows * pcols + CHUNK];
-    for (i, v) in level_0[..prows * pcols].iter_mut().enumerate() {
-        *v = base(i / pcols, i % pcols) as f32;
+    let mut level_0 = vec![0f32; prows * pitch];
+    for (i, v) in level_0.iter_mut().enumerate() {
+        *v = base(i / pitch, i % pitch) as f32;
     }
     let (mut window_max, mut window_min) = (vec![level_0], Vec::<Vec<f32>>::new());
     for level in 1..=TOP_LEVEL {
@@ -208,15 +222,15 @@ fn window_extremes(cert: &[f64], rows: usize, cols: usize) -> (Vec<Vec<f32>>, Ve
                 } else if yy >= prows || xx >= pcols {
                     (0.0, 0.0)
                 } else {
-                    let i = yy * pcols + xx;
+                    let i = yy * pitch + xx;
                     (
                         f64::from(window_max[level - 1][i]),
                         f64::from(window_min[level - 2][i]),
                     )
                 }
             };
-            let mut hi_plane = vec![0f32; prows * pcols + CHUNK];
-            let mut lo_plane = vec![0f32; prows * pcols + CHUNK];
+            let mut hi_plane = vec![0f32; prows * pitch];
+            let mut lo_plane = vec![0f32; prows * pitch];
             for y in 0..prows {
                 for x in 0..pcols {
                     let (mut hi, mut lo) = (f64::NEG_INFINITY, f64::INFINITY);
@@ -225,8 +239,8 @@ fn window_extremes(cert: &[f64], rows: usize, cols: usize) -> (Vec<Vec<f32>>, Ve
                         hi = hi.max(h);
                         lo = lo.min(l);
                     }
-                    hi_plane[y * pcols + x] = round_up(hi);
-                    lo_plane[y * pcols + x] = round_down(lo);
+                    hi_plane[y * pitch + x] = round_up(hi);
+                    lo_plane[y * pitch + x] = round_down(lo);
                 }
             }
             (hi_plane, lo_plane)
@@ -454,7 +468,7 @@ impl<'a> Search<'a> {
     ) -> Option<f64> {
         let cols = self.a.geometry.cols as i64;
         let a_pitch = self.a.geometry.cols + CHUNK;
-        let b_pitch = (self.b.geometry.cols + PAD) as i64;
+        let b_pitch = plane_pitch(self.b.geometry.cols) as i64;
         let (highs, lows) = self.b.window(level);
         let mut acc = 0.0f64;
         for r in self.rows(r0, k) {
@@ -462,13 +476,15 @@ impl<'a> Search<'a> {
             let lo = i64::from(first).max(1 - c0 - k);
             let hi = i64::from(end).min(cols - c0);
             if lo < hi {
+                // Past `hi` (up to the row's last vector) either the short-term cells are at the
+                // prior or the stored windows start right of the grid: both count 0.
                 let a_row = &self.a.dense[r * a_pitch + lo as usize..];
                 // The stored index of short-term column `lo`.
                 let at = ((r as i64 + r0 + PAD as i64) * b_pitch + PAD as i64 + c0 + lo) as usize;
                 let sum = row(a_row, &highs[at..], &lows[at..], (hi - lo) as usize);
                 acc += f64::from(sum);
             }
-            if need.hopeless(acc + self.a.h_suffix[r + 1] + self.bound_margin) {
+            if need.hopeless(acc + self.a.bound_suffix[r + 1] + self.bound_margin) {
                 return None;
             }
         }
@@ -476,9 +492,8 @@ impl<'a> Search<'a> {
     }
 }
 
-/// More than the rounding of any bound's sums over grids of `geometry`, and more than what the
-/// bound of a cell can exceed the cell's share `log2(1 + |a|)` of `h_suffix` by (the
-/// logarithm's error and the slack of `upper_term`, under 10⁻⁶ bits), for every cell.
+/// More than the rounding of any bound's sums over grids of `geometry` (each bound term lies
+/// above the cell's exact term, tested in `log2_bound.rs`).
 ///
 /// Per row, eight `f32` lanes of at most `m = cols/8 + 1` terms each (of magnitude below
 /// `TERM_MAX`) are summed, then the lanes; a sum of `n` terms is off by at most `n·ε·Σ|t|`, and
@@ -487,8 +502,7 @@ fn bound_margin(geometry: &GridGeometry) -> f64 {
     let m = (geometry.cols / CHUNK + 1) as f64;
     let lanes = CHUNK as f64;
     let per_row = (lanes * m * m + lanes * lanes * m) * TERM_MAX * f64::from(f32::EPSILON);
-    let per_cell = f64::from(LOG2_ERROR) + 1e-6;
-    2.0 * geometry.rows as f64 * per_row + geometry.cells() as f64 * per_cell
+    2.0 * geometry.rows as f64 * per_row
 }
 
 impl SetBound for Search<'_> {

@@ -2,71 +2,88 @@
 //! computed for eight cells per vector instruction: the branch and bound's bound of a set of
 //! shifts sums it over the short-term grid's cells.
 //!
-//! `log2(u)` is computed from the exponent of `u` and a polynomial of degree 6 in `m − 1` for
-//! its mantissa `m ∈ [√½, √2)` (Chebyshev interpolation of `log2(1 + t)` on that interval,
-//! error about 2.5·10⁻⁶, without a division). [`LOG2_ERROR`] bounds its error, measured over
-//! every mantissa by a test. The product and the sum `1 + a·b` are rounded
-//! in `f32`; [`upper_term`] raises `u` by more than their rounding can take away, so the result
-//! is never below the term of the exact certainties.
+//! `log2(u)` is bounded from above by the exponent of `u` plus a tangent of `log2` at the
+//! midpoint of one of eight equal pieces of the mantissa's range `[1, 2)`, chosen by its top
+//! three bits. `log2` is concave, so each tangent lies above it everywhere; the bound is at most
+//! [`TERM_OVER`] above the term (2.8·10⁻³ from the tangents, the rest from rounding), which
+//! prunes as well as the exact logarithm would (the branch and bound visits the same sets to
+//! within a few per pair) at half the instructions. The product and the sum `1 + a·b` are
+//! rounded in `f32`; [`upper_term`] raises `u` by more than their rounding can take away, so the
+//! result is never below the term of the exact certainties.
 
 /// Cells of one vector: eight `f32` lanes.
 pub(super) const CHUNK: usize = 8;
 
-/// The polynomial's coefficients, from `t⁰` to `t⁶`.
-const C: [f32; 7] = [
-    -1.695_888_4e-6,
-    1.442_709_4,
-    -0.721_020_94,
-    0.479_587_76,
-    -0.369_369_2,
-    0.319_914_13,
-    -0.196_548_28,
+/// Above the rounding of the tangents' coefficients to `f32` and of the three `f32` operations
+/// of [`log2_upper`] (together below 2·10⁻⁶ for `u ≥ 2⁻²⁴`).
+const TANGENT_SLACK: f32 = 1e-5;
+
+/// Piece `k` covers mantissas `m ∈ [1 + k/8, 1 + (k + 1)/8)`; its tangent of `log2` at the
+/// midpoint `m_k` is `ALPHA[k] + BETA[k]·m`, with `BETA[k] = 1/(m_k·ln 2)` and
+/// `ALPHA[k] = log2(m_k) − BETA[k]·m_k` (raised by [`TANGENT_SLACK`]; a test recomputes them).
+const ALPHA: [f32; 8] = [
+    -1.355_232_2 + TANGENT_SLACK,
+    -1.194_767_5 + TANGENT_SLACK,
+    -1.050_377_6 + TANGENT_SLACK,
+    -0.919_133_07 + TANGENT_SLACK,
+    -0.798_838_85 + TANGENT_SLACK,
+    -0.687_807_56 + TANGENT_SLACK,
+    -0.584_714_06 + TANGENT_SLACK,
+    -0.488_498_72 + TANGENT_SLACK,
+];
+const BETA: [f32; 8] = [
+    1.357_830_6,
+    1.214_901_1,
+    1.099_196_2,
+    1.003_614,
+    0.923_324_8,
+    0.854_930_4,
+    0.795_969_67,
+    0.744_616_8,
 ];
 
-/// Largest error of [`log2_approx`] against `log2` for `u ∈ [2⁻²⁴, 2]` (the test checks every
-/// mantissa at exponents −1 and 0 and a sample of mantissas at every other exponent).
-pub(super) const LOG2_ERROR: f32 = 2e-5;
+/// The most [`upper_term`] can exceed `log2(1 + |a|)` by, for any certainties `|a|, |b| ≤ 1`
+/// (and the most it exceeds the term itself by where `1 + a·b ≥ 1`): the tangents' 2.83·10⁻³ at
+/// the ends of a piece, plus the slacks. The search's early exit counts it for every cell not
+/// yet summed.
+pub(super) const TERM_OVER: f64 = 3e-3;
 
-/// More than the rounding of `1 + a·b` in `f32` from certainties `|a|, |b| ≤ 1` rounded to
-/// `f32` (each off by at most 2⁻²⁴ of itself): `|Δ(a·b)| ≤ 3·2⁻²⁴`, plus half an ulp of `u ≤ 2`.
-const U_SLACK: f32 = 4e-7;
+/// `1 + U_SLACK` (`1 + 3·2⁻²³`): adding it to `a·b` gives `u` above `1 + a·b` of the exact
+/// certainties, whatever the rounding of `a`, `b` to `f32` (each off by at most 2⁻²⁴ of itself:
+/// `|Δ(a·b)| ≤ 3·2⁻²⁴`) and of the sum (half an ulp of `u < 2`, 2⁻²⁴) take away.
+const ONE_UP: f32 = 1.0 + 3.0 * f32::EPSILON;
 
-/// `log2(u)` for a positive normal `u`, to within [`LOG2_ERROR`].
+/// An upper bound of `log2(u)` for a positive normal `u`, at most [`TERM_OVER`] above it.
 #[inline(always)]
-pub(super) fn log2_approx(u: f32) -> f32 {
+pub(super) fn log2_upper(u: f32) -> f32 {
     let bits = u.to_bits();
-    let mut e = ((bits >> 23) & 0xff) as i32 - 127;
-    let mut m = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000);
-    if m > std::f32::consts::SQRT_2 {
-        m *= 0.5;
-        e += 1;
-    }
-    let t = m - 1.0;
-    let series = t * (C[1] + t * (C[2] + t * (C[3] + t * (C[4] + t * (C[5] + t * C[6]))))) + C[0];
-    e as f32 + series
+    let e = ((bits >> 23) as i32 - 127) as f32;
+    let m = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000);
+    let k = ((bits >> 20) & 7) as usize;
+    e + (ALPHA[k] + BETA[k] * m)
 }
 
 /// An upper bound of `log2(1 + a·b)` for the certainties `a`, `b` (`|a|, |b| ≤ 1`) given
-/// rounded to `f32`; 0 when either is 0 (a cell at the prior, whose term is exactly 0).
+/// rounded to `f32`, with `b` the larger of the two stored candidates `high ≥ low` for `a ≥ 0`
+/// and the smaller for `a < 0` (`a·b` is then the larger product); 0 when `a·b` is 0 (a cell at
+/// the prior, whose term is exactly 0).
 #[inline(always)]
-pub(super) fn upper_term(a: f32, b: f32) -> f32 {
-    let x = a * b;
-    let bound = log2_approx((1.0 + x) + U_SLACK) + LOG2_ERROR;
+pub(super) fn upper_term(a: f32, high: f32, low: f32) -> f32 {
+    let x = (a * high).max(a * low);
+    let bound = log2_upper(x + ONE_UP);
     if x != 0.0 { bound } else { 0.0 }
 }
 
-/// `Σ upper_term(a[c], b[c])` over `c < n`, with `b` from `high` where `a ≥ 0` and from `low`
-/// where `a < 0`: eight lanes, each summed in order, then the lanes in order. Every slice holds
-/// at least `n` rounded up to [`CHUNK`] values (past `n` they are not counted).
+/// `Σ upper_term(a[c], high[c], low[c])` over `c` below `n` rounded up to [`CHUNK`]: eight
+/// lanes, each summed in order, then the lanes in order. The caller makes the cells from `n` to
+/// that multiple count 0 (`a` or both stored values 0 there).
 #[inline(always)]
 pub(super) fn row_bound(a: &[f32], high: &[f32], low: &[f32], n: usize) -> f32 {
     let mut lanes = [0f32; CHUNK];
     for c in (0..n).step_by(CHUNK) {
         let (a, high, low) = (&a[c..][..CHUNK], &high[c..][..CHUNK], &low[c..][..CHUNK]);
         for l in 0..CHUNK {
-            let b = if a[l] < 0.0 { low[l] } else { high[l] };
-            let t = upper_term(a[l], b);
-            lanes[l] += if c + l < n { t } else { 0.0 };
+            lanes[l] += upper_term(a[l], high[l], low[l]);
         }
     }
     lanes.iter().sum()
@@ -87,43 +104,36 @@ pub(super) unsafe fn row_bound_avx2(a: &[f32], high: &[f32], low: &[f32], n: usi
     // SAFETY (whole body): AVX2 by the contract above; every load reads eight values at
     // `c + CHUNK ≤ whole ≤ len` (asserted), unaligned; the store writes eight `f32` to `lanes`.
     unsafe {
-        let (zero, one) = (_mm256_setzero_ps(), _mm256_set1_ps(1.0));
-        let iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+        let zero = _mm256_setzero_ps();
+        let (alpha, beta) = (
+            _mm256_loadu_ps(ALPHA.as_ptr()),
+            _mm256_loadu_ps(BETA.as_ptr()),
+        );
         let mut acc = zero;
         for c in (0..n).step_by(CHUNK) {
-            let (av, hv, lv) = (
-                _mm256_loadu_ps(a.as_ptr().add(c)),
-                _mm256_loadu_ps(high.as_ptr().add(c)),
-                _mm256_loadu_ps(low.as_ptr().add(c)),
+            let av = _mm256_loadu_ps(a.as_ptr().add(c));
+            let x = _mm256_max_ps(
+                _mm256_mul_ps(av, _mm256_loadu_ps(high.as_ptr().add(c))),
+                _mm256_mul_ps(av, _mm256_loadu_ps(low.as_ptr().add(c))),
             );
-            let negative = _mm256_cmp_ps::<_CMP_LT_OQ>(av, zero);
-            let x = _mm256_mul_ps(av, _mm256_blendv_ps(hv, lv, negative));
-            let u = _mm256_add_ps(_mm256_add_ps(one, x), _mm256_set1_ps(U_SLACK));
-            // log2_approx, lane by lane the same operations.
-            let bits = _mm256_castps_si256(u);
-            let e = _mm256_sub_epi32(
-                _mm256_and_si256(_mm256_srli_epi32::<23>(bits), _mm256_set1_epi32(0xff)),
+            let bits = _mm256_castps_si256(_mm256_add_ps(x, _mm256_set1_ps(ONE_UP)));
+            // log2_upper, lane by lane the same operations (the permutes read the low three
+            // bits of each index, the exponent of a positive `u` needs no mask).
+            let e = _mm256_cvtepi32_ps(_mm256_sub_epi32(
+                _mm256_srli_epi32::<23>(bits),
                 _mm256_set1_epi32(127),
-            );
+            ));
             let m = _mm256_castsi256_ps(_mm256_or_si256(
                 _mm256_and_si256(bits, _mm256_set1_epi32(0x007f_ffff)),
                 _mm256_set1_epi32(0x3f80_0000),
             ));
-            let big = _mm256_cmp_ps::<_CMP_GT_OQ>(m, _mm256_set1_ps(std::f32::consts::SQRT_2));
-            let m = _mm256_blendv_ps(m, _mm256_mul_ps(m, _mm256_set1_ps(0.5)), big);
-            let e = _mm256_sub_epi32(e, _mm256_castps_si256(big));
-            let t = _mm256_sub_ps(m, one);
-            let mut p = _mm256_mul_ps(t, _mm256_set1_ps(C[6]));
-            for &k in C[1..6].iter().rev() {
-                p = _mm256_mul_ps(t, _mm256_add_ps(_mm256_set1_ps(k), p));
-            }
-            let series = _mm256_add_ps(p, _mm256_set1_ps(C[0]));
-            let log = _mm256_add_ps(_mm256_cvtepi32_ps(e), series);
-            let bound = _mm256_add_ps(log, _mm256_set1_ps(LOG2_ERROR));
-            let counted = _mm256_and_ps(
-                _mm256_cmp_ps::<_CMP_NEQ_OQ>(x, zero),
-                _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32((n - c) as i32), iota)),
+            let k = _mm256_srli_epi32::<20>(bits);
+            let tangent = _mm256_add_ps(
+                _mm256_permutevar8x32_ps(alpha, k),
+                _mm256_mul_ps(_mm256_permutevar8x32_ps(beta, k), m),
             );
+            let bound = _mm256_add_ps(e, tangent);
+            let counted = _mm256_cmp_ps::<_CMP_NEQ_OQ>(x, zero);
             acc = _mm256_add_ps(acc, _mm256_and_ps(bound, counted));
         }
         let mut lanes = [0f32; CHUNK];
@@ -136,34 +146,52 @@ pub(super) unsafe fn row_bound_avx2(a: &[f32], high: &[f32], low: &[f32], n: usi
 mod tests {
     use super::*;
 
-    fn error_at(u: f32) -> f64 {
-        (f64::from(log2_approx(u)) - f64::from(u).log2()).abs()
+    /// How far `log2_upper(u)` lies above `log2(u)` (negative if below).
+    fn excess_at(u: f32) -> f64 {
+        f64::from(log2_upper(u)) - f64::from(u).log2()
     }
 
     #[test]
-    fn the_logarithm_is_within_its_error_for_every_mantissa() {
-        let mut worst = 0.0f64;
+    fn the_tangents_are_those_of_the_midpoints() {
+        for k in 0..8 {
+            let m = 1.0 + (k as f64 + 0.5) / 8.0;
+            let beta = 1.0 / (m * std::f64::consts::LN_2);
+            let alpha = m.log2() - beta * m;
+            assert!((f64::from(BETA[k]) - beta).abs() < 1e-7, "{k}");
+            let raised = f64::from(ALPHA[k]) - f64::from(TANGENT_SLACK);
+            assert!((raised - alpha).abs() < 1e-6, "{k}");
+        }
+    }
+
+    #[test]
+    fn the_logarithm_bound_is_above_and_near_it_for_every_mantissa() {
+        let (mut lowest, mut highest) = (f64::INFINITY, 0.0f64);
+        let mut check = |u: f32| {
+            let excess = excess_at(u);
+            lowest = lowest.min(excess);
+            highest = highest.max(excess);
+        };
         for exponent in [126u32, 127] {
             for mantissa in 0..1u32 << 23 {
-                let u = f32::from_bits(exponent << 23 | mantissa);
-                worst = worst.max(error_at(u));
+                check(f32::from_bits(exponent << 23 | mantissa));
             }
         }
         for exponent in 127 - 24..=128 {
             for mantissa in (0..1u32 << 23).step_by(997) {
                 let u = f32::from_bits(exponent << 23 | mantissa);
                 if u <= 2.0 {
-                    worst = worst.max(error_at(u));
+                    check(u);
                 }
             }
         }
-        assert!(worst < f64::from(LOG2_ERROR), "worst error {worst}");
-        // The bound is not vacuous: the series is far more accurate than the margin kept.
-        assert!(worst < 1e-5, "worst error {worst}");
+        assert!(lowest > 0.0, "below log2 by {lowest}");
+        assert!(highest < 2.9e-3, "above log2 by {highest}");
+        // The slack is not vacuous: somewhere the bound is within it of the logarithm.
+        assert!(lowest < 2.0 * f64::from(TANGENT_SLACK), "{lowest}");
     }
 
     #[test]
-    fn the_term_bound_is_above_the_exact_term() {
+    fn the_term_bound_is_above_the_exact_term_and_below_its_share() {
         let clamp = 1.0 - 1e-6;
         let steps = 2000;
         for i in 0..=steps {
@@ -175,16 +203,27 @@ mod tests {
                 } else {
                     (a * b).ln_1p() * std::f64::consts::LOG2_E
                 };
-                let bound = f64::from(upper_term(a as f32, b as f32));
+                let (a32, b32) = (a as f32, b as f32);
+                let bound = f64::from(upper_term(a32, b32, b32));
                 assert!(bound >= exact, "{a} {b}: {bound} < {exact}");
                 assert!(
-                    bound - exact < 0.01 || exact < -15.0,
+                    bound - exact < TERM_OVER || exact < -15.0,
                     "{a} {b}: {bound} {exact}"
+                );
+                let share = a.abs().ln_1p() * std::f64::consts::LOG2_E;
+                assert!(bound <= share + TERM_OVER, "{a} {b}: {bound} > {share}");
+                // Of two stored candidates, the one that makes the larger product counts.
+                let other = -b32 * 0.5;
+                let (high, low) = (b32.max(other), b32.min(other));
+                let want = if a32 < 0.0 { low } else { high };
+                assert_eq!(
+                    upper_term(a32, high, low).to_bits(),
+                    upper_term(a32, want, want).to_bits()
                 );
             }
         }
-        assert_eq!(upper_term(0.0, 0.7), 0.0);
-        assert_eq!(upper_term(-0.3, 0.0), 0.0);
+        assert_eq!(upper_term(0.0, 0.7, -0.2), 0.0);
+        assert_eq!(upper_term(-0.3, 0.0, 0.0), 0.0);
     }
 
     #[test]

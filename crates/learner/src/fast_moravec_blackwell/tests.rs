@@ -27,12 +27,13 @@ fn window_extremes_match_their_definition() {
     for level in 0..=TOP_LEVEL {
         let k = 1i64 << level;
         for y in -(PAD as i64)..7 {
-            for x in -(PAD as i64)..9 {
+            // Windows starting right of the grid too: they hold no cell, so they are 0.
+            for x in -(PAD as i64)..9 + CHUNK as i64 {
                 let vals: Vec<f64> = (0..k)
                     .flat_map(|i| (0..k).map(move |j| (i, j)))
                     .map(|(i, j)| cert(y + i, x + j))
                     .collect();
-                let at = (y + PAD as i64) as usize * (9 + PAD) + (x + PAD as i64) as usize;
+                let at = (y + PAD as i64) as usize * plane_pitch(9) + (x + PAD as i64) as usize;
                 let hi = vals.iter().copied().fold(f64::NEG_INFINITY, f64::max);
                 let lo = vals.iter().copied().fold(f64::INFINITY, f64::min);
                 let (highs, lows) = m.window(level);
