@@ -33,6 +33,9 @@ mod log2_bound;
 /// Padding rows above and columns left of the window planes: the largest window side.
 const PAD: usize = 1 << TOP_LEVEL;
 
+/// How often (in short-term rows) a bound checks whether it is already hopeless.
+const EXIT_ROWS: usize = 4;
+
 /// Largest magnitude of a bound term (`log2(4·10⁻⁷)` is −21.3), for the rounding margin.
 const TERM_MAX: f64 = 25.0;
 
@@ -457,21 +460,26 @@ impl<'a> Search<'a> {
         })
     }
 
-    /// The kernel of [`Self::dense_bound`], with `row` summing one row's bound terms.
+    /// The kernel of [`Self::dense_bound`], with `row` summing one row's bound terms in eight
+    /// lanes. The lanes are added up in `f64`, lane by lane over the rows; every
+    /// [`EXIT_ROWS`] rows (and after the last) their total decides whether to stop.
     #[inline(always)]
     fn dense_bound_kernel(
         &self,
         (r0, c0, k): (i64, i64, i64),
         level: usize,
         need: Need,
-        row: impl Fn(&[f32], &[f32], &[f32], usize) -> f32,
+        row: impl Fn(&[f32], &[f32], &[f32], usize) -> [f32; CHUNK],
     ) -> Option<f64> {
         let cols = self.a.geometry.cols as i64;
         let a_pitch = self.a.geometry.cols + CHUNK;
         let b_pitch = plane_pitch(self.b.geometry.cols) as i64;
         let (highs, lows) = self.b.window(level);
-        let mut acc = 0.0f64;
-        for r in self.rows(r0, k) {
+        let mut lanes = [0f64; CHUNK];
+        let total = |lanes: &[f64; CHUNK]| lanes.iter().sum::<f64>();
+        let rows = self.rows(r0, k);
+        let last = rows.end;
+        for r in rows {
             let (first, end) = self.a.extent[r];
             let lo = i64::from(first).max(1 - c0 - k);
             let hi = i64::from(end).min(cols - c0);
@@ -481,14 +489,18 @@ impl<'a> Search<'a> {
                 let a_row = &self.a.dense[r * a_pitch + lo as usize..];
                 // The stored index of short-term column `lo`.
                 let at = ((r as i64 + r0 + PAD as i64) * b_pitch + PAD as i64 + c0 + lo) as usize;
-                let sum = row(a_row, &highs[at..], &lows[at..], (hi - lo) as usize);
-                acc += f64::from(sum);
+                let sums = row(a_row, &highs[at..], &lows[at..], (hi - lo) as usize);
+                for (lane, sum) in lanes.iter_mut().zip(sums) {
+                    *lane += f64::from(sum);
+                }
             }
-            if need.hopeless(acc + self.a.bound_suffix[r + 1] + self.bound_margin) {
+            if (r % EXIT_ROWS == EXIT_ROWS - 1 || r + 1 == last)
+                && need.hopeless(total(&lanes) + self.a.bound_suffix[r + 1] + self.bound_margin)
+            {
                 return None;
             }
         }
-        Some(acc + self.bound_margin)
+        Some(total(&lanes) + self.bound_margin)
     }
 }
 
@@ -496,13 +508,14 @@ impl<'a> Search<'a> {
 /// above the cell's exact term, tested in `log2_bound.rs`).
 ///
 /// Per row, eight `f32` lanes of at most `m = cols/8 + 1` terms each (of magnitude below
-/// `TERM_MAX`) are summed, then the lanes; a sum of `n` terms is off by at most `n·ε·Σ|t|`, and
-/// the margin is twice that.
+/// `TERM_MAX`) are summed; then each lane over the rows in `f64`, then the lanes. A sum of `n`
+/// terms is off by at most `n·ε·Σ|t|`, and the margin is twice that.
 fn bound_margin(geometry: &GridGeometry) -> f64 {
     let m = (geometry.cols / CHUNK + 1) as f64;
-    let lanes = CHUNK as f64;
-    let per_row = (lanes * m * m + lanes * lanes * m) * TERM_MAX * f64::from(f32::EPSILON);
-    2.0 * geometry.rows as f64 * per_row
+    let (lanes, rows) = (CHUNK as f64, geometry.rows as f64);
+    let per_row = lanes * m * m * TERM_MAX * f64::from(f32::EPSILON);
+    let total = (rows + lanes) * rows * lanes * m * TERM_MAX * f64::EPSILON;
+    2.0 * (rows * per_row + total)
 }
 
 impl SetBound for Search<'_> {

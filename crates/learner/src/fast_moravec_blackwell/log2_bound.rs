@@ -74,11 +74,11 @@ pub(super) fn upper_term(a: f32, high: f32, low: f32) -> f32 {
     if x != 0.0 { bound } else { 0.0 }
 }
 
-/// `Σ upper_term(a[c], high[c], low[c])` over `c` below `n` rounded up to [`CHUNK`]: eight
-/// lanes, each summed in order, then the lanes in order. The caller makes the cells from `n` to
-/// that multiple count 0 (`a` or both stored values 0 there).
+/// Lane `l` of the result is `Σ upper_term(a[c], high[c], low[c])` over the `c ≡ l (mod 8)`
+/// below `n` rounded up to [`CHUNK`], summed in order (the caller adds the lanes). The caller
+/// makes the cells from `n` to that multiple count 0 (`a` or both stored values 0 there).
 #[inline(always)]
-pub(super) fn row_bound(a: &[f32], high: &[f32], low: &[f32], n: usize) -> f32 {
+pub(super) fn row_bound(a: &[f32], high: &[f32], low: &[f32], n: usize) -> [f32; CHUNK] {
     let mut lanes = [0f32; CHUNK];
     for c in (0..n).step_by(CHUNK) {
         let (a, high, low) = (&a[c..][..CHUNK], &high[c..][..CHUNK], &low[c..][..CHUNK]);
@@ -86,7 +86,7 @@ pub(super) fn row_bound(a: &[f32], high: &[f32], low: &[f32], n: usize) -> f32 {
             lanes[l] += upper_term(a[l], high[l], low[l]);
         }
     }
-    lanes.iter().sum()
+    lanes
 }
 
 /// [`row_bound`] with AVX2 intrinsics, bit for bit (the same operations in the same order per
@@ -97,7 +97,12 @@ pub(super) fn row_bound(a: &[f32], high: &[f32], low: &[f32], n: usize) -> f32 {
 /// The CPU must run AVX2; it is meant to be inlined into a function that enables it.
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-pub(super) unsafe fn row_bound_avx2(a: &[f32], high: &[f32], low: &[f32], n: usize) -> f32 {
+pub(super) unsafe fn row_bound_avx2(
+    a: &[f32],
+    high: &[f32],
+    low: &[f32],
+    n: usize,
+) -> [f32; CHUNK] {
     use std::arch::x86_64::*;
     let whole = n.next_multiple_of(CHUNK);
     assert!(a.len() >= whole && high.len() >= whole && low.len() >= whole);
@@ -138,7 +143,7 @@ pub(super) unsafe fn row_bound_avx2(a: &[f32], high: &[f32], low: &[f32], n: usi
         }
         let mut lanes = [0f32; CHUNK];
         _mm256_storeu_ps(lanes.as_mut_ptr(), acc);
-        lanes.iter().sum()
+        lanes
     }
 }
 
@@ -245,7 +250,11 @@ mod tests {
                 let scalar = row_bound(&a, &high, &low, n);
                 // SAFETY: AVX2 was detected above.
                 let vector = unsafe { row_bound_avx2(&a, &high, &low, n) };
-                assert_eq!(scalar.to_bits(), vector.to_bits(), "n = {n}");
+                assert_eq!(
+                    scalar.map(f32::to_bits),
+                    vector.map(f32::to_bits),
+                    "n = {n}"
+                );
             }
         }
     }
