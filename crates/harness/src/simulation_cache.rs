@@ -1,8 +1,10 @@
 //! Work that conditions of a study can share when they simulate the same scans: the noise-free
 //! ranges of a scan position (the ray casts do not depend on the sonar error, so every noise
-//! level of a study casts them once), and the summed evidence of a grid's first scan position
-//! (a two-position grid starts with exactly the readings of the one-position grid of the same
-//! draws, so it only adds its second position).
+//! level of a study casts them once), the ray hits they come from (nor do the hits depend on the
+//! critical grazing angle, so a sweep over it casts once; up to [`HITS_HELD`] hits are kept),
+//! and the summed evidence of a grid's first scan position (a two-position grid starts with
+//! exactly the readings of the one-position grid of the same draws, so it only adds its second
+//! position).
 //!
 //! Both caches are keyed by content (SHA-256 of everything the value depends on), never by a
 //! judgement of which settings matter, and a cached grid is bit for bit the grid of the direct
@@ -12,7 +14,7 @@ use crate::checked_settings::SimulationSettings;
 use crate::error::Result;
 use crate::scan_plan::ScanPlan;
 use placelearn_grid::{Evidence, EvidenceGrid, Pose, SonarReading};
-use placelearn_sim::Environment;
+use placelearn_sim::{Environment, RayHit};
 use rand_chacha::ChaCha8Rng;
 use sha2::{Digest, Sha256};
 use std::collections::HashMap;
@@ -20,10 +22,18 @@ use std::sync::{Arc, Mutex};
 
 type Key = [u8; 32];
 
-/// Shared noise-free ranges and first-position evidence; safe to use from many threads.
+/// The most ray hits the cache keeps (24 bytes each: about 200 MB); past it, hits are cast
+/// again for each critical angle (the results do not depend on what is kept).
+pub const HITS_HELD: usize = 1 << 23;
+
+/// Ray hits by scan position, and how many hits they hold in all.
+type HitStore = (HashMap<Key, Arc<Vec<Option<RayHit>>>>, usize);
+
+/// Shared noise-free ranges, ray hits and first-position evidence; safe to use from many threads.
 #[derive(Debug, Default)]
 pub struct SimulationCache {
     ranges: Mutex<HashMap<Key, Arc<Vec<Option<f64>>>>>,
+    hits: Mutex<HitStore>,
     evidence: Mutex<HashMap<Key, Arc<Evidence>>>,
 }
 
@@ -44,6 +54,26 @@ fn pose_words(poses: &[Pose]) -> impl Iterator<Item = u64> + '_ {
             p.heading_rad.to_bits(),
         ]
     })
+}
+
+/// Everything the ray hits of the scans at `poses` depend on: the environment, the sonar's cone,
+/// rays and range, the ring, and the poses.
+fn hit_words<'a>(
+    environment_id: u64,
+    settings: &SimulationSettings,
+    poses: &'a [Pose],
+) -> impl Iterator<Item = u64> + 'a {
+    let (sonar, robot) = (settings.sonar(), settings.robot());
+    [
+        environment_id,
+        sonar.halfcone_deg.to_bits(),
+        sonar.rays_per_cone as u64,
+        sonar.max_range_m.to_bits(),
+        robot.sonar_count as u64,
+        robot.ring_radius_m.to_bits(),
+    ]
+    .into_iter()
+    .chain(pose_words(poses))
 }
 
 fn reading_words(readings: &[SonarReading]) -> impl Iterator<Item = u64> + '_ {
@@ -73,29 +103,43 @@ impl SimulationCache {
         settings: &SimulationSettings,
         poses: &[Pose],
     ) -> Arc<Vec<Option<f64>>> {
-        let (sonar, robot) = (settings.sonar(), settings.robot());
+        let sonar = settings.sonar();
         let key = digest(
-            [
-                environment_id,
-                sonar.halfcone_deg.to_bits(),
-                sonar.critical_grazing_deg.to_bits(),
-                sonar.rays_per_cone as u64,
-                sonar.max_range_m.to_bits(),
-                robot.sonar_count as u64,
-                robot.ring_radius_m.to_bits(),
-            ]
-            .into_iter()
-            .chain(pose_words(poses)),
+            [sonar.critical_grazing_deg.to_bits()]
+                .into_iter()
+                .chain(hit_words(environment_id, settings, poses)),
         );
         if let Some(r) = self.ranges.lock().expect("cache lock").get(&key) {
             return r.clone();
         }
-        let ranges = Arc::new(sonar.true_ranges(env, robot, poses));
+        let hits = self.ray_hits((environment_id, env), settings, poses);
+        let ranges = Arc::new(sonar.true_ranges_from_hits(&hits));
         self.ranges
             .lock()
             .expect("cache lock")
             .insert(key, ranges.clone());
         ranges
+    }
+
+    /// The ray hits of the scans at `poses` ([`placelearn_sim::SonarParams::ray_hits`]), cast
+    /// once while the cache holds fewer than [`HITS_HELD`] hits.
+    fn ray_hits(
+        &self,
+        (environment_id, env): (u64, &Environment),
+        settings: &SimulationSettings,
+        poses: &[Pose],
+    ) -> Arc<Vec<Option<RayHit>>> {
+        let key = digest(hit_words(environment_id, settings, poses));
+        if let Some(h) = self.hits.lock().expect("cache lock").0.get(&key) {
+            return h.clone();
+        }
+        let hits = Arc::new(settings.sonar().ray_hits(env, settings.robot(), poses));
+        let mut store = self.hits.lock().expect("cache lock");
+        if store.1 + hits.len() <= HITS_HELD {
+            store.1 += hits.len();
+            store.0.insert(key, hits.clone());
+        }
+        hits
     }
 
     /// The readings of `plan` (noise from `noise`; true, world-frame readings) and its grid in
@@ -175,6 +219,7 @@ impl SimulationCache {
     /// Forgets everything (between studies, to bound memory).
     pub fn clear(&self) {
         self.ranges.lock().expect("cache lock").clear();
+        *self.hits.lock().expect("cache lock") = HitStore::default();
         self.evidence.lock().expect("cache lock").clear();
     }
 }
@@ -228,6 +273,44 @@ mod tests {
         }
         // Ray casts were shared between noise levels and strategies.
         assert!(cache.ranges.lock().unwrap().len() < 2 * 2 * 3 * 3);
+    }
+
+    /// A sweep over the critical angle casts its rays once: the ranges and grids are those of
+    /// the direct path for every angle, from one set of ray hits per scan position.
+    #[test]
+    fn critical_angles_share_their_ray_hits() {
+        let env = office();
+        let cache = SimulationCache::new();
+        let mut echoes = Vec::new();
+        for critical in [0.0, 30.0, 60.0] {
+            let mut raw = Settings::default();
+            raw.strategy.scans_per_position = 9;
+            raw.sonar.critical_grazing_deg = critical;
+            let s = raw.check_simulation().unwrap();
+            let plan = ScanPlan::for_grid(&env, &s, 11, 2, 1).unwrap();
+            let mut noise = ScanPlan::noise_for_grid(11, 2, 1);
+            let direct_readings = plan.readings(&env, &s, &mut noise);
+            let direct = plan.grid(&s, &direct_readings).unwrap();
+            let mut noise = ScanPlan::noise_for_grid(11, 2, 1);
+            let (readings, grid) = cache.simulate((1, &env), &s, &plan, &mut noise).unwrap();
+            assert_eq!(readings, direct_readings, "{critical}");
+            assert_eq!(grid, direct, "{critical}");
+            let poses = plan.poses(&s);
+            let hits = s.sonar().ray_hits(&env, s.robot(), &poses);
+            assert_eq!(
+                s.sonar().true_ranges_from_hits(&hits),
+                s.sonar().true_ranges(&env, s.robot(), &poses)
+            );
+            echoes.push(readings.iter().filter(|r| r.is_echo()).count());
+        }
+        // The angle matters (more rays reflect away at steeper angles), yet one set of hits
+        // served all three.
+        assert!(
+            echoes[0] >= echoes[1] && echoes[1] > echoes[2],
+            "{echoes:?}"
+        );
+        assert_eq!(cache.ranges.lock().unwrap().len(), 3);
+        assert_eq!(cache.hits.lock().unwrap().0.len(), 1);
     }
 
     /// Under compass error the cached grid is still the direct path's, the error is drawn per

@@ -1,7 +1,7 @@
 //! Sonar physics: a cone of rays, specular reflection at grazing angles, range noise,
 //! range limits and inch quantisation.
 
-use crate::environment::Environment;
+use crate::environment::{Environment, RayHit};
 use crate::error::{SimError, invalid};
 use crate::robot::RobotSpec;
 use placelearn_grid::{Pose, SonarReading};
@@ -143,24 +143,78 @@ impl SonarParams {
         origin: placelearn_grid::Point2,
         bearing: f64,
     ) -> Option<f64> {
+        self.nearest_echo(self.cone_hits(env, origin, bearing))
+    }
+
+    /// Where each of the cone's rays (`rays_per_cone`, spread evenly over the cone, or one on
+    /// its axis) from the transducer at `origin` facing `bearing` first meets a surface within
+    /// the maximum range, in ray order.
+    pub fn cone_hits<'a>(
+        &'a self,
+        env: &'a Environment,
+        origin: placelearn_grid::Point2,
+        bearing: f64,
+    ) -> impl Iterator<Item = Option<RayHit>> + 'a {
         let half = self.halfcone_deg.to_radians();
-        let critical = self.critical_grazing_deg.to_radians();
         let k = self.rays_per_cone;
-        let mut nearest: Option<f64> = None;
-        for i in 0..k {
+        (0..k).map(move |i| {
             let offset = if k == 1 {
                 0.0
             } else {
                 -half + 2.0 * half * i as f64 / (k - 1) as f64
             };
-            if let Some(hit) = env.cast_ray(origin, bearing + offset, self.max_range_m)
-                && hit.grazing_rad > critical
-                && nearest.is_none_or(|d| hit.distance_m < d)
-            {
+            env.cast_ray(origin, bearing + offset, self.max_range_m)
+        })
+    }
+
+    /// The noise-free range from a transducer's ray hits ([`SonarParams::cone_hits`]): the
+    /// nearest hit steeper than the critical grazing angle (the others reflect away), `None` if
+    /// there is none.
+    pub fn nearest_echo(&self, hits: impl IntoIterator<Item = Option<RayHit>>) -> Option<f64> {
+        let critical = self.critical_grazing_deg.to_radians();
+        let mut nearest: Option<f64> = None;
+        for hit in hits.into_iter().flatten() {
+            if hit.grazing_rad > critical && nearest.is_none_or(|d| hit.distance_m < d) {
                 nearest = Some(hit.distance_m);
             }
         }
         nearest
+    }
+
+    /// The ray hits of every sonar of every scan at `poses` (scan-major, `rays_per_cone` per
+    /// sonar): all that the true ranges depend on besides the critical angle, so they can be
+    /// cast once for several critical angles ([`SonarParams::true_ranges_from_hits`]).
+    pub fn ray_hits(
+        &self,
+        env: &Environment,
+        robot: &RobotSpec,
+        poses: &[Pose],
+    ) -> Vec<Option<RayHit>> {
+        poses
+            .iter()
+            .flat_map(|&pose| {
+                (0..robot.sonar_count).flat_map(move |i| {
+                    let (origin, bearing) = robot.sonar_mount(pose, i);
+                    self.cone_hits(env, origin, bearing)
+                })
+            })
+            .collect()
+    }
+
+    /// The true ranges of [`SonarParams::true_ranges`] from the scans' ray hits
+    /// ([`SonarParams::ray_hits`]).
+    ///
+    /// # Panics
+    ///
+    /// When `hits` does not hold `rays_per_cone` hits per reading.
+    pub fn true_ranges_from_hits(&self, hits: &[Option<RayHit>]) -> Vec<Option<f64>> {
+        assert!(
+            hits.len().is_multiple_of(self.rays_per_cone),
+            "rays_per_cone hits per reading"
+        );
+        hits.chunks(self.rays_per_cone)
+            .map(|cone| self.nearest_echo(cone.iter().copied()))
+            .collect()
     }
 
     /// One draw of the multiplicative range error: `1 + U(−error, +error)` (or `1 + N(0,
