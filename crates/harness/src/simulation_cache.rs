@@ -1,7 +1,8 @@
 //! Work that conditions of a study can share when they simulate the same scans: the noise-free
 //! ranges of a scan position (the ray casts do not depend on the sonar error, so every noise
 //! level of a study casts them once), the ray hits they come from (nor do the hits depend on the
-//! critical grazing angle, so a sweep over it casts once; up to [`HITS_HELD`] hits are kept),
+//! critical grazing angle, so a sweep over it casts once; up to [`HITS_HELD`] hits are kept,
+//! and forgotten between studies),
 //! and the summed evidence of a grid's first scan position (a two-position grid starts with
 //! exactly the readings of the one-position grid of the same draws, so it only adds its second
 //! position).
@@ -216,7 +217,13 @@ impl SimulationCache {
         Ok(evidence)
     }
 
-    /// Forgets everything (between studies, to bound memory).
+    /// Forgets the ray hits: they serve the critical angles of one study's sweep, while the
+    /// ranges cast from them stay for every study.
+    pub fn forget_ray_hits(&self) {
+        *self.hits.lock().expect("cache lock") = HitStore::default();
+    }
+
+    /// Forgets everything (to bound memory).
     pub fn clear(&self) {
         self.ranges.lock().expect("cache lock").clear();
         *self.hits.lock().expect("cache lock") = HitStore::default();

@@ -544,6 +544,7 @@ impl StudyRunner {
     ) -> Result<Option<StudyOutcome>> {
         let start = Instant::now();
         self.check_places(exp)?;
+        self.simulation.forget_ray_hits();
         let keys = exp.sweep_keys();
         let partial = partial_dir(out_dir, exp.name());
         if options.force && partial.exists() {
