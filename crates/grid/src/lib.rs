@@ -26,6 +26,8 @@
 //! ```
 #![warn(missing_docs)]
 
+mod beam;
+mod beam_batch;
 mod believed_frame;
 mod error;
 mod evidence;

@@ -1,5 +1,7 @@
 //! The sonar sensor model (Moravec & Elfes lineage) and the Bayesian log-odds update.
 
+use crate::beam::Beam;
+use crate::beam_batch::{BATCH, Batch, Bounds, MAX_TAN_HALF, add_batch};
 use crate::error::{GridError, invalid};
 use crate::evidence_grid::EvidenceGrid;
 use crate::geometry::Point2;
@@ -189,18 +191,32 @@ impl SensorModel {
         let col_lo = clip((c_left - 1.0).floor(), geometry.cols);
         let col_hi = clip((c_right + 1.0).ceil(), geometry.cols);
         let sector = SectorRows::new(geometry, centre, reading, reach);
-        self.beam_cells(
-            evidence,
-            geometry,
-            centre,
-            reading,
-            (range, arc),
-            row_lo..row_hi,
-            |row| {
-                let (lo, hi) = sector.cols(row);
-                lo.max(col_lo)..hi.min(col_hi)
-            },
-        );
+        let cols_of_row = |row| {
+            let (lo, hi) = sector.cols(row);
+            lo.max(col_lo)..hi.min(col_hi)
+        };
+        let beam = Beam::new(self, reading, (range, arc));
+        if reading.halfcone_rad.tan() <= MAX_TAN_HALF {
+            batched_beam_cells(
+                &beam,
+                evidence,
+                geometry,
+                centre,
+                reading,
+                row_lo..row_hi,
+                cols_of_row,
+            );
+        } else {
+            self.beam_cells(
+                evidence,
+                geometry,
+                centre,
+                reading,
+                (range, arc),
+                row_lo..row_hi,
+                cols_of_row,
+            );
+        }
     }
 
     /// The evidence of one beam over the cells of `rows`, each row's columns given by
@@ -218,55 +234,50 @@ impl SensorModel {
         rows: std::ops::Range<usize>,
         cols_of_row: impl Fn(usize) -> std::ops::Range<usize>,
     ) {
-        let eps = self.range_uncertainty_m;
-        let r_min = self.min_range_m;
-        let half = reading.halfcone_rad;
-        let reach = self.reach(range, arc);
-        if reach <= 0.0 {
+        let beam = Beam::new(self, reading, (range, arc));
+        if beam.reach <= 0.0 {
             return;
         }
         let (ox, oy) = (reading.origin.x, reading.origin.y);
-        let (dir_x, dir_y) = (reading.bearing_rad.cos(), reading.bearing_rad.sin());
-        let cos_half = half.cos();
-        let empty_end = range - eps;
         for row in rows {
             for col in cols_of_row(row) {
                 let p = geometry.cell_centre(centre, row, col);
-                let (dx, dy) = (p.x - ox, p.y - oy);
-                let delta = dx.hypot(dy);
-                if delta > reach || delta == 0.0 {
-                    continue;
+                if let Some(v) = beam.cell(p.x - ox, p.y - oy) {
+                    evidence[row * geometry.cols + col] += v;
                 }
-                let along = dx * dir_x + dy * dir_y;
-                if along < delta * cos_half {
-                    continue;
-                }
-                let across = dir_x * dy - dir_y * dx;
-                let theta = across.atan2(along);
-                let angular = 1.0 - (theta / half).powi(2);
-                if angular <= 0.0 {
-                    continue;
-                }
-                let prob = if delta < empty_end {
-                    let e = if delta <= r_min || empty_end <= r_min {
-                        1.0
-                    } else {
-                        1.0 - ((delta - r_min) / (empty_end - r_min)).powi(2)
-                    };
-                    0.5 - self.k_empty * angular * e
-                } else if arc && (delta - range).abs() <= eps {
-                    0.5 + self.k_occupied * angular * (1.0 - ((delta - range) / eps).powi(2))
-                } else {
-                    continue;
-                };
-                if prob == 0.5 {
-                    continue;
-                }
-                let delta_l = (prob / (1.0 - prob)).ln() as f32;
-                evidence[row * geometry.cols + col] += delta_l;
             }
         }
     }
+}
+
+/// [`SensorModel::beam_cells`] with the angle part of the rule evaluated a batch of cells at a
+/// time (`beam_batch.rs`), bit for bit the same evidence.
+fn batched_beam_cells(
+    beam: &Beam,
+    evidence: &mut [f32],
+    geometry: &GridGeometry,
+    centre: Point2,
+    reading: &SonarReading,
+    rows: std::ops::Range<usize>,
+    cols_of_row: impl Fn(usize) -> std::ops::Range<usize>,
+) {
+    if beam.reach <= 0.0 {
+        return;
+    }
+    let bounds = Bounds::of(beam);
+    let mut batch = Batch::default();
+    let (ox, oy) = (reading.origin.x, reading.origin.y);
+    for row in rows {
+        for col in cols_of_row(row) {
+            let p = geometry.cell_centre(centre, row, col);
+            batch.push(row * geometry.cols + col, p.x - ox, p.y - oy);
+            if batch.len == BATCH {
+                add_batch(beam, &bounds, &batch, evidence);
+                batch.len = 0;
+            }
+        }
+    }
+    add_batch(beam, &bounds, &batch, evidence);
 }
 
 /// Per grid row, the columns whose cell centres can lie in a beam's sector: the chord of the
@@ -475,6 +486,40 @@ mod tests {
                 max_range_m: 6.477,
             };
             let centre = Point2::new(0.3, -0.2);
+            prop_assert_eq!(
+                model.bounded_evidence(&geometry, centre, &reading),
+                model.reference_evidence(&geometry, centre, &reading)
+            );
+        }
+
+        /// The batched path (half-cones up to 14°) under any sensor model: every decision of
+        /// the exact rule, however near its edge, and every logarithm come out bit for bit.
+        #[test]
+        fn batched_beam_equals_reference_under_any_model(
+            ox in -4.8f64..4.8, oy in -4.8f64..4.8,
+            bearing in -7.0f64..7.0,
+            halfcone_deg in 0.5f64..14.0,
+            range in 0.0f64..6.477,
+            k_empty in 0.01f64..0.49, k_occupied in 0.01f64..0.49,
+            eps in 0.005f64..0.6, r_min in 0.0f64..1.0,
+            cell_m in 0.03f64..0.2,
+        ) {
+            let geometry = GridGeometry { rows: 64, cols: 64, cell_m };
+            let model = SensorModel {
+                k_empty,
+                k_occupied,
+                range_uncertainty_m: eps,
+                min_range_m: r_min,
+                no_echo: NoEchoPolicy::Ignore,
+            };
+            let reading = SonarReading {
+                origin: Point2::new(ox, oy),
+                bearing_rad: bearing,
+                range_m: range,
+                halfcone_rad: halfcone_deg.to_radians(),
+                max_range_m: 6.477,
+            };
+            let centre = Point2::new(0.1, 0.05);
             prop_assert_eq!(
                 model.bounded_evidence(&geometry, centre, &reading),
                 model.reference_evidence(&geometry, centre, &reading)
