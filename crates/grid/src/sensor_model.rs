@@ -503,19 +503,21 @@ mod tests {
             k_empty in 0.01f64..0.49, k_occupied in 0.01f64..0.49,
             eps in 0.005f64..0.6, r_min in 0.0f64..1.0,
             cell_m in 0.03f64..0.2,
+            clear in proptest::option::of(0.2f64..5.0),
         ) {
             let geometry = GridGeometry { rows: 64, cols: 64, cell_m };
+            // With `clear`, a reading without echo that clears its beam (no occupied arc).
             let model = SensorModel {
                 k_empty,
                 k_occupied,
                 range_uncertainty_m: eps,
                 min_range_m: r_min,
-                no_echo: NoEchoPolicy::Ignore,
+                no_echo: clear.map_or(NoEchoPolicy::Ignore, |range_m| NoEchoPolicy::ClearTo { range_m }),
             };
             let reading = SonarReading {
                 origin: Point2::new(ox, oy),
                 bearing_rad: bearing,
-                range_m: range,
+                range_m: if clear.is_some() { 6.477 } else { range },
                 halfcone_rad: halfcone_deg.to_radians(),
                 max_range_m: 6.477,
             };
