@@ -459,6 +459,28 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
+    /// A reading of the tests: origin, bearing, half-cone in degrees, range, maximum range 6.477 m.
+    fn reading(origin: (f64, f64), bearing: f64, halfcone_deg: f64, range: f64) -> SonarReading {
+        SonarReading {
+            origin: Point2::new(origin.0, origin.1),
+            bearing_rad: bearing,
+            range_m: range,
+            halfcone_rad: halfcone_deg.to_radians(),
+            max_range_m: 6.477,
+        }
+    }
+
+    /// Whether the sensor model's path gives the whole-grid reference's evidence.
+    fn fast_equals_reference(
+        model: &SensorModel,
+        geometry: &GridGeometry,
+        centre: Point2,
+        reading: &SonarReading,
+    ) -> bool {
+        model.bounded_evidence(geometry, centre, reading)
+            == model.reference_evidence(geometry, centre, reading)
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(300))]
 
@@ -478,18 +500,8 @@ mod tests {
                 no_echo: clear.map_or(NoEchoPolicy::Ignore, |range_m| NoEchoPolicy::ClearTo { range_m }),
                 ..SensorModel::default()
             };
-            let reading = SonarReading {
-                origin: Point2::new(ox, oy),
-                bearing_rad: bearing,
-                range_m: range.min(6.477),
-                halfcone_rad: halfcone_deg.to_radians(),
-                max_range_m: 6.477,
-            };
-            let centre = Point2::new(0.3, -0.2);
-            prop_assert_eq!(
-                model.bounded_evidence(&geometry, centre, &reading),
-                model.reference_evidence(&geometry, centre, &reading)
-            );
+            let reading = reading((ox, oy), bearing, halfcone_deg, range.min(6.477));
+            prop_assert!(fast_equals_reference(&model, &geometry, Point2::new(0.3, -0.2), &reading));
         }
 
         /// The batched path (half-cones up to 14°) under any sensor model: every decision of
@@ -514,18 +526,9 @@ mod tests {
                 min_range_m: r_min,
                 no_echo: clear.map_or(NoEchoPolicy::Ignore, |range_m| NoEchoPolicy::ClearTo { range_m }),
             };
-            let reading = SonarReading {
-                origin: Point2::new(ox, oy),
-                bearing_rad: bearing,
-                range_m: if clear.is_some() { 6.477 } else { range },
-                halfcone_rad: halfcone_deg.to_radians(),
-                max_range_m: 6.477,
-            };
-            let centre = Point2::new(0.1, 0.05);
-            prop_assert_eq!(
-                model.bounded_evidence(&geometry, centre, &reading),
-                model.reference_evidence(&geometry, centre, &reading)
-            );
+            let range = if clear.is_some() { 6.477 } else { range };
+            let reading = reading((ox, oy), bearing, halfcone_deg, range);
+            prop_assert!(fast_equals_reference(&model, &geometry, Point2::new(0.1, 0.05), &reading));
         }
 
         /// The same at the studies' geometry, with beams from inside the grid that cover many
@@ -539,18 +542,8 @@ mod tests {
         ) {
             let geometry = GridGeometry::default();
             let model = SensorModel::default();
-            let reading = SonarReading {
-                origin: Point2::new(ox, oy),
-                bearing_rad: bearing,
-                range_m: range,
-                halfcone_rad: halfcone_deg.to_radians(),
-                max_range_m: 6.477,
-            };
-            let centre = Point2::new(0.1, 0.05);
-            prop_assert_eq!(
-                model.bounded_evidence(&geometry, centre, &reading),
-                model.reference_evidence(&geometry, centre, &reading)
-            );
+            let reading = reading((ox, oy), bearing, halfcone_deg, range);
+            prop_assert!(fast_equals_reference(&model, &geometry, Point2::new(0.1, 0.05), &reading));
         }
     }
 }

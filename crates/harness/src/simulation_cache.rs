@@ -302,12 +302,6 @@ mod tests {
             let (readings, grid) = cache.simulate((1, &env), &s, &plan, &mut noise).unwrap();
             assert_eq!(readings, direct_readings, "{critical}");
             assert_eq!(grid, direct, "{critical}");
-            let poses = plan.poses(&s);
-            let hits = s.sonar().ray_hits(&env, s.robot(), &poses);
-            assert_eq!(
-                s.sonar().true_ranges_from_hits(&hits),
-                s.sonar().true_ranges(&env, s.robot(), &poses)
-            );
             echoes.push(readings.iter().filter(|r| r.is_echo()).count());
         }
         // The angle matters (more rays reflect away at steeper angles), yet one set of hits

@@ -298,15 +298,7 @@ impl SonarParams {
         robot: &RobotSpec,
         poses: &[Pose],
     ) -> Vec<Option<f64>> {
-        poses
-            .iter()
-            .flat_map(|&pose| {
-                (0..robot.sonar_count).map(move |i| {
-                    let (origin, bearing) = robot.sonar_mount(pose, i);
-                    self.true_range(env, origin, bearing)
-                })
-            })
-            .collect()
+        self.true_ranges_from_hits(&self.ray_hits(env, robot, poses))
     }
 
     /// The readings of the scans at `poses` given their true ranges ([`SonarParams::true_ranges`]),
