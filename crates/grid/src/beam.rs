@@ -17,7 +17,8 @@ pub(crate) struct Beam {
     pub cos_half: f64,
     /// Half-cone, radians.
     pub half: f64,
-    /// How far from the transducer the beam changes cells, metres.
+    /// How far from the transducer the beam changes cells, metres: past the occupied arc, or to
+    /// the end of the empty region when there is no arc.
     pub reach: f64,
     /// The beam's range and whether it ends in an occupied arc.
     pub range: f64,

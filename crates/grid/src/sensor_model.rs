@@ -151,16 +151,6 @@ impl SensorModel {
         }
     }
 
-    /// How far from the transducer a beam of `range` changes cells: past the occupied arc, or
-    /// to the end of the empty region when there is no arc.
-    fn reach(&self, range: f64, arc: bool) -> f64 {
-        if arc {
-            range + self.range_uncertainty_m
-        } else {
-            range - self.range_uncertainty_m
-        }
-    }
-
     /// Cell-by-cell evidence of one beam of range `range` (with or without its occupied arc).
     fn apply_beam(
         &self,
@@ -171,7 +161,8 @@ impl SensorModel {
         range: f64,
         arc: bool,
     ) {
-        let reach = self.reach(range, arc);
+        let beam = Beam::new(self, reading, (range, arc));
+        let reach = beam.reach;
         if reach <= 0.0 {
             return;
         }
@@ -195,88 +186,81 @@ impl SensorModel {
             let (lo, hi) = sector.cols(row);
             lo.max(col_lo)..hi.min(col_hi)
         };
-        let beam = Beam::new(self, reading, (range, arc));
+        let cells = (row_lo..row_hi, cols_of_row);
         if reading.halfcone_rad.tan() <= MAX_TAN_HALF {
-            batched_beam_cells(
-                &beam,
-                evidence,
-                geometry,
-                centre,
-                reading,
-                row_lo..row_hi,
-                cols_of_row,
-            );
+            batched_beam_cells(&beam, evidence, geometry, centre, reading, cells);
         } else {
-            self.beam_cells(
-                evidence,
-                geometry,
-                centre,
-                reading,
-                (range, arc),
-                row_lo..row_hi,
-                cols_of_row,
-            );
-        }
-    }
-
-    /// The evidence of one beam over the cells of `rows`, each row's columns given by
-    /// `cols_of_row` (cells outside the beam get none). [`SensorModel::apply_beam`] passes the
-    /// sector's bounding box rows with each row's columns cut to the sector (plus a margin); the
-    /// reference in the tests passes the whole grid and must get the same result.
-    #[allow(clippy::too_many_arguments)]
-    fn beam_cells(
-        &self,
-        evidence: &mut [f32],
-        geometry: &GridGeometry,
-        centre: Point2,
-        reading: &SonarReading,
-        (range, arc): (f64, bool),
-        rows: std::ops::Range<usize>,
-        cols_of_row: impl Fn(usize) -> std::ops::Range<usize>,
-    ) {
-        let beam = Beam::new(self, reading, (range, arc));
-        if beam.reach <= 0.0 {
-            return;
-        }
-        let (ox, oy) = (reading.origin.x, reading.origin.y);
-        for row in rows {
-            for col in cols_of_row(row) {
-                let p = geometry.cell_centre(centre, row, col);
-                if let Some(v) = beam.cell(p.x - ox, p.y - oy) {
-                    evidence[row * geometry.cols + col] += v;
-                }
-            }
+            beam_cells(&beam, evidence, geometry, centre, reading, cells);
         }
     }
 }
 
-/// [`SensorModel::beam_cells`] with the angle part of the rule evaluated a batch of cells at a
-/// time (`beam_batch.rs`), bit for bit the same evidence.
+/// Calls `f(index, dx, dy)` for every cell of `rows`, each row's columns given by `cols_of_row`,
+/// with the offset `(dx, dy)` of its centre from the reading's origin.
+fn for_each_cell(
+    geometry: &GridGeometry,
+    centre: Point2,
+    reading: &SonarReading,
+    (rows, cols_of_row): (
+        std::ops::Range<usize>,
+        impl Fn(usize) -> std::ops::Range<usize>,
+    ),
+    mut f: impl FnMut(usize, f64, f64),
+) {
+    let (ox, oy) = (reading.origin.x, reading.origin.y);
+    for row in rows {
+        for col in cols_of_row(row) {
+            let p = geometry.cell_centre(centre, row, col);
+            f(row * geometry.cols + col, p.x - ox, p.y - oy);
+        }
+    }
+}
+
+/// The evidence of one beam over the cells of `rows`, each row's columns given by
+/// `cols_of_row` (cells outside the beam get none), by the exact rule ([`Beam::cell`]).
+/// [`SensorModel::apply_beam`] passes the sector's bounding box rows with each row's columns cut
+/// to the sector (plus a margin); the reference in the tests passes the whole grid and must get
+/// the same result.
+fn beam_cells(
+    beam: &Beam,
+    evidence: &mut [f32],
+    geometry: &GridGeometry,
+    centre: Point2,
+    reading: &SonarReading,
+    cells: (
+        std::ops::Range<usize>,
+        impl Fn(usize) -> std::ops::Range<usize>,
+    ),
+) {
+    for_each_cell(geometry, centre, reading, cells, |i, dx, dy| {
+        if let Some(v) = beam.cell(dx, dy) {
+            evidence[i] += v;
+        }
+    });
+}
+
+/// [`beam_cells`] with the rule evaluated a batch of cells at a time (`beam_batch.rs`), bit for
+/// bit the same evidence.
 fn batched_beam_cells(
     beam: &Beam,
     evidence: &mut [f32],
     geometry: &GridGeometry,
     centre: Point2,
     reading: &SonarReading,
-    rows: std::ops::Range<usize>,
-    cols_of_row: impl Fn(usize) -> std::ops::Range<usize>,
+    cells: (
+        std::ops::Range<usize>,
+        impl Fn(usize) -> std::ops::Range<usize>,
+    ),
 ) {
-    if beam.reach <= 0.0 {
-        return;
-    }
     let bounds = Bounds::of(beam);
     let mut batch = Batch::default();
-    let (ox, oy) = (reading.origin.x, reading.origin.y);
-    for row in rows {
-        for col in cols_of_row(row) {
-            let p = geometry.cell_centre(centre, row, col);
-            batch.push(row * geometry.cols + col, p.x - ox, p.y - oy);
-            if batch.len == BATCH {
-                add_batch(beam, &bounds, &batch, evidence);
-                batch.len = 0;
-            }
+    for_each_cell(geometry, centre, reading, cells, |i, dx, dy| {
+        batch.push(i, dx, dy);
+        if batch.len == BATCH {
+            add_batch(beam, &bounds, &batch, evidence);
+            batch.len = 0;
         }
-    }
+    });
     add_batch(beam, &bounds, &batch, evidence);
 }
 
@@ -426,18 +410,12 @@ impl SensorModel {
         reading: &SonarReading,
     ) -> Vec<f32> {
         let mut evidence = vec![0.0; geometry.cells()];
-        let Some((range, arc)) = self.beam_range(reading) else {
+        let Some(range) = self.beam_range(reading) else {
             return evidence;
         };
-        self.beam_cells(
-            &mut evidence,
-            geometry,
-            centre,
-            reading,
-            (range, arc),
-            0..geometry.rows,
-            |_| 0..geometry.cols,
-        );
+        let beam = Beam::new(self, reading, range);
+        let whole = (0..geometry.rows, |_| 0..geometry.cols);
+        beam_cells(&beam, &mut evidence, geometry, centre, reading, whole);
         evidence
     }
 

@@ -226,7 +226,7 @@ impl SimulationCache {
     /// Forgets everything (to bound memory).
     pub fn clear(&self) {
         self.ranges.lock().expect("cache lock").clear();
-        *self.hits.lock().expect("cache lock") = HitStore::default();
+        self.forget_ray_hits();
         self.evidence.lock().expect("cache lock").clear();
     }
 }
