@@ -1,13 +1,12 @@
 //! Work that conditions of a study can share when they simulate the same scans: the noise-free
 //! ranges of a scan position (the ray casts do not depend on the sonar error, so every noise
 //! level of a study casts them once), the ray hits they come from (nor do the hits depend on the
-//! critical grazing angle, so a sweep over it casts once; up to [`HITS_HELD`] hits are kept,
-//! and forgotten between studies),
-//! and the summed evidence of a grid's first scan position (a two-position grid starts with
-//! exactly the readings of the one-position grid of the same draws, so it only adds its second
-//! position).
+//! critical grazing angle, so a sweep over it casts once; up to [`HITS_HELD`] hits are kept, and
+//! forgotten between studies), and the summed evidence of a grid's first scan position (a
+//! two-position grid starts with exactly the readings of the one-position grid of the same
+//! draws, so it only adds its second position).
 //!
-//! Both caches are keyed by content (SHA-256 of everything the value depends on), never by a
+//! Every cache is keyed by content (SHA-256 of everything the value depends on), never by a
 //! judgement of which settings matter, and a cached grid is bit for bit the grid of the direct
 //! path ([`ScanPlan::readings`] and [`ScanPlan::grid`]; tested).
 
