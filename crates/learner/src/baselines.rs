@@ -44,7 +44,7 @@ mod bearing_profile;
 mod elden;
 mod elden_nearest;
 mod evidence_grid_recognizer;
-mod fft_correlation;
+pub(crate) mod fft_correlation;
 mod fft_library;
 mod recognizer;
 mod rotating_library;

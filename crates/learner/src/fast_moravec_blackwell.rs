@@ -27,8 +27,14 @@ use crate::ternary::DEFAULT_TAU;
 use crate::ternary_search::{Tier, register_ternary_pair};
 use log2_bound::{CHUNK, TERM_OVER, row_bound};
 use placelearn_grid::{EvidenceGrid, GridGeometry};
+use spectra::Spectra;
+use spectral_search::SpectralSearch;
+use std::sync::OnceLock;
 
 mod log2_bound;
+mod spectra;
+mod spectral_search;
+mod upper_poly;
 
 /// Padding rows above and columns left of the window planes: the largest window side.
 const PAD: usize = 1 << TOP_LEVEL;
@@ -75,6 +81,20 @@ pub struct MbGrid {
     /// The grid prepared for the ternary match (τ = 2/3): its registration, a hundred times
     /// cheaper, gives the search a good first shift to score (boxed: it is as large as the rest).
     ternary: Box<TernaryGrid>,
+    /// The spectra of the spectral bound (`spectra.rs`), made on first use for the padded size
+    /// of the first window registered (`None` inside when the grid has none).
+    spectra: LazySpectra,
+}
+
+/// Spectra made on first use. Derived from the certainties, so two grids equal in everything
+/// else are equal whether or not theirs were made yet.
+#[derive(Debug, Clone, Default)]
+struct LazySpectra(OnceLock<Option<Box<Spectra>>>);
+
+impl PartialEq for LazySpectra {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 fn round_up(v: f64) -> f32 {
@@ -135,7 +155,18 @@ impl MbGrid {
             window_max,
             window_min,
             ternary: Box::new(TernaryGrid::build(grid, DEFAULT_TAU)),
+            spectra: LazySpectra::default(),
         }
+    }
+
+    /// The spectra for the padded transform `size`, made on first use: `None` when the grid
+    /// has none, or when they were made for another size (another window).
+    fn spectra(&self, size: (usize, usize)) -> Option<&Spectra> {
+        let (rows, cols) = (self.geometry.rows, self.geometry.cols);
+        (self.spectra.0)
+            .get_or_init(|| Spectra::new(&self.cert, rows, cols, size).map(Box::new))
+            .as_deref()
+            .filter(|s| s.size() == size)
     }
 
     /// The grid prepared for the ternary match (the search's first shift comes from it).
@@ -163,6 +194,9 @@ impl MbGrid {
                 .sum::<usize>()
                 * size_of::<f32>()
             + self.ternary.heap_bytes()
+            + (self.spectra.0.get())
+                .and_then(Option::as_deref)
+                .map_or(0, |s| std::mem::size_of::<Spectra>() + s.heap_bytes())
     }
 
     /// Number of cells off the prior.
@@ -305,12 +339,14 @@ pub fn register_moravec_blackwell(
 ) -> Result<Registration, LearnerError> {
     check_same_geometry(&short.geometry, &stored.geometry)?;
     let search = Search::new(short, stored, window);
-    let best = best_shift_hinted(
-        &search,
-        search.rows,
-        search.cols,
-        &hint(short, stored, window),
-    );
+    let (rows, cols) = (search.rows, search.cols);
+    let best = match SpectralSearch::new(&search) {
+        Some(spectral) => best_shift_hinted(&spectral, rows, cols, &[spectral.peak()]),
+        None => {
+            let search = search.with_lines();
+            best_shift_hinted(&search, rows, cols, &hint(short, stored, window))
+        }
+    };
     Ok(registration(&short.geometry, best))
 }
 
@@ -332,7 +368,14 @@ pub fn register_moravec_blackwell_pair(
 ) -> Result<(Registration, Registration), LearnerError> {
     check_same_geometry(&a.geometry, &b.geometry)?;
     let search = Search::new(a, b, window);
-    let (ab, ba) = best_shift_pair_hinted(&search, search.rows, search.cols, &hint(a, b, window));
+    let (rows, cols) = (search.rows, search.cols);
+    let (ab, ba) = match SpectralSearch::new(&search) {
+        Some(spectral) => best_shift_pair_hinted(&spectral, rows, cols, &[spectral.peak()]),
+        None => {
+            let search = search.with_lines();
+            best_shift_pair_hinted(&search, rows, cols, &hint(a, b, window))
+        }
+    };
     Ok((registration(&a.geometry, ab), registration(&a.geometry, ba)))
 }
 
@@ -362,8 +405,9 @@ pub(crate) struct Search<'a> {
     b: &'a MbGrid,
     rows: (i32, i32),
     cols: (i32, i32),
-    row_bound: LineMax<f64>,
-    col_bound: LineMax<f64>,
+    /// Per-line bounds (row shifts, column shifts), unless the search has a tighter bound
+    /// for its sets of shifts (the spectral one).
+    lines: Option<(LineMax<f64>, LineMax<f64>)>,
     /// Above any rounding of an exact sum in `f64`.
     margin: f64,
     /// Above any rounding of a bound's sums in `f32`.
@@ -385,9 +429,21 @@ impl<'a> Search<'a> {
         window: RegistrationWindow,
     ) -> Result<Self, LearnerError> {
         check_same_geometry(&a.geometry, &b.geometry)?;
-        Ok(Self::new(a, b, window))
+        Ok(Self::new(a, b, window).with_lines())
     }
 
+    /// The search with per-line bounds, which prune sets of shifts of little overlap.
+    fn with_lines(mut self) -> Self {
+        let (mr, mc) = (self.rows.1, self.cols.1);
+        let (a, b) = (self.a, self.b);
+        self.lines = Some((
+            LineMax::new(line_bounds(mr, &a.row_h, &b.row_h)),
+            LineMax::new(line_bounds(mc, &a.col_h, &b.col_h)),
+        ));
+        self
+    }
+
+    /// The search without per-line bounds (see [`Self::with_lines`]).
     fn new(a: &'a MbGrid, b: &'a MbGrid, window: RegistrationWindow) -> Self {
         let g = a.geometry;
         let (mr, mc) = (*window.row_shifts(&g).end(), *window.col_shifts(&g).end());
@@ -397,8 +453,7 @@ impl<'a> Search<'a> {
             b,
             rows: (-mr, mr),
             cols: (-mc, mc),
-            row_bound: LineMax::new(line_bounds(mr, &a.row_h, &b.row_h)),
-            col_bound: LineMax::new(line_bounds(mc, &a.col_h, &b.col_h)),
+            lines: None,
             // Each term lies in [log2(1 − MAX²), 1], |term| < 21; rounding of a sum of n terms
             // is below n·ε·Σ|t| ≤ 21·n²·ε. Twice that, plus a constant, is safe.
             margin: 42.0 * (n + 4.0) * (n + 4.0) * f64::EPSILON + 1e-9,
@@ -521,10 +576,12 @@ fn bound_margin(geometry: &GridGeometry) -> f64 {
 impl SetBound for Search<'_> {
     fn bound(&self, r0: i32, c0: i32, level: usize, need: Need) -> Option<f64> {
         let side = 1i32 << level;
-        let row_max = self.row_bound.get((r0 - self.rows.0) as usize, level);
-        let col_max = self.col_bound.get((c0 - self.cols.0) as usize, level);
-        if need.hopeless(row_max.min(col_max) + self.margin) {
-            return None;
+        if let Some((row_bound, col_bound)) = &self.lines {
+            let row_max = row_bound.get((r0 - self.rows.0) as usize, level);
+            let col_max = col_bound.get((c0 - self.cols.0) as usize, level);
+            if need.hopeless(row_max.min(col_max) + self.margin) {
+                return None;
+            }
         }
         let (r0, c0) = (i64::from(r0), i64::from(c0));
         let bound = self.dense_bound((r0, c0, i64::from(side)), level, need)?;

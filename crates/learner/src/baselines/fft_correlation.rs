@@ -307,7 +307,7 @@ fn transpose(m: &[Complex<f64>], rows: usize, cols: usize) -> Vec<Complex<f64>> 
 }
 
 /// The smallest `n' ≥ n` whose prime factors are all 2, 3 or 5.
-fn smooth_size(n: usize) -> usize {
+pub(crate) fn smooth_size(n: usize) -> usize {
     let mut candidate = n.max(1);
     loop {
         let mut rest = candidate;

@@ -81,8 +81,10 @@ fn set_bounds_bound_every_shift_of_the_set_and_are_exact_for_one_shift() {
         b: &b,
         rows: (-20, 20),
         cols: (-25, 25),
-        row_bound: LineMax::new(line_bounds(20, &a.row_h, &b.row_h)),
-        col_bound: LineMax::new(line_bounds(25, &a.col_h, &b.col_h)),
+        lines: Some((
+            LineMax::new(line_bounds(20, &a.row_h, &b.row_h)),
+            LineMax::new(line_bounds(25, &a.col_h, &b.col_h)),
+        )),
         margin: 1e-9,
         bound_margin: bound_margin(&geometry),
         avx2: false,
@@ -158,5 +160,76 @@ fn agrees_with_naive_exactly() {
         let fast = register_moravec_blackwell(&MbGrid::new(&ga), &MbGrid::new(&gb), w).unwrap();
         let naive = register_naive(&ga, &gb, &MoravecBlackwellMatch, w).unwrap();
         assert_eq!(fast, naive);
+    }
+}
+
+/// Grids of one saturation (their largest |log-odds| is the same) take the spectral search;
+/// grids of two do not (the components are split at the saturation). Both equal the naive loop,
+/// one way and both ways.
+#[test]
+fn the_spectral_search_serves_grids_of_one_saturation_and_equals_naive() {
+    let geometry = GridGeometry {
+        rows: 21,
+        cols: 18,
+        cell_m: 0.2,
+    };
+    let make = |seed: usize, top: f32| {
+        let v = (0..geometry.cells())
+            .map(|i| {
+                let x = (i * 7919 + seed * 104_729) % 29;
+                match x {
+                    0..=9 => 0.0,
+                    10..=15 => top,
+                    16..=19 => -top,
+                    _ => (x as f32 - 24.0) * 0.37,
+                }
+            })
+            .collect();
+        EvidenceGrid::from_log_odds(geometry, Point2::new(0.0, 0.0), 4.0, v).unwrap()
+    };
+    for (top_b, spectral) in [(4.0, true), (3.5, false)] {
+        let (ga, gb) = (make(1, 4.0), make(2, top_b));
+        for w in [
+            RegistrationWindow::new(4, 7),
+            RegistrationWindow::new(20, 17),
+        ] {
+            let (a, b) = (MbGrid::new(&ga), MbGrid::new(&gb));
+            let search = Search::new(&a, &b, w);
+            assert_eq!(SpectralSearch::new(&search).is_some(), spectral, "{w:?}");
+            let naive_ab = register_naive(&ga, &gb, &MoravecBlackwellMatch, w).unwrap();
+            let naive_ba = register_naive(&gb, &ga, &MoravecBlackwellMatch, w).unwrap();
+            assert_eq!(register_moravec_blackwell(&a, &b, w).unwrap(), naive_ab);
+            assert_eq!(
+                register_moravec_blackwell_pair(&a, &b, w).unwrap(),
+                (naive_ab, naive_ba)
+            );
+        }
+    }
+}
+
+/// Spectra are made for the first window a grid is registered with; another window's padding
+/// falls back to the per-cell search, with the same result.
+#[test]
+fn another_window_falls_back_to_the_per_cell_search() {
+    let geometry = GridGeometry {
+        rows: 16,
+        cols: 16,
+        cell_m: 0.2,
+    };
+    let v = (0..geometry.cells())
+        .map(|i| [0.0, 4.0, -4.0, 1.5, 4.0, 0.0, -0.7][(i * 13) % 7])
+        .collect();
+    let ga = EvidenceGrid::from_log_odds(geometry, Point2::new(0.0, 0.0), 4.0, v).unwrap();
+    let gb = ga.clone();
+    let (a, b) = (MbGrid::new(&ga), MbGrid::new(&gb));
+    let (small, large) = (
+        RegistrationWindow::new(3, 3),
+        RegistrationWindow::new(15, 15),
+    );
+    assert!(SpectralSearch::new(&Search::new(&a, &b, small)).is_some());
+    assert!(SpectralSearch::new(&Search::new(&a, &b, large)).is_none());
+    for w in [small, large] {
+        let naive = register_naive(&ga, &gb, &MoravecBlackwellMatch, w).unwrap();
+        assert_eq!(register_moravec_blackwell(&a, &b, w).unwrap(), naive);
     }
 }

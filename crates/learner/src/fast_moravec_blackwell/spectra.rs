@@ -1,0 +1,432 @@
+//! The spectral bound: an upper bound of the Moravec/Blackwell score at every shift of the
+//! window at once, from one inverse FFT per pair of grids.
+//!
+//! Three quarters of the cells a grid has off the prior sit at its saturation `±c` (the largest
+//! certainty it holds; `tanh(2)` with the default clamp). Call them saturated, the others
+//! unsaturated. The term `log2(1 + a·b)` of a pair of cells then splits exactly into sums of
+//! products of a function of `a` and a function of `b`:
+//!
+//! - `a = ±c`: `log2(1 ± c·b)`, a function of `b` alone (two correlations);
+//! - `a` unsaturated, `b = ±c`: `log2(1 ± a·c)`, a function of `a` alone (two more);
+//! - both unsaturated (|a·b| < c²): bounded from above by a polynomial `Σ p_j (a·b)^j`
+//!   (`upper_poly.rs`), `DEGREE + 1` correlations of `a^j` with `p_j·b^j`.
+//!
+//! The sum of these [`COMPONENTS`] correlations is therefore at least the score at every shift;
+//! it is exact for every pair of cells but those both unsaturated (6% of the pairs). Each grid
+//! keeps the spectra of its components in both roles (short-term and stored), rounded to `f32`;
+//! a pair multiplies and adds them in `f64` and inverts once. The rounding of the spectra is the
+//! only error that is not negligible: at most `ε₃₂·|U|·|V|` per frequency and component, hence at
+//! most `ε₃₂ · Σ_k ‖u_k‖₂·‖v_k‖₂` at any shift (Cauchy–Schwarz and Parseval), and the bound
+//! adds four times that.
+
+use super::upper_poly::{DEGREE, UpperPoly};
+use crate::baselines::fft_correlation::smooth_size;
+use crate::moravec_blackwell::mb_term;
+use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
+use rustfft::num_complex::Complex;
+use rustfft::{Fft, FftPlanner};
+use std::sync::{Arc, Mutex};
+
+/// Correlations summed by the bound.
+pub(super) const COMPONENTS: usize = 4 + DEGREE + 1;
+
+/// The transforms of one padded size `(P_r, P_c)`, planned once and shared.
+struct Plans {
+    size: (usize, usize),
+    rows_forward: Arc<dyn RealToComplex<f64>>,
+    rows_inverse: Arc<dyn ComplexToReal<f64>>,
+    cols_forward: Arc<dyn Fft<f64>>,
+    cols_inverse: Arc<dyn Fft<f64>>,
+}
+
+impl std::fmt::Debug for Plans {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Plans").field("size", &self.size).finish()
+    }
+}
+
+impl Plans {
+    fn shared(size: (usize, usize)) -> Arc<Self> {
+        static CACHE: Mutex<Vec<Arc<Plans>>> = Mutex::new(Vec::new());
+        let mut cache = CACHE.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(p) = cache.iter().find(|p| p.size == size) {
+            return p.clone();
+        }
+        let mut real = RealFftPlanner::<f64>::new();
+        let mut complex = FftPlanner::<f64>::new();
+        let plans = Arc::new(Self {
+            size,
+            rows_forward: real.plan_fft_forward(size.1),
+            rows_inverse: real.plan_fft_inverse(size.1),
+            cols_forward: complex.plan_fft_forward(size.0),
+            cols_inverse: complex.plan_fft_inverse(size.0),
+        });
+        cache.push(plans.clone());
+        plans
+    }
+
+    /// Frequency columns of a row transform.
+    fn bins(&self) -> usize {
+        self.size.1 / 2 + 1
+    }
+}
+
+/// The padded transform size for a grid of `rows × cols` and largest shifts `(m_r, m_c)`: large
+/// enough that the circular correlation equals the linear one at every shift of the window.
+pub(super) fn padded_size(rows: usize, cols: usize, m_r: usize, m_c: usize) -> (usize, usize) {
+    (smooth_size(rows + m_r), smooth_size(cols + m_c))
+}
+
+/// Frequencies per block of [`Packed`] (a block's sums stay in the first-level cache).
+const BLOCK: usize = 8;
+
+/// The spectra of all components in one role, rounded to `f32` and packed so that a pair reads
+/// one stream per role: frequency `f` (column `u`, row `v`: `f = u·P_r + v`) of component `k` has
+/// its real part at `(f / BLOCK)·2·COMPONENTS·BLOCK + 2k·BLOCK + f % BLOCK`, its imaginary part
+/// `BLOCK` further.
+#[derive(Debug, Clone, PartialEq)]
+struct Packed {
+    data: Vec<f32>,
+}
+
+impl Packed {
+    /// Packs the spectra of the components (each `len` frequencies).
+    fn new(spectra: &[Vec<Complex<f64>>], len: usize) -> Self {
+        let blocks = len.div_ceil(BLOCK);
+        let mut data = vec![0f32; blocks * 2 * COMPONENTS * BLOCK];
+        for (k, spectrum) in spectra.iter().enumerate() {
+            for (f, z) in spectrum.iter().enumerate() {
+                let at = (f / BLOCK) * 2 * COMPONENTS * BLOCK + 2 * k * BLOCK + f % BLOCK;
+                data[at] = z.re as f32;
+                data[at + BLOCK] = z.im as f32;
+            }
+        }
+        Self { data }
+    }
+}
+
+/// One grid's components in both roles, transformed for one padded size.
+#[derive(Debug, Clone)]
+pub(super) struct Spectra {
+    plans: Arc<Plans>,
+    /// The saturation `c` the components were split at.
+    saturation: f64,
+    short: Packed,
+    stored: Packed,
+    /// `‖u_k‖₂` and `‖v_k‖₂` of the components (for the rounding bound).
+    short_norms: [f64; COMPONENTS],
+    stored_norms: [f64; COMPONENTS],
+}
+
+impl PartialEq for Spectra {
+    fn eq(&self, other: &Self) -> bool {
+        self.plans.size == other.plans.size
+            && self.saturation == other.saturation
+            && self.short == other.short
+            && self.stored == other.stored
+    }
+}
+
+impl Spectra {
+    /// The spectra of the grid whose row-major certainties (exactly 0 at the prior) are `cert`,
+    /// `rows × cols`, for the padded `size`; `None` when the grid has no cell off the prior or
+    /// its saturation leaves no upper polynomial (|c| must be below 1).
+    pub fn new(cert: &[f64], rows: usize, cols: usize, size: (usize, usize)) -> Option<Self> {
+        let saturation = cert.iter().fold(0.0f64, |m, &c| m.max(c.abs()));
+        let poly = UpperPoly::shared(saturation * saturation)?;
+        let c = saturation;
+        let unsaturated = |a: f64| a != 0.0 && a.abs() != c;
+        let short_of = |k: usize, a: f64| -> f64 {
+            match k {
+                0 => f64::from(u8::from(a == c)),
+                1 => f64::from(u8::from(a == -c)),
+                2 if unsaturated(a) => mb_term(a, c),
+                3 if unsaturated(a) => mb_term(a, -c),
+                j if j >= 4 && unsaturated(a) => a.powi((j - 4) as i32),
+                _ => 0.0,
+            }
+        };
+        let stored_of = |k: usize, b: f64| -> f64 {
+            match k {
+                0 => mb_term(c, b),
+                1 => mb_term(-c, b),
+                2 => f64::from(u8::from(b == c)),
+                3 => f64::from(u8::from(b == -c)),
+                j if j >= 4 && unsaturated(b) => poly.coef[j - 4] * b.powi((j - 4) as i32),
+                _ => 0.0,
+            }
+        };
+        let plans = Plans::shared(size);
+        let mut short = Vec::with_capacity(COMPONENTS);
+        let mut stored = Vec::with_capacity(COMPONENTS);
+        let (mut short_norms, mut stored_norms) = ([0.0; COMPONENTS], [0.0; COMPONENTS]);
+        for k in 0..COMPONENTS {
+            let u: Vec<f64> = cert.iter().map(|&a| short_of(k, a)).collect();
+            let v: Vec<f64> = cert.iter().map(|&b| stored_of(k, b)).collect();
+            short_norms[k] = norm(&u);
+            stored_norms[k] = norm(&v);
+            short.push(transform(&plans, &u, rows, cols));
+            stored.push(transform(&plans, &v, rows, cols));
+        }
+        let len = plans.bins() * plans.size.0;
+        let (short, stored) = (Packed::new(&short, len), Packed::new(&stored, len));
+        Some(Self {
+            plans,
+            saturation,
+            short,
+            stored,
+            short_norms,
+            stored_norms,
+        })
+    }
+
+    /// The padded transform size.
+    pub fn size(&self) -> (usize, usize) {
+        self.plans.size
+    }
+
+    /// Bytes held on the heap.
+    pub fn heap_bytes(&self) -> usize {
+        (self.short.data.len() + self.stored.data.len()) * std::mem::size_of::<f32>()
+    }
+
+    /// Whether `self` (short-term) and `other` (stored) can be correlated: the same padded size
+    /// and the same saturation (the components were split at it).
+    pub fn matches(&self, other: &Self) -> bool {
+        self.plans.size == other.plans.size && self.saturation == other.saturation
+    }
+
+    /// An upper bound of the score of (short `self`, stored `other`) at every shift of the
+    /// window `[−m_r, m_r] × [−m_c, m_c]`, row-major, plus `margin`. The spectra must
+    /// [`match`](Self::matches).
+    pub fn bounds(&self, other: &Self, m_r: i32, m_c: i32, margin: f64) -> Vec<f64> {
+        debug_assert!(self.matches(other));
+        let plans = &self.plans;
+        let (pr, pc) = plans.size;
+        let len = plans.bins() * pr;
+        let mut product = vec![Complex::new(0.0, 0.0); len];
+        multiply_add(&self.short, &other.stored, &mut product);
+        run(&*plans.cols_inverse, &mut product);
+        let size: f64 = self
+            .short_norms
+            .iter()
+            .zip(&other.stored_norms)
+            .map(|(a, b)| a * b)
+            .sum();
+        let rounding = 4.0 * f64::from(f32::EPSILON) * size + 1e-9 * (1.0 + size);
+        let lift = margin + rounding;
+        let scale = 1.0 / (pr * pc) as f64;
+        let wrap = |d: i32, p: usize| (d + p as i32) as usize % p;
+        let mut row = plans.rows_inverse.make_input_vec();
+        let mut out = plans.rows_inverse.make_output_vec();
+        let mut scratch = plans.rows_inverse.make_scratch_vec();
+        let width = (2 * m_c + 1) as usize;
+        let mut bounds = Vec::with_capacity((2 * m_r + 1) as usize * width);
+        for d_row in -m_r..=m_r {
+            let y = wrap(d_row, pr);
+            for (u, z) in row.iter_mut().enumerate() {
+                *z = product[u * pr + y];
+            }
+            // The row's values are real: the imaginary parts at frequency 0 (and P_c/2) are
+            // rounding noise.
+            row[0].im = 0.0;
+            if pc % 2 == 0 {
+                row[pc / 2].im = 0.0;
+            }
+            plans
+                .rows_inverse
+                .process_with_scratch(&mut row, &mut out, &mut scratch)
+                .expect("buffers planned for this length");
+            bounds.extend((-m_c..=m_c).map(|d_col| out[wrap(d_col, pc)] * scale + lift));
+        }
+        bounds
+    }
+}
+
+/// `product = Σ_k conj(U_k)·V_k`, in `f64`.
+fn multiply_add(short: &Packed, stored: &Packed, product: &mut [Complex<f64>]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: AVX2 and FMA were just detected.
+        unsafe { multiply_add_avx2(short, stored, product) };
+        return;
+    }
+    multiply_add_portable(short, stored, product);
+}
+
+/// [`multiply_add_portable`] compiled for AVX2 and FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn multiply_add_avx2(short: &Packed, stored: &Packed, product: &mut [Complex<f64>]) {
+    multiply_add_portable(short, stored, product);
+}
+
+/// Frequencies summed at once (their sums stay in registers over the components).
+const LANES: usize = 8;
+
+#[inline(always)]
+fn multiply_add_portable(short: &Packed, stored: &Packed, product: &mut [Complex<f64>]) {
+    let step = 2 * COMPONENTS * BLOCK;
+    let blocks = short
+        .data
+        .chunks_exact(step)
+        .zip(stored.data.chunks_exact(step));
+    for ((u, v), out) in blocks.zip(product.chunks_mut(BLOCK)) {
+        for (group, out) in (0..BLOCK).step_by(LANES).zip(out.chunks_mut(LANES)) {
+            let (mut re, mut im) = ([0f64; LANES], [0f64; LANES]);
+            for k in 0..COMPONENTS {
+                let at = 2 * k * BLOCK + group;
+                let (ur, ui) = (&u[at..at + LANES], &u[at + BLOCK..at + BLOCK + LANES]);
+                let (vr, vi) = (&v[at..at + LANES], &v[at + BLOCK..at + BLOCK + LANES]);
+                for i in 0..LANES {
+                    let (ur, ui) = (f64::from(ur[i]), f64::from(ui[i]));
+                    let (vr, vi) = (f64::from(vr[i]), f64::from(vi[i]));
+                    re[i] += ur * vr + ui * vi;
+                    im[i] += ur * vi - ui * vr;
+                }
+            }
+            for ((z, &r), &i) in out.iter_mut().zip(re.iter()).zip(im.iter()) {
+                *z = Complex::new(r, i);
+            }
+        }
+    }
+}
+
+fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// The 2-D transform of a `rows × cols` plane padded to the plans' size.
+fn transform(plans: &Plans, plane: &[f64], rows: usize, cols: usize) -> Vec<Complex<f64>> {
+    let pr = plans.size.0;
+    let bins = plans.bins();
+    let mut input = plans.rows_forward.make_input_vec();
+    let mut output = plans.rows_forward.make_output_vec();
+    let mut scratch = plans.rows_forward.make_scratch_vec();
+    // Column-major: frequency column u, row y at u·P_r + y (rows past the grid stay zero).
+    let mut columns = vec![Complex::new(0.0, 0.0); bins * pr];
+    for (y, line) in plane.chunks_exact(cols).take(rows).enumerate() {
+        input.fill(0.0);
+        input[..cols].copy_from_slice(line);
+        plans
+            .rows_forward
+            .process_with_scratch(&mut input, &mut output, &mut scratch)
+            .expect("buffers planned for this length");
+        for (u, z) in output.iter().enumerate() {
+            columns[u * pr + y] = *z;
+        }
+    }
+    run(&*plans.cols_forward, &mut columns);
+    columns
+}
+
+/// Runs `fft` on every consecutive chunk of its length in `buffer`.
+fn run(fft: &dyn Fft<f64>, buffer: &mut [Complex<f64>]) {
+    let mut scratch = vec![Complex::new(0.0, 0.0); fft.get_inplace_scratch_len()];
+    fft.process_with_scratch(buffer, &mut scratch);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Certainties with saturated cells at ±c, unsaturated ones and prior cells.
+    fn grid(rows: usize, cols: usize, seed: u64) -> Vec<f64> {
+        let c = 2.0f64.tanh();
+        let mut s = seed;
+        (0..rows * cols)
+            .map(|_| {
+                s = s
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                let r = (s >> 33) as f64 / (1u64 << 31) as f64;
+                match (s >> 20) % 8 {
+                    0..=2 => 0.0,
+                    3 | 4 => c,
+                    5 => -c,
+                    _ => (2.0 * r - 1.0) * c * 0.999,
+                }
+            })
+            .collect()
+    }
+
+    fn score(a: &[f64], b: &[f64], rows: usize, cols: usize, dr: i32, dc: i32) -> f64 {
+        let mut s = 0.0;
+        for r in 0..rows as i32 {
+            for c in 0..cols as i32 {
+                let (y, x) = (r + dr, c + dc);
+                if y >= 0 && x >= 0 && y < rows as i32 && x < cols as i32 {
+                    let (p, q) = (
+                        a[(r * cols as i32 + c) as usize],
+                        b[(y * cols as i32 + x) as usize],
+                    );
+                    s += mb_term(p, q);
+                }
+            }
+        }
+        s
+    }
+
+    #[test]
+    fn bounds_every_shift_from_above_and_tightly() {
+        for (rows, cols, m_r, m_c) in [(12, 10, 6, 5), (9, 16, 8, 3), (20, 20, 19, 19)] {
+            for seed in 0..4 {
+                let a = grid(rows, cols, seed);
+                let b = grid(rows, cols, seed + 100);
+                let size = padded_size(rows, cols, m_r as usize, m_c as usize);
+                let sa = Spectra::new(&a, rows, cols, size).unwrap();
+                let sb = Spectra::new(&b, rows, cols, size).unwrap();
+                assert!(sa.matches(&sb));
+                let bounds = sa.bounds(&sb, m_r, m_c, 0.0);
+                let mut i = 0;
+                for dr in -m_r..=m_r {
+                    for dc in -m_c..=m_c {
+                        let exact = score(&a, &b, rows, cols, dr, dc);
+                        let bound = bounds[i];
+                        i += 1;
+                        assert!(
+                            bound >= exact,
+                            "{rows}x{cols} ({dr}, {dc}): {bound} < {exact}"
+                        );
+                        // Only the pairs of unsaturated cells are bounded loosely.
+                        assert!(bound - exact < 0.5 * (rows * cols) as f64 / 8.0 + 1e-3);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn saturated_grids_are_bounded_exactly_up_to_rounding() {
+        let c = 2.0f64.tanh();
+        let (rows, cols) = (16, 16);
+        let a: Vec<f64> = grid(rows, cols, 7)
+            .iter()
+            .map(|&x| if x.abs() == c { x } else { 0.0 })
+            .collect();
+        let b: Vec<f64> = grid(rows, cols, 8)
+            .iter()
+            .map(|&x| if x.abs() == c { x } else { 0.0 })
+            .collect();
+        let size = padded_size(rows, cols, 8, 8);
+        let sa = Spectra::new(&a, rows, cols, size).unwrap();
+        let sb = Spectra::new(&b, rows, cols, size).unwrap();
+        let bounds = sa.bounds(&sb, 8, 8, 0.0);
+        let mut i = 0;
+        for dr in -8..=8 {
+            for dc in -8..=8 {
+                let exact = score(&a, &b, rows, cols, dr, dc);
+                assert!(bounds[i] >= exact && bounds[i] - exact < 1e-2, "{dr} {dc}");
+                i += 1;
+            }
+        }
+    }
+
+    #[test]
+    fn grids_without_a_usable_saturation_have_no_spectra() {
+        assert!(Spectra::new(&[0.0; 12], 3, 4, (6, 8)).is_none());
+        let mut one = vec![0.0; 12];
+        one[5] = 1.0;
+        assert!(Spectra::new(&one, 3, 4, (6, 8)).is_none());
+    }
+}
