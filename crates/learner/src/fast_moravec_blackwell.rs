@@ -17,21 +17,21 @@
 use crate::error::LearnerError;
 use crate::fast_ternary::TernaryGrid;
 use crate::moravec_blackwell::{mb_certainty, mb_term};
-use crate::registration::{
-    Registration, RegistrationWindow, check_same_geometry, overlap, overlap_cells,
-};
+use crate::registration::{Registration, RegistrationWindow, overlap, overlap_cells};
 use crate::shift_tree::{
     LineMax, Need, SetBound, TOP_LEVEL, best_shift_hinted, best_shift_pair_hinted,
 };
 use crate::ternary::DEFAULT_TAU;
-use crate::ternary_search::{Tier, register_ternary_pair};
+use crate::ternary_search::Tier;
 use log2_bound::{CHUNK, TERM_OVER, row_bound};
+pub(crate) use pair_bound::PairBound;
 use placelearn_grid::{EvidenceGrid, GridGeometry};
 use spectra::Spectra;
-use spectral_search::SpectralSearch;
 use std::sync::OnceLock;
 
 mod log2_bound;
+mod pair_bound;
+mod quantized;
 mod spectra;
 mod spectral_search;
 mod upper_poly;
@@ -167,11 +167,6 @@ impl MbGrid {
             .get_or_init(|| Spectra::new(&self.cert, rows, cols, size).map(Box::new))
             .as_deref()
             .filter(|s| s.size() == size)
-    }
-
-    /// The grid prepared for the ternary match (the search's first shift comes from it).
-    pub(crate) fn ternary(&self) -> &TernaryGrid {
-        &self.ternary
     }
 
     /// The geometry of the grid it was prepared from.
@@ -337,16 +332,9 @@ pub fn register_moravec_blackwell(
     stored: &MbGrid,
     window: RegistrationWindow,
 ) -> Result<Registration, LearnerError> {
-    check_same_geometry(&short.geometry, &stored.geometry)?;
-    let search = Search::new(short, stored, window);
-    let (rows, cols) = (search.rows, search.cols);
-    let best = match SpectralSearch::new(&search) {
-        Some(spectral) => best_shift_hinted(&spectral, rows, cols, &[spectral.peak()]),
-        None => {
-            let search = search.with_lines();
-            best_shift_hinted(&search, rows, cols, &hint(short, stored, window))
-        }
-    };
+    let bound = PairBound::checked(short, stored, window)?;
+    let (rows, cols) = bound.window();
+    let best = best_shift_hinted(&bound, rows, cols, &bound.hints());
     Ok(registration(&short.geometry, best))
 }
 
@@ -366,26 +354,10 @@ pub fn register_moravec_blackwell_pair(
     b: &MbGrid,
     window: RegistrationWindow,
 ) -> Result<(Registration, Registration), LearnerError> {
-    check_same_geometry(&a.geometry, &b.geometry)?;
-    let search = Search::new(a, b, window);
-    let (rows, cols) = (search.rows, search.cols);
-    let (ab, ba) = match SpectralSearch::new(&search) {
-        Some(spectral) => best_shift_pair_hinted(&spectral, rows, cols, &[spectral.peak()]),
-        None => {
-            let search = search.with_lines();
-            best_shift_pair_hinted(&search, rows, cols, &hint(a, b, window))
-        }
-    };
+    let bound = PairBound::checked(a, b, window)?;
+    let (rows, cols) = bound.window();
+    let (ab, ba) = best_shift_pair_hinted(&bound, rows, cols, &bound.hints());
     Ok((registration(&a.geometry, ab), registration(&a.geometry, ba)))
-}
-
-/// A shift likely to score well, scored first so that the search starts with a good incumbent
-/// (the result does not depend on it): the ternary match's best shift, found a hundred times
-/// faster; it is most often the Moravec/Blackwell one or near it.
-fn hint(a: &MbGrid, b: &MbGrid, window: RegistrationWindow) -> Vec<(i32, i32)> {
-    register_ternary_pair(&a.ternary, &b.ternary, window)
-        .map(|(r, _)| vec![(r.shift_rows, r.shift_cols)])
-        .unwrap_or_default()
 }
 
 /// The registration of a search's best `(score, d_row, d_col)`.
@@ -417,21 +389,6 @@ pub(crate) struct Search<'a> {
 }
 
 impl<'a> Search<'a> {
-    /// The window's row and column shifts, inclusive.
-    pub(crate) fn window(&self) -> ((i32, i32), (i32, i32)) {
-        (self.rows, self.cols)
-    }
-
-    /// The bounds of `(a, b)` for a search of the window (errors when the geometries differ).
-    pub(crate) fn checked(
-        a: &'a MbGrid,
-        b: &'a MbGrid,
-        window: RegistrationWindow,
-    ) -> Result<Self, LearnerError> {
-        check_same_geometry(&a.geometry, &b.geometry)?;
-        Ok(Self::new(a, b, window).with_lines())
-    }
-
     /// The search with per-line bounds, which prune sets of shifts of little overlap.
     fn with_lines(mut self) -> Self {
         let (mr, mc) = (self.rows.1, self.cols.1);

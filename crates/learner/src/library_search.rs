@@ -75,7 +75,7 @@ pub fn nearest_case(
             |_| f64::INFINITY,
             |stored| match stored {
                 PreparedGrid::MoravecBlackwell(b) => {
-                    fast_moravec_blackwell::Search::checked(a, b, window)
+                    fast_moravec_blackwell::PairBound::checked(a, b, window)
                 }
                 other => Err(metric.mismatch(short, other)),
             },

@@ -10,14 +10,14 @@
 //! the fast path's result equals the reference's bit for bit: it runs the base-2 branch and
 //! bound with each set's bound raised by `c₂` times the set's largest overlap.
 
+use crate::CellMatch;
 use crate::error::LearnerError;
-use crate::fast_moravec_blackwell::{MbGrid, Search};
+use crate::fast_moravec_blackwell::{MbGrid, PairBound};
 use crate::moravec_blackwell::MoravecBlackwellMatch;
 use crate::registration::{
     Registration, RegistrationWindow, check_same_geometry, overlap, overlap_cells,
 };
 use crate::shift_tree::{Need, SetBound, best_shift_pair_hinted};
-use crate::{CellMatch, register_ternary_pair};
 use placelearn_grid::{EvidenceGrid, GridGeometry};
 
 /// The base of the Moravec/Blackwell logarithm: in files `"2"` (the default), `"e"` or `"10"`
@@ -115,7 +115,7 @@ pub fn register_moravec_blackwell_base_naive(
 
 /// The base-2 search's bounds turned into base `b`'s: `c₁·bound + c₂·(largest overlap)`.
 struct BasedSearch<'s, 'a> {
-    inner: &'s Search<'a>,
+    inner: &'s PairBound<'a>,
     c1: f64,
     c2: f64,
     geometry: GridGeometry,
@@ -174,7 +174,7 @@ pub fn register_moravec_blackwell_base_pair(
     if base == MbLogBase::Two {
         return crate::register_moravec_blackwell_pair(a, b, window);
     }
-    let search = Search::checked(a, b, window)?;
+    let search = PairBound::checked(a, b, window)?;
     let (c1, c2) = base.coefficients();
     let based = BasedSearch {
         inner: &search,
@@ -182,9 +182,8 @@ pub fn register_moravec_blackwell_base_pair(
         c2,
         geometry: *a.geometry(),
     };
-    let hint: Vec<(i32, i32)> = register_ternary_pair(a.ternary(), b.ternary(), window)
-        .map(|(r, _)| vec![(r.shift_rows, r.shift_cols), (0, 0)])
-        .unwrap_or_default();
+    let mut hint = search.hints();
+    hint.push((0, 0));
     let (rows, cols) = search.window();
     let (ab, ba) = best_shift_pair_hinted(&based, rows, cols, &hint);
     let reg = |(score, d_row, d_col): (f64, i32, i32)| Registration {

@@ -13,12 +13,14 @@
 //!
 //! The sum of these [`COMPONENTS`] correlations is therefore at least the score at every shift;
 //! it is exact for every pair of cells but those both unsaturated (6% of the pairs). Each grid
-//! keeps the spectra of its components in both roles (short-term and stored), rounded to `f32`;
-//! a pair multiplies and adds them in `f64` and inverts once. The rounding of the spectra is the
-//! only error that is not negligible: at most `ε₃₂·|U|·|V|` per frequency and component, hence at
-//! most `ε₃₂ · Σ_k ‖u_k‖₂·‖v_k‖₂` at any shift (Cauchy–Schwarz and Parseval), and the bound
-//! adds four times that.
+//! keeps the spectra of its components in both roles (short-term and stored), quantized to 16
+//! bits (`quantized.rs`); a pair multiplies and adds them exactly, scales in `f64`, and inverts
+//! once in `f64`. The quantization is the only error that is not negligible, and the bound adds
+//! more than it can take away (from norms of each spectrum and of its quantization error; 0.1
+//! to 0.3 on the project's grids). A bound `10⁻⁹·(1 + Σ_k ‖u_k‖₂·‖v_k‖₂)` covers the rounding of
+//! the transforms in `f64`.
 
+use super::quantized::Quantized;
 use super::upper_poly::{DEGREE, UpperPoly};
 use crate::baselines::fft_correlation::smooth_size;
 use crate::moravec_blackwell::mb_term;
@@ -77,42 +79,14 @@ pub(super) fn padded_size(rows: usize, cols: usize, m_r: usize, m_c: usize) -> (
     (smooth_size(rows + m_r), smooth_size(cols + m_c))
 }
 
-/// Frequencies per block of [`Packed`] (a block's sums stay in the first-level cache).
-const BLOCK: usize = 8;
-
-/// The spectra of all components in one role, rounded to `f32` and packed so that a pair reads
-/// one stream per role: frequency `f` (column `u`, row `v`: `f = u·P_r + v`) of component `k` has
-/// its real part at `(f / BLOCK)·2·COMPONENTS·BLOCK + 2k·BLOCK + f % BLOCK`, its imaginary part
-/// `BLOCK` further.
-#[derive(Debug, Clone, PartialEq)]
-struct Packed {
-    data: Vec<f32>,
-}
-
-impl Packed {
-    /// Packs the spectra of the components (each `len` frequencies).
-    fn new(spectra: &[Vec<Complex<f64>>], len: usize) -> Self {
-        let blocks = len.div_ceil(BLOCK);
-        let mut data = vec![0f32; blocks * 2 * COMPONENTS * BLOCK];
-        for (k, spectrum) in spectra.iter().enumerate() {
-            for (f, z) in spectrum.iter().enumerate() {
-                let at = (f / BLOCK) * 2 * COMPONENTS * BLOCK + 2 * k * BLOCK + f % BLOCK;
-                data[at] = z.re as f32;
-                data[at + BLOCK] = z.im as f32;
-            }
-        }
-        Self { data }
-    }
-}
-
 /// One grid's components in both roles, transformed for one padded size.
 #[derive(Debug, Clone)]
 pub(super) struct Spectra {
     plans: Arc<Plans>,
     /// The saturation `c` the components were split at.
     saturation: f64,
-    short: Packed,
-    stored: Packed,
+    short: Quantized,
+    stored: Quantized,
     /// `‖u_k‖₂` and `‖v_k‖₂` of the components (for the rounding bound).
     short_norms: [f64; COMPONENTS],
     stored_norms: [f64; COMPONENTS],
@@ -169,7 +143,7 @@ impl Spectra {
             stored.push(transform(&plans, &v, rows, cols));
         }
         let len = plans.bins() * plans.size.0;
-        let (short, stored) = (Packed::new(&short, len), Packed::new(&stored, len));
+        let (short, stored) = (Quantized::new(&short, len), Quantized::new(&stored, len));
         Some(Self {
             plans,
             saturation,
@@ -187,7 +161,7 @@ impl Spectra {
 
     /// Bytes held on the heap.
     pub fn heap_bytes(&self) -> usize {
-        (self.short.data.len() + self.stored.data.len()) * std::mem::size_of::<f32>()
+        self.short.heap_bytes() + self.stored.heap_bytes()
     }
 
     /// Whether `self` (short-term) and `other` (stored) can be correlated: the same padded size
@@ -205,7 +179,7 @@ impl Spectra {
         let (pr, pc) = plans.size;
         let len = plans.bins() * pr;
         let mut product = vec![Complex::new(0.0, 0.0); len];
-        multiply_add(&self.short, &other.stored, &mut product);
+        Quantized::multiply_add(&self.short, &other.stored, &mut product);
         run(&*plans.cols_inverse, &mut product);
         let size: f64 = self
             .short_norms
@@ -213,7 +187,8 @@ impl Spectra {
             .zip(&other.stored_norms)
             .map(|(a, b)| a * b)
             .sum();
-        let rounding = 4.0 * f64::from(f32::EPSILON) * size + 1e-9 * (1.0 + size);
+        let rounding =
+            Quantized::error_bound(&self.short, &other.stored, pr * pc) + 1e-9 * (1.0 + size);
         let lift = margin + rounding;
         let scale = 1.0 / (pr * pc) as f64;
         let wrap = |d: i32, p: usize| (d + p as i32) as usize % p;
@@ -237,58 +212,11 @@ impl Spectra {
                 .rows_inverse
                 .process_with_scratch(&mut row, &mut out, &mut scratch)
                 .expect("buffers planned for this length");
-            bounds.extend((-m_c..=m_c).map(|d_col| out[wrap(d_col, pc)] * scale + lift));
+            // Column shifts −m_c..0 wrap to the end of the row, 0..=m_c are its start.
+            let (left, right) = (&out[pc - m_c as usize..], &out[..=m_c as usize]);
+            bounds.extend(left.iter().chain(right).map(|&v| v * scale + lift));
         }
         bounds
-    }
-}
-
-/// `product = Σ_k conj(U_k)·V_k`, in `f64`.
-fn multiply_add(short: &Packed, stored: &Packed, product: &mut [Complex<f64>]) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-        // SAFETY: AVX2 and FMA were just detected.
-        unsafe { multiply_add_avx2(short, stored, product) };
-        return;
-    }
-    multiply_add_portable(short, stored, product);
-}
-
-/// [`multiply_add_portable`] compiled for AVX2 and FMA.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-fn multiply_add_avx2(short: &Packed, stored: &Packed, product: &mut [Complex<f64>]) {
-    multiply_add_portable(short, stored, product);
-}
-
-/// Frequencies summed at once (their sums stay in registers over the components).
-const LANES: usize = 8;
-
-#[inline(always)]
-fn multiply_add_portable(short: &Packed, stored: &Packed, product: &mut [Complex<f64>]) {
-    let step = 2 * COMPONENTS * BLOCK;
-    let blocks = short
-        .data
-        .chunks_exact(step)
-        .zip(stored.data.chunks_exact(step));
-    for ((u, v), out) in blocks.zip(product.chunks_mut(BLOCK)) {
-        for (group, out) in (0..BLOCK).step_by(LANES).zip(out.chunks_mut(LANES)) {
-            let (mut re, mut im) = ([0f64; LANES], [0f64; LANES]);
-            for k in 0..COMPONENTS {
-                let at = 2 * k * BLOCK + group;
-                let (ur, ui) = (&u[at..at + LANES], &u[at + BLOCK..at + BLOCK + LANES]);
-                let (vr, vi) = (&v[at..at + LANES], &v[at + BLOCK..at + BLOCK + LANES]);
-                for i in 0..LANES {
-                    let (ur, ui) = (f64::from(ur[i]), f64::from(ui[i]));
-                    let (vr, vi) = (f64::from(vr[i]), f64::from(vi[i]));
-                    re[i] += ur * vr + ui * vi;
-                    im[i] += ur * vi - ui * vr;
-                }
-            }
-            for ((z, &r), &i) in out.iter_mut().zip(re.iter()).zip(im.iter()) {
-                *z = Complex::new(r, i);
-            }
-        }
     }
 }
 
@@ -397,7 +325,7 @@ mod tests {
     }
 
     #[test]
-    fn saturated_grids_are_bounded_exactly_up_to_rounding() {
+    fn saturated_grids_are_bounded_exactly_up_to_the_quantization() {
         let c = 2.0f64.tanh();
         let (rows, cols) = (16, 16);
         let a: Vec<f64> = grid(rows, cols, 7)
@@ -416,7 +344,11 @@ mod tests {
         for dr in -8..=8 {
             for dc in -8..=8 {
                 let exact = score(&a, &b, rows, cols, dr, dc);
-                assert!(bounds[i] >= exact && bounds[i] - exact < 1e-2, "{dr} {dc}");
+                let over = bounds[i] - exact;
+                assert!(
+                    over >= 0.0 && over < 2e-2 * exact.abs().max(1.0),
+                    "{dr} {dc}: {over}"
+                );
                 i += 1;
             }
         }

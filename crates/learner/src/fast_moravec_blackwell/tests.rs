@@ -194,8 +194,8 @@ fn the_spectral_search_serves_grids_of_one_saturation_and_equals_naive() {
             RegistrationWindow::new(20, 17),
         ] {
             let (a, b) = (MbGrid::new(&ga), MbGrid::new(&gb));
-            let search = Search::new(&a, &b, w);
-            assert_eq!(SpectralSearch::new(&search).is_some(), spectral, "{w:?}");
+            let bound = PairBound::checked(&a, &b, w).unwrap();
+            assert_eq!(matches!(bound, PairBound::Spectral(_)), spectral, "{w:?}");
             let naive_ab = register_naive(&ga, &gb, &MoravecBlackwellMatch, w).unwrap();
             let naive_ba = register_naive(&gb, &ga, &MoravecBlackwellMatch, w).unwrap();
             assert_eq!(register_moravec_blackwell(&a, &b, w).unwrap(), naive_ab);
@@ -226,8 +226,14 @@ fn another_window_falls_back_to_the_per_cell_search() {
         RegistrationWindow::new(3, 3),
         RegistrationWindow::new(15, 15),
     );
-    assert!(SpectralSearch::new(&Search::new(&a, &b, small)).is_some());
-    assert!(SpectralSearch::new(&Search::new(&a, &b, large)).is_none());
+    let spectral = |w| {
+        matches!(
+            PairBound::checked(&a, &b, w).unwrap(),
+            PairBound::Spectral(_)
+        )
+    };
+    assert!(spectral(small));
+    assert!(!spectral(large));
     for w in [small, large] {
         let naive = register_naive(&ga, &gb, &MoravecBlackwellMatch, w).unwrap();
         assert_eq!(register_moravec_blackwell(&a, &b, w).unwrap(), naive);
