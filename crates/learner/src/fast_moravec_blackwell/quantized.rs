@@ -49,16 +49,20 @@ impl Quantized {
                     .fold(0.0f64, |m, z| m.max(z.re.abs()).max(z.im.abs()));
                 let scale = (top / LEVELS) as f32;
                 scales[g * COMPONENTS + k] = scale;
-                let at = (g * COMPONENTS + k) * 2 * GROUP;
-                for (i, z) in group.iter().enumerate() {
-                    let (re, im) = (quantize(z.re, scale), quantize(z.im, scale));
-                    values[at + 2 * i] = re;
-                    values[at + 2 * i + 1] = im;
-                    let s = f64::from(scale);
+                let s = f64::from(scale);
+                let inverse = if scale == 0.0 { 0.0 } else { 1.0 / s };
+                let out = &mut values[(g * COMPONENTS + k) * 2 * GROUP..][..2 * GROUP];
+                let (mut group_norm, mut group_error) = (0.0, 0.0);
+                for (z, pair) in group.iter().zip(out.chunks_exact_mut(2)) {
+                    let (re, im) = (quantize(z.re * inverse), quantize(z.im * inverse));
+                    pair[0] = re;
+                    pair[1] = im;
                     let (dr, di) = (z.re - f64::from(re) * s, z.im - f64::from(im) * s);
-                    norm += z.norm_sqr();
-                    error += dr * dr + di * di;
+                    group_norm += z.norm_sqr();
+                    group_error += dr * dr + di * di;
                 }
+                norm += group_norm;
+                error += group_error;
             }
             norms[k] = norm.sqrt();
             errors[k] = error.sqrt();
@@ -103,12 +107,11 @@ impl Quantized {
     }
 }
 
-/// `v / scale` rounded to the nearest integer, within `±LEVELS` (0 for a zero scale).
-fn quantize(v: f64, scale: f32) -> i16 {
-    if scale == 0.0 {
-        return 0;
-    }
-    (v / f64::from(scale)).round().clamp(-LEVELS, LEVELS) as i16
+/// `x` rounded to the nearest integer, half away from zero, within `±LEVELS`. Any rounding
+/// would do (the error is measured from the value kept); this one needs no call.
+fn quantize(x: f64) -> i16 {
+    // `as` truncates toward zero; adding half of x's sign first rounds.
+    (x + 0.5f64.copysign(x)).clamp(-LEVELS, LEVELS) as i16
 }
 
 /// [`multiply_add_portable`] with AVX2 intrinsics, bit for bit: the two integer dot products

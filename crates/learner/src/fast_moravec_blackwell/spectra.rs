@@ -29,6 +29,11 @@ use rustfft::num_complex::Complex;
 use rustfft::{Fft, FftPlanner};
 use std::sync::{Arc, Mutex};
 
+/// Largest share of a grid's cells off the prior that may be unsaturated for it to have
+/// spectra: pairs of unsaturated cells are bounded loosely, and past it the per-cell search is
+/// faster (grids of few ring scans, whose cells rarely reach the clamp, are 90% unsaturated).
+const MAX_UNSATURATED: f64 = 0.5;
+
 /// Correlations summed by the bound.
 pub(super) const COMPONENTS: usize = 4 + DEGREE + 1;
 
@@ -103,13 +108,19 @@ impl PartialEq for Spectra {
 
 impl Spectra {
     /// The spectra of the grid whose row-major certainties (exactly 0 at the prior) are `cert`,
-    /// `rows × cols`, for the padded `size`; `None` when the grid has no cell off the prior or
-    /// its saturation leaves no upper polynomial (|c| must be below 1).
+    /// `rows × cols`, for the padded `size`; `None` when the grid has no cell off the prior, its
+    /// saturation leaves no upper polynomial (|c| must be below 1), or more than
+    /// [`MAX_UNSATURATED`] of its cells off the prior are unsaturated.
     pub fn new(cert: &[f64], rows: usize, cols: usize, size: (usize, usize)) -> Option<Self> {
         let saturation = cert.iter().fold(0.0f64, |m, &c| m.max(c.abs()));
         let poly = UpperPoly::shared(saturation * saturation)?;
         let c = saturation;
         let unsaturated = |a: f64| a != 0.0 && a.abs() != c;
+        let known = cert.iter().filter(|&&x| x != 0.0).count();
+        let loose = cert.iter().filter(|&&x| unsaturated(x)).count();
+        if loose as f64 > MAX_UNSATURATED * known as f64 {
+            return None;
+        }
         let short_of = |k: usize, a: f64| -> f64 {
             match k {
                 0 => f64::from(u8::from(a == c)),
@@ -257,6 +268,7 @@ fn run(fft: &dyn Fft<f64>, buffer: &mut [Complex<f64>]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
 
     /// Certainties with saturated cells at ±c, unsaturated ones and prior cells.
     fn grid(rows: usize, cols: usize, seed: u64) -> Vec<f64> {
@@ -295,30 +307,79 @@ mod tests {
         s
     }
 
-    #[test]
-    fn bounds_every_shift_from_above_and_tightly() {
-        for (rows, cols, m_r, m_c) in [(12, 10, 6, 5), (9, 16, 8, 3), (20, 20, 19, 19)] {
-            for seed in 0..4 {
-                let a = grid(rows, cols, seed);
-                let b = grid(rows, cols, seed + 100);
-                let size = padded_size(rows, cols, m_r as usize, m_c as usize);
-                let sa = Spectra::new(&a, rows, cols, size).unwrap();
-                let sb = Spectra::new(&b, rows, cols, size).unwrap();
-                assert!(sa.matches(&sb));
-                let bounds = sa.bounds(&sb, m_r, m_c, 0.0);
-                let mut i = 0;
-                for dr in -m_r..=m_r {
-                    for dc in -m_c..=m_c {
-                        let exact = score(&a, &b, rows, cols, dr, dc);
-                        let bound = bounds[i];
-                        i += 1;
-                        assert!(
-                            bound >= exact,
-                            "{rows}x{cols} ({dr}, {dc}): {bound} < {exact}"
-                        );
-                        // Only the pairs of unsaturated cells are bounded loosely.
-                        assert!(bound - exact < 0.5 * (rows * cols) as f64 / 8.0 + 1e-3);
+    /// Certainties at saturation `c` (either sign), below it, or at the prior.
+    fn cells(c: f64, n: usize) -> impl Strategy<Value = Vec<f64>> {
+        let cell = prop_oneof![
+            3 => Just(0.0),
+            3 => Just(c),
+            2 => Just(-c),
+            2 => (-0.999_999f64..0.999_999).prop_map(move |t| t * c),
+        ];
+        prop::collection::vec(cell, n)
+    }
+
+    fn pair() -> impl Strategy<Value = (usize, usize, i32, i32, f64, Vec<f64>, Vec<f64>)> {
+        let saturation = prop_oneof![
+            Just(2.0f64.tanh()),
+            Just(4.5f64.tanh()),
+            Just(crate::moravec_blackwell::MB_MAX_CERTAINTY),
+            0.05f64..0.99,
+        ];
+        (1usize..=14, 1usize..=14, saturation).prop_flat_map(|(rows, cols, c)| {
+            (
+                Just(rows),
+                Just(cols),
+                0..rows as i32,
+                0..cols as i32,
+                Just(c),
+                cells(c, rows * cols),
+                cells(c, rows * cols),
+            )
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// The bound is above the score at every shift, and above it by no more than the
+        /// polynomial's excess for each overlapping pair of unsaturated cells plus the
+        /// quantization's bound: every other pair is counted exactly.
+        #[test]
+        fn bounds_every_shift_from_above_and_tightly(
+            (rows, cols, m_r, m_c, c, a, b) in pair()
+        ) {
+            prop_assume!(a.contains(&c) || a.contains(&-c));
+            prop_assume!(b.contains(&c) || b.contains(&-c));
+            let size = padded_size(rows, cols, m_r as usize, m_c as usize);
+            let (sa, sb) = (Spectra::new(&a, rows, cols, size), Spectra::new(&b, rows, cols, size));
+            // Grids mostly unsaturated have none (tested below).
+            prop_assume!(sa.is_some() && sb.is_some());
+            let (sa, sb) = (sa.unwrap(), sb.unwrap());
+            prop_assert!(sa.matches(&sb));
+            let excess = UpperPoly::shared(c * c).unwrap().excess;
+            let quantization = Quantized::error_bound(&sa.short, &sb.stored, size.0 * size.1);
+            let bounds = sa.bounds(&sb, m_r, m_c, 0.0);
+            let unsaturated = |x: f64| x != 0.0 && x.abs() != c;
+            let mut i = 0;
+            for dr in -m_r..=m_r {
+                for dc in -m_c..=m_c {
+                    let exact = score(&a, &b, rows, cols, dr, dc);
+                    let mut loose = 0;
+                    for r in 0..rows as i32 {
+                        for col in 0..cols as i32 {
+                            let (y, x) = (r + dr, col + dc);
+                            if y >= 0 && x >= 0 && y < rows as i32 && x < cols as i32 {
+                                let p = a[(r * cols as i32 + col) as usize];
+                                let q = b[(y * cols as i32 + x) as usize];
+                                loose += usize::from(unsaturated(p) && unsaturated(q));
+                            }
+                        }
                     }
+                    let bound = bounds[i];
+                    i += 1;
+                    prop_assert!(bound >= exact, "({dr}, {dc}): {bound} < {exact}");
+                    let most = excess * loose as f64 + 2.0 * quantization + 1e-3;
+                    prop_assert!(bound - exact <= most, "({dr}, {dc}): {bound} − {exact} > {most}");
                 }
             }
         }
@@ -360,5 +421,10 @@ mod tests {
         let mut one = vec![0.0; 12];
         one[5] = 1.0;
         assert!(Spectra::new(&one, 3, 4, (6, 8)).is_none());
+        // Half the known cells unsaturated is the most allowed.
+        let half = [0.9, -0.9, 0.5, -0.2, 0.0, 0.0];
+        assert!(Spectra::new(&half, 2, 3, (4, 6)).is_some());
+        let more = [0.9, -0.9, 0.5, -0.2, 0.3, 0.0];
+        assert!(Spectra::new(&more, 2, 3, (4, 6)).is_none());
     }
 }

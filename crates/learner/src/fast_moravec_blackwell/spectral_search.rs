@@ -8,17 +8,26 @@ use super::Search;
 use super::spectra::padded_size;
 use crate::shift_tree::{Need, SetBound};
 
+/// Most shifts whose bound may reach the score of the shift of the largest bound. Past it the
+/// spectral bound is too loose to pay (grids with few saturated cells, or a saturation so near 1
+/// that the polynomial is loose): each such shift costs a per-cell bound, and the per-cell
+/// search of the whole window costs about five hundred.
+const LOOSE_SHIFTS: usize = 256;
+
 /// The spectral bounds of one pair over the window.
 pub(crate) struct SpectralSearch<'a> {
     search: Search<'a>,
     /// The bound of every shift of the window, row-major, `width` shifts a row.
     bounds: Vec<f64>,
     width: usize,
+    /// The shift of the largest bound (the first in row-major order) and its exact score.
+    peak: (i32, i32, f64),
 }
 
 impl<'a> SpectralSearch<'a> {
     /// The spectral bounds of `search`'s pair, if both grids have spectra that match for its
-    /// window (else the search is handed back).
+    /// window and the bounds are tight enough to pay (else the search is handed back): at most
+    /// [`LOOSE_SHIFTS`] shifts may reach the exact score of the shift of the largest bound.
     pub fn new(search: Search<'a>) -> Result<Self, Search<'a>> {
         let g = search.a.geometry;
         let (m_r, m_c) = (search.rows.1, search.cols.1);
@@ -27,10 +36,33 @@ impl<'a> SpectralSearch<'a> {
             (Some(a), Some(b)) if a.matches(b) => a.bounds(b, m_r, m_c, search.margin),
             _ => return Err(search),
         };
+        let width = (2 * m_c + 1) as usize;
+        let mut best = 0;
+        for (i, &bound) in bounds.iter().enumerate() {
+            if bound > bounds[best] {
+                best = i;
+            }
+        }
+        let (r, c) = (
+            search.rows.0 + (best / width) as i32,
+            search.cols.0 + (best % width) as i32,
+        );
+        let anything = Need {
+            score: f64::NEG_INFINITY,
+            strict: false,
+        };
+        let score = search
+            .exact(i64::from(r), i64::from(c), anything)
+            .expect("nothing is hopeless against −∞");
+        let loose = bounds.iter().filter(|&&b| b >= score).count();
+        if loose > LOOSE_SHIFTS {
+            return Err(search);
+        }
         Ok(Self {
             search,
             bounds,
-            width: (2 * m_c + 1) as usize,
+            width,
+            peak: (r, c, score),
         })
     }
 
@@ -42,16 +74,7 @@ impl<'a> SpectralSearch<'a> {
     /// The shift of the largest bound (the first of them in row-major order): scored first,
     /// it most often is the best shift.
     pub fn peak(&self) -> (i32, i32) {
-        let mut best = 0;
-        for (i, &bound) in self.bounds.iter().enumerate() {
-            if bound > self.bounds[best] {
-                best = i;
-            }
-        }
-        (
-            self.search.rows.0 + (best / self.width) as i32,
-            self.search.cols.0 + (best % self.width) as i32,
-        )
+        (self.peak.0, self.peak.1)
     }
 
     /// The largest bound of the shifts `[r0, r0 + side) × [c0, c0 + side)` in the window.
@@ -83,6 +106,11 @@ impl SetBound for SpectralSearch<'_> {
         }
         if level > 0 {
             return Some(bound);
+        }
+        if (r0, c0) == (self.peak.0, self.peak.1) {
+            // Scored already; hopeless exactly when its exact sum would have said so.
+            let score = self.peak.2;
+            return (!need.hopeless(score)).then_some(score);
         }
         self.search.bound(r0, c0, 0, need)
     }
