@@ -83,6 +83,10 @@ fn per_pair(c: &mut Criterion) {
         group.bench_function(format!("fast/{name}"), |bench| {
             bench.iter(|| metric.register(black_box(&pa), black_box(&pb), window))
         });
+        // Both directions by one search (the score matrix's way).
+        group.bench_function(format!("pair/{name}"), |bench| {
+            bench.iter(|| metric.register_pair(black_box(&pa), black_box(&pb), window))
+        });
     }
     group.finish();
 }

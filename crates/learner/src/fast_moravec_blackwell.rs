@@ -6,8 +6,15 @@
 //! cell (cells outside the grid count as 0).
 //!
 //! An exact score visits only cells off the prior in both grids, in the naive loop's row-major
-//! order, so the sum is bit for bit the naive one (a skipped term is exactly 0). The branch and
-//! bound over shifts (`shift_tree.rs`) gets its bounds from one fact: the term
+//! order, so the sum is bit for bit the naive one (a skipped term is exactly 0).
+//!
+//! The branch and bound over shifts (`shift_tree.rs`) takes its bounds from one of two sources
+//! (`pair_bound.rs`). Most pairs have a **spectral bound** of every shift at once
+//! (`spectra.rs`, `quantized.rs`, `upper_poly.rs`, `spectral_search.rs`): exact for every pair
+//! of cells one of which is at the grid's saturation, an upper polynomial for the others, from
+//! one inverse FFT per pair; only one to a few shifts per pair then reach an exact sum. Where
+//! that bound would be loose, or the grids' saturations differ, the **per-cell bound** serves.
+//! It rests on one fact: the term
 //! `f(x) = log2(1 + x)`, `x = a·b`, is increasing in `b` for `a > 0` (decreasing for `a < 0`), so
 //! over a set of shifts a cell does at best `f(a · windowmax)` (or `f(a · windowmin)`). That
 //! upper bound is computed in `f32`, eight cells per vector instruction, by an upper bound of
@@ -48,8 +55,9 @@ const TERM_MAX: f64 = 25.0;
 /// A grid prepared for Moravec/Blackwell registration: certainties, the cells off the prior, the
 /// certainties as dense `f32` rows, and the largest and smallest certainty of every square
 /// window of side 2, 4, 8 and 16 (about 50 bytes per cell of the grid padded by 16 rows and
-/// columns: 300 KB for a 64 × 64 grid), and the grid prepared for the ternary match, whose
-/// registration gives the search its first shift.
+/// columns: 300 KB for a 64 × 64 grid), the grid prepared for the ternary match, whose
+/// registration gives the per-cell search its first shift, and, made on first use, the spectra
+/// of the spectral bound (338 KB for a 64 × 64 grid and a ±32 window).
 #[derive(Debug, Clone, PartialEq)]
 pub struct MbGrid {
     geometry: GridGeometry,
@@ -321,10 +329,11 @@ fn line_bounds(m: i32, a: &[f64], b: &[f64]) -> Vec<f64> {
 ///
 /// Exact scores visit only cells off the prior in both grids, in the naive loop's order (so the
 /// sums are bit for bit the naive ones). The same branch and bound as
-/// [`register_ternary`](crate::register_ternary) prunes sets of shifts: the term is monotone in
-/// the stored certainty, so a cell does at best its term against the window's extreme, bounded
-/// from above in `f32` eight cells at a time by a logarithm of known error; every bound carries
-/// a margin above any rounding error of the sums.
+/// [`register_ternary`](crate::register_ternary) prunes sets of shifts, by the spectral bound
+/// of every shift (one inverse FFT; see the module doc) where it applies, else by the per-cell
+/// bound: the term is monotone in the stored certainty, so a cell does at best its term against
+/// the window's extreme, bounded from above in `f32` eight cells at a time by a logarithm of
+/// known error. Every bound carries a margin above any rounding error of the sums.
 ///
 /// Errors when the grids differ in geometry.
 pub fn register_moravec_blackwell(
