@@ -287,7 +287,7 @@ impl TernaryCorrelator {
 }
 
 /// Runs `fft` on every consecutive chunk of its length in `buffer`.
-fn process(fft: &dyn Fft<f64>, buffer: &mut [Complex<f64>]) {
+pub(crate) fn process(fft: &dyn Fft<f64>, buffer: &mut [Complex<f64>]) {
     if buffer.is_empty() {
         return;
     }

@@ -22,7 +22,7 @@
 
 use super::quantized::Quantized;
 use super::upper_poly::{DEGREE, UpperPoly};
-use crate::baselines::fft_correlation::smooth_size;
+use crate::baselines::fft_correlation::{process, smooth_size};
 use crate::moravec_blackwell::mb_term;
 use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
 use rustfft::num_complex::Complex;
@@ -191,7 +191,7 @@ impl Spectra {
         let len = plans.bins() * pr;
         let mut product = vec![Complex::new(0.0, 0.0); len];
         Quantized::multiply_add(&self.short, &other.stored, &mut product);
-        run(&*plans.cols_inverse, &mut product);
+        process(&*plans.cols_inverse, &mut product);
         let size: f64 = self
             .short_norms
             .iter()
@@ -255,14 +255,8 @@ fn transform(plans: &Plans, plane: &[f64], rows: usize, cols: usize) -> Vec<Comp
             columns[u * pr + y] = *z;
         }
     }
-    run(&*plans.cols_forward, &mut columns);
+    process(&*plans.cols_forward, &mut columns);
     columns
-}
-
-/// Runs `fft` on every consecutive chunk of its length in `buffer`.
-fn run(fft: &dyn Fft<f64>, buffer: &mut [Complex<f64>]) {
-    let mut scratch = vec![Complex::new(0.0, 0.0); fft.get_inplace_scratch_len()];
-    fft.process_with_scratch(buffer, &mut scratch);
 }
 
 #[cfg(test)]
@@ -305,6 +299,30 @@ mod tests {
             }
         }
         s
+    }
+
+    /// Overlapping pairs of cells at shift `(dr, dc)` that are both off the prior and below the
+    /// saturation `c`: the only pairs the bound counts loosely.
+    fn unsaturated_pairs(
+        a: &[f64],
+        b: &[f64],
+        (rows, cols): (usize, usize),
+        (dr, dc): (i32, i32),
+        c: f64,
+    ) -> usize {
+        let unsaturated = |x: f64| x != 0.0 && x.abs() != c;
+        let mut pairs = 0;
+        for r in 0..rows as i32 {
+            for col in 0..cols as i32 {
+                let (y, x) = (r + dr, col + dc);
+                if y >= 0 && x >= 0 && y < rows as i32 && x < cols as i32 {
+                    let p = a[(r * cols as i32 + col) as usize];
+                    let q = b[(y * cols as i32 + x) as usize];
+                    pairs += usize::from(unsaturated(p) && unsaturated(q));
+                }
+            }
+        }
+        pairs
     }
 
     /// Certainties at saturation `c` (either sign), below it, or at the prior.
@@ -359,22 +377,11 @@ mod tests {
             let excess = UpperPoly::shared(c * c).unwrap().excess;
             let quantization = Quantized::error_bound(&sa.short, &sb.stored, size.0 * size.1);
             let bounds = sa.bounds(&sb, m_r, m_c, 0.0);
-            let unsaturated = |x: f64| x != 0.0 && x.abs() != c;
             let mut i = 0;
             for dr in -m_r..=m_r {
                 for dc in -m_c..=m_c {
                     let exact = score(&a, &b, rows, cols, dr, dc);
-                    let mut loose = 0;
-                    for r in 0..rows as i32 {
-                        for col in 0..cols as i32 {
-                            let (y, x) = (r + dr, col + dc);
-                            if y >= 0 && x >= 0 && y < rows as i32 && x < cols as i32 {
-                                let p = a[(r * cols as i32 + col) as usize];
-                                let q = b[(y * cols as i32 + x) as usize];
-                                loose += usize::from(unsaturated(p) && unsaturated(q));
-                            }
-                        }
-                    }
+                    let loose = unsaturated_pairs(&a, &b, (rows, cols), (dr, dc), c);
                     let bound = bounds[i];
                     i += 1;
                     prop_assert!(bound >= exact, "({dr}, {dc}): {bound} < {exact}");
@@ -411,6 +418,36 @@ mod tests {
                     "{dr} {dc}: {over}"
                 );
                 i += 1;
+            }
+        }
+    }
+
+    /// Odd and tiny transform sizes (a real transform of odd length has no Nyquist bin), and
+    /// windows of no shift.
+    #[test]
+    fn tiny_and_odd_sizes_are_bounded_from_above() {
+        let c = 2.0f64.tanh();
+        for (rows, cols, m_r, m_c) in [(1, 3, 0, 0), (3, 1, 0, 0), (1, 3, 0, 2), (3, 5, 2, 4)] {
+            let a: Vec<f64> = (0..rows * cols)
+                .map(|i| [c, -c, 0.3 * c, c, 0.0][i % 5])
+                .collect();
+            let b: Vec<f64> = (0..rows * cols)
+                .map(|i| [-c, c, c, -0.6 * c, c][i % 5])
+                .collect();
+            let size = padded_size(rows, cols, m_r as usize, m_c as usize);
+            let sa = Spectra::new(&a, rows, cols, size).unwrap();
+            let sb = Spectra::new(&b, rows, cols, size).unwrap();
+            let bounds = sa.bounds(&sb, m_r, m_c, 0.0);
+            let mut i = 0;
+            for dr in -m_r..=m_r {
+                for dc in -m_c..=m_c {
+                    let exact = score(&a, &b, rows, cols, dr, dc);
+                    assert!(bounds[i] >= exact, "{rows}x{cols} ({dr}, {dc})");
+                    let loose = unsaturated_pairs(&a, &b, (rows, cols), (dr, dc), c);
+                    let most = UpperPoly::shared(c * c).unwrap().excess * loose as f64 + 0.05;
+                    assert!(bounds[i] - exact <= most, "{rows}x{cols} ({dr}, {dc})");
+                    i += 1;
+                }
             }
         }
     }

@@ -36,6 +36,10 @@ impl<'a> SpectralSearch<'a> {
             (Some(a), Some(b)) if a.matches(b) => a.bounds(b, m_r, m_c, search.margin),
             _ => return Err(search),
         };
+        // A bound that is not a number would compare below everything and prune its shift.
+        if !bounds.iter().all(|b| b.is_finite()) {
+            return Err(search);
+        }
         let width = (2 * m_c + 1) as usize;
         let mut best = 0;
         for (i, &bound) in bounds.iter().enumerate() {

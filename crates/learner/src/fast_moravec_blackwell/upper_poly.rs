@@ -21,7 +21,7 @@ const EVALUATION_SLACK: f64 = 1e-12;
 
 /// Most samples taken (beyond, the spacing is widened and the margin with it: near `X = 1` the
 /// slope of `log2(1 + x)` is large and the polynomial looser, but still above the term). At
-/// the default saturation 4·10⁴ samples are enough.
+/// the default saturation 2.6·10⁴ samples are enough.
 const MAX_SAMPLES: usize = 1 << 16;
 
 /// Most intervals whose polynomial is kept (grids that never reach their clamp each have their
@@ -88,7 +88,10 @@ impl UpperPoly {
                 term(x) - eval(&q, x)
             })
             .fold(f64::NEG_INFINITY, f64::max);
-        let lift = shortfall + slope * h / 2.0 + 2.0 * EVALUATION_SLACK;
+        // The samples `−X + i·h` are rounded in f64, so a point may lie a few ulps of X more
+        // than h/2 from the nearest one.
+        let spacing = h / 2.0 + 4.0 * f64::EPSILON * x_max;
+        let lift = shortfall + slope * spacing + 2.0 * EVALUATION_SLACK;
         let mut coef = q;
         coef[0] += lift;
         let excess = (0..samples)
