@@ -20,7 +20,7 @@ pub(super) const GROUP: usize = 8;
 const LEVELS: f64 = 32767.0;
 
 /// All components' spectra in one role, quantized.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub(super) struct Quantized {
     /// Group `g`, component `k`, frequency `i` of the group: real part at
     /// `(g·COMPONENTS + k)·2·GROUP + 2i`, imaginary part next to it (zero past the last
@@ -93,6 +93,16 @@ impl Quantized {
             .sum();
         // Raised by far more than the rounding of the norms themselves.
         2.0 * sum / points as f64 * (1.0 + 1e-6)
+    }
+
+    /// At least `Σ_k ‖u_k‖₂·‖v_k‖₂` of the components the spectra of `short` and `stored` were
+    /// made from, over `points` = `P_r·P_c`: by Parseval `‖u‖² = Σ_ω |U|² / points` over the
+    /// whole spectrum, of which the half kept holds at least half.
+    pub fn spatial_size(short: &Self, stored: &Self, points: usize) -> f64 {
+        let sum: f64 = (short.norms.iter().zip(&stored.norms))
+            .map(|(u, v)| u * v)
+            .sum();
+        2.0 * sum / points as f64
     }
 
     /// `product = Σ_k conj(U_k)·V_k` of the quantized spectra of `short` and `stored`.

@@ -16,9 +16,10 @@
 //! keeps the spectra of its components in both roles (short-term and stored), quantized to 16
 //! bits (`quantized.rs`); a pair multiplies and adds them exactly, scales in `f64`, and inverts
 //! once in `f64`. The quantization is the only error that is not negligible, and the bound adds
-//! more than it can take away (from norms of each spectrum and of its quantization error; 0.1
-//! to 0.3 on the project's grids). A bound `10⁻⁹·(1 + Σ_k ‖u_k‖₂·‖v_k‖₂)` covers the rounding of
-//! the transforms in `f64`.
+//! more than it can take away (from norms of each spectrum and of its quantization error;
+//! 0.16 to 0.51 over the office's pairs). A bound `10⁻⁹·(1 + Σ_k ‖u_k‖₂·‖v_k‖₂)` covers the
+//! rounding of the transforms in `f64` (the norms of the components, from their spectra's by
+//! Parseval: [`Quantized::spatial_size`]).
 
 use super::quantized::Quantized;
 use super::upper_poly::{DEGREE, UpperPoly};
@@ -92,18 +93,6 @@ pub(super) struct Spectra {
     saturation: f64,
     short: Quantized,
     stored: Quantized,
-    /// `‖u_k‖₂` and `‖v_k‖₂` of the components (for the rounding bound).
-    short_norms: [f64; COMPONENTS],
-    stored_norms: [f64; COMPONENTS],
-}
-
-impl PartialEq for Spectra {
-    fn eq(&self, other: &Self) -> bool {
-        self.plans.size == other.plans.size
-            && self.saturation == other.saturation
-            && self.short == other.short
-            && self.stored == other.stored
-    }
 }
 
 impl Spectra {
@@ -144,12 +133,9 @@ impl Spectra {
         let plans = Plans::shared(size);
         let mut short = Vec::with_capacity(COMPONENTS);
         let mut stored = Vec::with_capacity(COMPONENTS);
-        let (mut short_norms, mut stored_norms) = ([0.0; COMPONENTS], [0.0; COMPONENTS]);
         for k in 0..COMPONENTS {
             let u: Vec<f64> = cert.iter().map(|&a| short_of(k, a)).collect();
             let v: Vec<f64> = cert.iter().map(|&b| stored_of(k, b)).collect();
-            short_norms[k] = norm(&u);
-            stored_norms[k] = norm(&v);
             short.push(transform(&plans, &u, rows, cols));
             stored.push(transform(&plans, &v, rows, cols));
         }
@@ -160,8 +146,6 @@ impl Spectra {
             saturation,
             short,
             stored,
-            short_norms,
-            stored_norms,
         })
     }
 
@@ -192,14 +176,9 @@ impl Spectra {
         let mut product = vec![Complex::new(0.0, 0.0); len];
         Quantized::multiply_add(&self.short, &other.stored, &mut product);
         process(&*plans.cols_inverse, &mut product);
-        let size: f64 = self
-            .short_norms
-            .iter()
-            .zip(&other.stored_norms)
-            .map(|(a, b)| a * b)
-            .sum();
-        let rounding =
-            Quantized::error_bound(&self.short, &other.stored, pr * pc) + 1e-9 * (1.0 + size);
+        let (short, stored) = (&self.short, &other.stored);
+        let size = Quantized::spatial_size(short, stored, pr * pc);
+        let rounding = Quantized::error_bound(short, stored, pr * pc) + 1e-9 * (1.0 + size);
         let lift = margin + rounding;
         let scale = 1.0 / (pr * pc) as f64;
         let wrap = |d: i32, p: usize| (d + p as i32) as usize % p;
@@ -229,10 +208,6 @@ impl Spectra {
         }
         bounds
     }
-}
-
-fn norm(v: &[f64]) -> f64 {
-    v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
 
 /// The 2-D transform of a `rows × cols` plane padded to the plans' size.

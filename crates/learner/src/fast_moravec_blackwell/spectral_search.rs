@@ -17,9 +17,8 @@ const LOOSE_SHIFTS: usize = 256;
 /// The spectral bounds of one pair over the window.
 pub(crate) struct SpectralSearch<'a> {
     search: Search<'a>,
-    /// The bound of every shift of the window, row-major, `width` shifts a row.
+    /// The bound of every shift of the window, row-major.
     bounds: Vec<f64>,
-    width: usize,
     /// The shift of the largest bound (the first in row-major order) and its exact score.
     peak: (i32, i32, f64),
 }
@@ -65,7 +64,6 @@ impl<'a> SpectralSearch<'a> {
         Ok(Self {
             search,
             bounds,
-            width,
             peak: (r, c, score),
         })
     }
@@ -83,17 +81,15 @@ impl<'a> SpectralSearch<'a> {
 
     /// The largest bound of the shifts `[r0, r0 + side) × [c0, c0 + side)` in the window.
     fn largest(&self, r0: i32, c0: i32, side: i32) -> f64 {
-        let (i, j) = (
-            (r0 - self.search.rows.0) as usize,
-            (c0 - self.search.cols.0) as usize,
-        );
-        let rows = self.bounds.len() / self.width;
+        let (rows, cols) = (self.search.rows, self.search.cols);
+        let width = (cols.1 - cols.0 + 1) as usize;
+        let (i, j) = ((r0 - rows.0) as usize, (c0 - cols.0) as usize);
         let (i_end, j_end) = (
-            (i + side as usize).min(rows),
-            (j + side as usize).min(self.width),
+            (i + side as usize).min((rows.1 - rows.0 + 1) as usize),
+            (j + side as usize).min(width),
         );
         let mut largest = f64::NEG_INFINITY;
-        for row in self.bounds[i * self.width..i_end * self.width].chunks_exact(self.width) {
+        for row in self.bounds[i * width..i_end * width].chunks_exact(width) {
             for &bound in &row[j..j_end] {
                 largest = if bound > largest { bound } else { largest };
             }

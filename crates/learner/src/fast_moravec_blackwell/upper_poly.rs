@@ -34,11 +34,10 @@ const NODES: usize = 256;
 /// An upper polynomial of `log2(1 + x)` on `[−x_max, x_max]`.
 #[derive(Debug, Clone, PartialEq)]
 pub(super) struct UpperPoly {
-    /// The interval's half-width `X`.
-    pub x_max: f64,
     /// Monomial coefficients `p_0 ..= p_DEGREE`.
     pub coef: [f64; DEGREE + 1],
-    /// The most `p` exceeds `log2(1 + x)` on the samples (how loose the bound is).
+    /// At least the most `p` exceeds `log2(1 + x)` on `[−X, X]` (how loose the bound is): the
+    /// most on the samples, plus what the slope allows between them.
     pub excess: f64,
 }
 
@@ -94,16 +93,15 @@ impl UpperPoly {
         let lift = shortfall + slope * spacing + 2.0 * EVALUATION_SLACK;
         let mut coef = q;
         coef[0] += lift;
-        let excess = (0..samples)
+        let sampled = (0..samples)
             .map(|i| {
                 let x = (-x_max + i as f64 * h).min(x_max);
                 eval(&coef, x) - term(x)
             })
             .fold(0.0, f64::max);
         Self {
-            x_max,
             coef,
-            excess,
+            excess: sampled + slope * spacing + 2.0 * EVALUATION_SLACK,
         }
     }
 
