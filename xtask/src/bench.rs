@@ -3,7 +3,13 @@
 //! statistics; this command gives the whole picture in one table).
 
 use placelearn_harness::progress::Silent;
-use placelearn_harness::{ScanPlan, ScoreMatrix, Settings, build_dataset, load_environment};
+use placelearn_harness::{
+    bench::median_duration,
+    files::load_environment,
+    protocol::ScoreMatrix,
+    settings::Settings,
+    simulate::{ScanPlan, build_dataset},
+};
 use placelearn_learner::{
     Metric, RegistrationWindow, TernaryGrid, register_naive, register_ternary,
 };
@@ -54,17 +60,16 @@ pub struct Args {
     tour_datasets: usize,
 }
 
-/// Median wall time of `reps` calls of `f`.
+/// Median wall time of `reps` calls of `f` (the median by the harness's one rule).
 fn median<T>(reps: usize, mut f: impl FnMut() -> T) -> Duration {
-    let mut times: Vec<Duration> = (0..reps.max(1))
+    let times: Vec<Duration> = (0..reps.max(1))
         .map(|_| {
             let t = Instant::now();
             black_box(f());
             t.elapsed()
         })
         .collect();
-    times.sort();
-    times[times.len() / 2]
+    median_duration(&times)
 }
 
 fn us(d: Duration) -> f64 {

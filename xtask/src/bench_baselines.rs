@@ -2,7 +2,11 @@
 //! `experiments/baselines.toml` against the size of its library, on one thread (the study's CSV
 //! holds no times: they depend on the machine and its load).
 
-use placelearn_harness::{Experiment, Scale, StudyRunner, time_recognitions};
+use placelearn_harness::{
+    bench::time_recognitions,
+    experiment::{Experiment, Scale},
+    study::StudyRunner,
+};
 use std::path::Path;
 
 /// Library sizes timed (those above the study's `n_train` are skipped).

@@ -5,7 +5,12 @@
 
 use crate::bench_scaling::{mb, peak_rss_mb};
 use placelearn_harness::progress::TerminalProgress;
-use placelearn_harness::{EnvironmentSource, GeneratedSpec, ScoreMatrix, Settings, build_dataset};
+use placelearn_harness::{
+    experiment::{EnvironmentSource, GeneratedSpec},
+    protocol::ScoreMatrix,
+    settings::Settings,
+    simulate::build_dataset,
+};
 use placelearn_learner::{Metric, Registration, RegistrationWindow};
 use std::time::Instant;
 

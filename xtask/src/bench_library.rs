@@ -4,10 +4,10 @@
 //! The cases are perturbed copies (`synthetic_library`) of 100 simulated office grids per place;
 //! the queries are freshly simulated grids of each place (another seed), not in the library.
 
-use placelearn_harness::Settings;
-use placelearn_harness::build_dataset;
-use placelearn_harness::perturbed_copies;
+use placelearn_harness::bench::perturbed_copies;
 use placelearn_harness::progress::Silent;
+use placelearn_harness::settings::Settings;
+use placelearn_harness::simulate::build_dataset;
 use placelearn_learner::{Metric, RegistrationWindow, nearest_case, nearest_case_exhaustive};
 use placelearn_sim::Environment;
 use std::time::Instant;

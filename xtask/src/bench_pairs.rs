@@ -2,7 +2,7 @@
 //! (36 grids, 64 × 64, window ±32) on one thread, per metric, split into pairs of the same place
 //! and of different places.
 
-use placelearn_harness::Dataset;
+use placelearn_harness::simulate::Dataset;
 use placelearn_learner::{Metric, PreparedGrid, RegistrationWindow};
 use std::hint::black_box;
 use std::time::Instant;

@@ -6,10 +6,10 @@
 //! resident set (`VmHWM`, which only grows: the steps grow too, so each step's figure is its own
 //! peak).
 
-use placelearn_harness::ScoreMatrix;
-use placelearn_harness::Settings;
-use placelearn_harness::build_dataset;
 use placelearn_harness::progress::Silent;
+use placelearn_harness::protocol::ScoreMatrix;
+use placelearn_harness::settings::Settings;
+use placelearn_harness::simulate::build_dataset;
 use placelearn_learner::{Metric, Registration, RegistrationWindow};
 use placelearn_sim::Environment;
 use std::hint::black_box;

@@ -4,8 +4,10 @@
 //! studies' CSVs count registrations only: wall times depend on the machine and its load.
 
 use placelearn_harness::{
-    Experiment, Scale, StudyKind, StudyRunner, experiment_files, mean_duration, median_duration,
-    time_tour_learning,
+    bench::{mean_duration, median_duration, time_tour_learning},
+    experiment::{Experiment, Scale, StudyKind},
+    ops::experiment_files,
+    study::StudyRunner,
 };
 use std::path::Path;
 use std::time::Duration;
@@ -50,7 +52,7 @@ pub fn run(root: &Path, datasets: usize, reps: usize) -> anyhow::Result<()> {
                 t.speed_up()
             );
         }
-        let all = |f: fn(&placelearn_harness::TourTiming) -> &Vec<Duration>| {
+        let all = |f: fn(&placelearn_harness::bench::TourTiming) -> &Vec<Duration>| {
             timings
                 .iter()
                 .flat_map(|t| f(t).iter().copied())

@@ -6,7 +6,7 @@
 //! `DIR/log_odds_NN.csv` holds its log-odds (shortest round-trip decimal `f32`).
 
 use anyhow::Context;
-use placelearn_harness::Dataset;
+use placelearn_harness::simulate::Dataset;
 use placelearn_learner::{DEFAULT_TAU, classify};
 use std::fmt::Write as _;
 use std::path::Path;

@@ -5,7 +5,7 @@
 use anyhow::{Context, bail};
 use placelearn_harness::progress::TerminalProgress;
 
-use placelearn_harness::{RunOptions, Scale, reproduce};
+use placelearn_harness::{experiment::Scale, ops::reproduce, study::RunOptions};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 

@@ -4,7 +4,11 @@
 use anyhow::Result;
 use clap::{Args, ValueEnum};
 use placelearn_grid::SensingStrategy;
-use placelearn_harness::{HarnessError, Settings, SimulationSettings, load_toml};
+use placelearn_harness::{
+    HarnessError,
+    files::load_toml,
+    settings::{Settings, SimulationSettings},
+};
 use std::path::PathBuf;
 
 /// Simulation settings: a settings file and the most used settings as flags.

@@ -6,7 +6,7 @@ use crate::place_lookup::place_index;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use placelearn_grid::{EvidenceGrid, Point2, Pose};
-use placelearn_harness::{ScanPlan, SimulationSettings, rng_for};
+use placelearn_harness::{seeds::rng_for, settings::SimulationSettings, simulate::ScanPlan};
 use placelearn_sim::Environment;
 use rand_chacha::ChaCha8Rng;
 use std::path::Path;

@@ -7,7 +7,7 @@
 mod common;
 
 use common::{TempDir, fails, ok, png_size, workspace};
-use placelearn_harness::{load_environment, load_occupancy_map};
+use placelearn_harness::files::{load_environment, load_occupancy_map};
 use placelearn_sim::{RobotSpec, sample_position};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;

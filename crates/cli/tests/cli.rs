@@ -369,7 +369,11 @@ fn every_subcommand_explains_its_options() {
 #[test]
 fn grid_of_a_place_and_index_is_the_experiments_grid() {
     use placelearn_harness::progress::Silent;
-    use placelearn_harness::{Experiment, Scale, build_dataset, load_environment};
+    use placelearn_harness::{
+        experiment::{Experiment, Scale},
+        files::load_environment,
+        simulate::build_dataset,
+    };
     let dir = TempDir::new("same-grid");
     // Figure 3's dataset: the default settings, seed 1995, six grids per place.
     let exp = Experiment::load(&workspace().join("experiments/fig3.toml"), Scale::Full).unwrap();

@@ -6,11 +6,11 @@
 //! simulated grids (another seed) of two places, not in the library.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use placelearn_harness::Settings;
-use placelearn_harness::build_dataset;
-use placelearn_harness::load_environment;
-use placelearn_harness::perturbed_copies;
+use placelearn_harness::bench::perturbed_copies;
+use placelearn_harness::files::load_environment;
 use placelearn_harness::progress::Silent;
+use placelearn_harness::settings::Settings;
+use placelearn_harness::simulate::build_dataset;
 use placelearn_learner::{Metric, RegistrationWindow, nearest_case, nearest_case_exhaustive};
 use std::hint::black_box;
 use std::path::Path;

@@ -4,8 +4,8 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use placelearn_grid::Pose;
-use placelearn_harness::load_environment;
-use placelearn_harness::load_occupancy_map;
+use placelearn_harness::files::load_environment;
+use placelearn_harness::files::load_occupancy_map;
 use placelearn_sim::{
     MapGeometryOptions, RobotSpec, SegmentationParams, SonarParams, map_wall_rings, segment_rooms,
 };

@@ -3,10 +3,10 @@
 //! pair searched once for both directions; ternary and Moravec/Blackwell.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use placelearn_harness::Settings;
-use placelearn_harness::build_dataset;
-use placelearn_harness::load_environment;
+use placelearn_harness::files::load_environment;
 use placelearn_harness::progress::Silent;
+use placelearn_harness::settings::Settings;
+use placelearn_harness::simulate::build_dataset;
 use placelearn_learner::{Metric, RegistrationWindow};
 use std::hint::black_box;
 use std::path::Path;

@@ -10,7 +10,7 @@ mod office_grids;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use office_grids::{office, office_grids};
-use placelearn_harness::Settings;
+use placelearn_harness::settings::Settings;
 use placelearn_learner::{Metric, RegistrationWindow, RotationWindow};
 use placelearn_sim::Compass;
 use std::hint::black_box;

@@ -45,7 +45,7 @@ pub enum HarnessError {
         condition: String,
         /// What is wrong.
         #[source]
-        error: Box<crate::settings_error::SettingsError>,
+        error: Box<crate::settings::error::SettingsError>,
     },
     /// Settings outside an experiment file (a settings file of the command-line tool) were
     /// refused.
@@ -55,7 +55,7 @@ pub enum HarnessError {
         path: Option<PathBuf>,
         /// What is wrong.
         #[source]
-        error: Box<crate::settings_error::SettingsError>,
+        error: Box<crate::settings::error::SettingsError>,
     },
     /// A CSV file of readings or results is malformed.
     #[error("{path}:{line}: {message}")]

@@ -6,7 +6,9 @@
 mod common;
 
 use placelearn_harness::progress::Silent;
-use placelearn_harness::{Settings, build_sensed_dataset, load_environment};
+use placelearn_harness::{
+    files::load_environment, settings::Settings, simulate::build_sensed_dataset,
+};
 use placelearn_learner::baselines::RECOGNIZER_KINDS;
 use placelearn_learner::{PlaceGuess, RecognizerSpec};
 

@@ -8,8 +8,11 @@ mod common;
 
 use placelearn_harness::progress::Silent;
 use placelearn_harness::{
-    CurveRow, Experiment, Measure, MethodAnswers, RunOptions, Scale, Shard, StudyResults,
-    StudyRunner, merge_experiment, partition, summarise, write_report,
+    experiment::{Experiment, Scale},
+    ops::merge_experiment,
+    protocol::{CurveRow, Measure, MethodAnswers, partition},
+    report::{summarise, write_report},
+    study::{RunOptions, Shard, StudyResults, StudyRunner},
 };
 use placelearn_learner::baselines::RECOGNIZER_KINDS;
 use std::path::Path;

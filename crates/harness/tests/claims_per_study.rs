@@ -5,7 +5,10 @@ mod common;
 
 use placelearn_harness::progress::Silent;
 use placelearn_harness::{
-    Claim, Experiment, RunOptions, Scale, StudyRunner, Verdict, check_claims,
+    claims::{Claim, Verdict},
+    experiment::{Experiment, Scale},
+    report::check_claims,
+    study::{RunOptions, StudyRunner},
 };
 
 const STUDY: &str = r#"
@@ -87,7 +90,7 @@ b = { "sonar.error" = 0.3 }
         .run_study(&exp, &dir.join("out"), RunOptions::default(), &Silent)
         .unwrap()
         .unwrap();
-    placelearn_harness::write_report(&[(exp, o)], Scale::Full, &dir).unwrap();
+    placelearn_harness::report::write_report(&[(exp, o)], Scale::Full, &dir).unwrap();
     let report = std::fs::read_to_string(dir.join("REPORT.md")).unwrap();
     let section = &report[report.find("### noisy").expect("the study's section")..];
     assert!(

@@ -7,7 +7,9 @@ mod common;
 
 use placelearn_harness::progress::Silent;
 use placelearn_harness::{
-    CurveRow, Experiment, Measure, RunOptions, Scale, StudyRunner, dataset_values,
+    experiment::{Experiment, Scale},
+    protocol::{CurveRow, Measure, dataset_values},
+    study::{RunOptions, StudyRunner},
 };
 use std::path::Path;
 

@@ -3,8 +3,8 @@
 
 mod common;
 
-use placelearn_harness::load_environment;
-use placelearn_harness::{Experiment, Scale};
+use placelearn_harness::experiment::{Experiment, Scale};
+use placelearn_harness::files::load_environment;
 use proptest::prelude::*;
 
 fn load_err(body: &str) -> String {
@@ -302,7 +302,7 @@ proptest! {
 #[test]
 fn place_without_room_for_the_robot_is_refused_before_any_work() {
     use placelearn_harness::progress::Silent;
-    use placelearn_harness::{RunOptions, StudyRunner};
+    use placelearn_harness::study::{RunOptions, StudyRunner};
     let dir = common::scratch("full-place");
     let env = dir.join("cupboard.toml");
     std::fs::write(

@@ -4,10 +4,13 @@
 mod common;
 
 use placelearn_grid::Pose;
-use placelearn_harness::load_environment;
-use placelearn_harness::partial_dir;
+use placelearn_harness::files::load_environment;
 use placelearn_harness::progress::Silent;
-use placelearn_harness::{Experiment, RunOptions, Scale, StudyRunner};
+use placelearn_harness::study::partial_dir;
+use placelearn_harness::{
+    experiment::{Experiment, Scale},
+    study::{RunOptions, StudyRunner},
+};
 use placelearn_sim::{RobotSpec, SonarParams};
 use std::path::Path;
 
@@ -55,7 +58,7 @@ fn csv_is_identical_for_one_and_two_threads_and_reruns() {
 fn interrupt_after_first_condition(
     exp: &Experiment,
     out: &Path,
-) -> Option<placelearn_harness::StudyOutcome> {
+) -> Option<placelearn_harness::study::StudyOutcome> {
     let options = RunOptions {
         force: false,
         stop_after: Some(1),
@@ -141,7 +144,7 @@ fn golden_digest_of_simulated_readings() {
     let env = load_environment(&common::office()).unwrap();
     let sonar = SonarParams::default();
     let robot = RobotSpec::nomad_200();
-    let mut rng = placelearn_harness::rng_for(1995, &[42]);
+    let mut rng = placelearn_harness::seeds::rng_for(1995, &[42]);
     let mut ranges = Vec::new();
     for i in 0..10 {
         let pose = Pose::new(2.5, 2.0, i as f64 * 0.1);

@@ -5,8 +5,8 @@
 mod common;
 
 use placelearn_grid::Point2;
-use placelearn_harness::load_environment;
-use placelearn_harness::write_generated_building;
+use placelearn_harness::files::load_environment;
+use placelearn_harness::ops::write_generated_building;
 use placelearn_sim::{BuildingParams, RobotSpec, sample_position};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;

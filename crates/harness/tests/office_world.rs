@@ -4,8 +4,8 @@
 mod common;
 
 use placelearn_grid::{Point2, Pose, SensingStrategy, build_grid};
-use placelearn_harness::Settings;
-use placelearn_harness::load_environment;
+use placelearn_harness::files::load_environment;
+use placelearn_harness::settings::Settings;
 use placelearn_sim::{RobotSpec, SonarParams, sample_position};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;

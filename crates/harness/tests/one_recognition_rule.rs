@@ -7,7 +7,10 @@ mod common;
 
 use placelearn_harness::progress::Silent;
 use placelearn_harness::{
-    Experiment, Scale, ScoreMatrix, build_dataset, load_environment, partition, recognition_trace,
+    experiment::{Experiment, Scale},
+    files::load_environment,
+    protocol::{ScoreMatrix, partition, recognition_trace},
+    simulate::build_dataset,
 };
 use placelearn_learner::{PlaceLibrary, estimated_position};
 

@@ -5,7 +5,10 @@
 mod common;
 
 use placelearn_harness::progress::Silent;
-use placelearn_harness::{Experiment, RunOptions, Scale, StudyRunner};
+use placelearn_harness::{
+    experiment::{Experiment, Scale},
+    study::{RunOptions, StudyRunner},
+};
 
 const STUDY: &str = r#"
 [settings.protocol]

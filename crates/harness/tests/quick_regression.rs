@@ -7,8 +7,10 @@ mod common;
 
 use placelearn_harness::progress::Silent;
 use placelearn_harness::{
-    CheckedSettings, CurvePoint, Experiment, Measure, RunOptions, Scale, StudyResults, StudyRunner,
-    curve,
+    experiment::{Experiment, Scale},
+    protocol::{CurvePoint, Measure, curve},
+    settings::CheckedSettings,
+    study::{RunOptions, StudyResults, StudyRunner},
 };
 
 /// The `measure` curve of the first condition of `results` whose settings pass `select`.

@@ -3,10 +3,13 @@
 
 mod common;
 
-use placelearn_harness::build_dataset;
-use placelearn_harness::load_environment;
+use placelearn_harness::files::load_environment;
 use placelearn_harness::progress::Silent;
-use placelearn_harness::{Experiment, Scale, ScoreMatrix};
+use placelearn_harness::simulate::build_dataset;
+use placelearn_harness::{
+    experiment::{Experiment, Scale},
+    protocol::ScoreMatrix,
+};
 use placelearn_learner::Metric;
 
 #[test]

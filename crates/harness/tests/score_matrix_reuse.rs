@@ -4,7 +4,10 @@ mod common;
 
 use placelearn_harness::progress::Silent;
 use placelearn_harness::{
-    Experiment, Scale, ScoreMatrix, build_dataset, load_environment, run_protocol,
+    experiment::{Experiment, Scale},
+    files::load_environment,
+    protocol::{ScoreMatrix, run_protocol},
+    simulate::build_dataset,
 };
 use std::sync::atomic::{AtomicUsize, Ordering};
 

@@ -6,7 +6,9 @@ mod common;
 
 use placelearn_harness::progress::Silent;
 use placelearn_harness::{
-    Experiment, RunOptions, Scale, Shard, StudyRunner, merge_experiment, part_files, study_units,
+    experiment::{Experiment, Scale},
+    ops::merge_experiment,
+    study::{RunOptions, Shard, StudyRunner, part_files, study_units},
 };
 use std::path::Path;
 

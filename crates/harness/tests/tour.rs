@@ -3,13 +3,20 @@
 
 mod common;
 
-use placelearn_harness::{Settings, TourSettings, load_environment, simulate_tour};
+use placelearn_harness::{
+    files::load_environment,
+    settings::{Settings, TourSettings},
+    simulate::simulate_tour,
+};
 
 fn office_tour(
     stops: usize,
     seed: u64,
     index: u64,
-) -> (placelearn_sim::Environment, placelearn_harness::Tour) {
+) -> (
+    placelearn_sim::Environment,
+    placelearn_harness::simulate::Tour,
+) {
     let env = load_environment(&common::office()).unwrap();
     let settings = Settings::default().check_simulation().unwrap();
     let tour = TourSettings {

@@ -5,8 +5,11 @@ mod common;
 
 use placelearn_harness::progress::Silent;
 use placelearn_harness::{
-    Experiment, Measure, RunOptions, Scale, StudyRunner, learn_tour, map_json, read_map_json,
-    run_experiment,
+    experiment::{Experiment, Scale},
+    files::{map_json, read_map_json},
+    ops::run_experiment,
+    protocol::Measure,
+    study::{RunOptions, StudyRunner, learn_tour},
 };
 use std::path::Path;
 
@@ -21,7 +24,7 @@ key = "unsupervised.threshold"
 values = [-1.5, 0.5, 1.5]
 "#;
 
-fn value(rows: &[placelearn_harness::CurveRow], d: Option<usize>, m: Measure) -> f64 {
+fn value(rows: &[placelearn_harness::protocol::CurveRow], d: Option<usize>, m: Measure) -> f64 {
     rows.iter()
         .find(|r| r.dataset == d && r.measure == m)
         .unwrap_or_else(|| panic!("no {} row", m.name()))

@@ -5,10 +5,10 @@
 mod common;
 
 use placelearn_grid::Point2;
-use placelearn_harness::load_environment;
-use placelearn_harness::load_occupancy_map;
-use placelearn_harness::write_automatic_places;
-use placelearn_harness::{Experiment, Scale};
+use placelearn_harness::experiment::{Experiment, Scale};
+use placelearn_harness::files::load_environment;
+use placelearn_harness::files::load_occupancy_map;
+use placelearn_harness::ops::write_automatic_places;
 use placelearn_sim::{
     Environment, MapGeometryOptions, OccupancyMap, RobotSpec, SegmentationParams, UnknownCells,
     sample_position,

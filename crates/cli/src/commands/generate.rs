@@ -5,7 +5,7 @@
 use crate::output_path::{check_extension, check_image_extension};
 use anyhow::Result;
 use clap::Args;
-use placelearn_harness::write_generated_building;
+use placelearn_harness::ops::write_generated_building;
 use placelearn_sim::BuildingParams;
 use std::path::PathBuf;
 

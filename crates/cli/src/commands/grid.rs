@@ -6,7 +6,7 @@ use anyhow::{Result, bail};
 use clap::Args;
 use placelearn_grid::export::{map_server_yaml, to_pgm};
 use placelearn_harness::figures::render_grid_png;
-use placelearn_harness::{load_environment, write_atomic};
+use placelearn_harness::files::{load_environment, write_atomic};
 use std::path::PathBuf;
 
 /// Options of `grid`.

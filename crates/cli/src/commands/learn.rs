@@ -10,9 +10,12 @@ use clap::Args;
 use placelearn_grid::{EvidenceGrid, Point2};
 use placelearn_harness::figures::render_learned_map;
 use placelearn_harness::{
-    HarnessError, LEARNING_TOUR, TEST_TOUR, adjusted_rand_index, learn_stops, learn_tour,
-    load_environment, map_json, map_layout, purity, read_recorded_tour, second_tour_accuracy,
-    simulate_tour, tour_csv, write_atomic,
+    HarnessError,
+    figures::map_layout,
+    files::{load_environment, map_json, read_recorded_tour, write_atomic},
+    protocol::{adjusted_rand_index, purity},
+    simulate::{simulate_tour, tour_csv},
+    study::{LEARNING_TOUR, TEST_TOUR, learn_stops, learn_tour, second_tour_accuracy},
 };
 use placelearn_learner::{PlaceLibrary, StopOutcome, UnsupervisedLearner};
 use std::path::PathBuf;
@@ -220,7 +223,7 @@ fn learn_recorded(a: &LearnArgs) -> Result<()> {
 /// Writes the map JSON and the learned library when asked.
 fn write_outputs(
     a: &LearnArgs,
-    settings: &placelearn_harness::SimulationSettings,
+    settings: &placelearn_harness::settings::SimulationSettings,
     learned: &Learned,
 ) -> Result<()> {
     if let Some(path) = &a.map {

@@ -3,7 +3,10 @@
 
 use anyhow::Result;
 use clap::Args;
-use placelearn_harness::{Experiment, Scale, merge_experiment};
+use placelearn_harness::{
+    experiment::{Experiment, Scale},
+    ops::merge_experiment,
+};
 use std::path::PathBuf;
 
 /// Options of `merge`.

@@ -4,7 +4,7 @@
 use crate::output_path::{as_flag, as_named_flag, check_extension, check_image_extension};
 use anyhow::{Result, bail};
 use clap::{Args, ValueEnum};
-use placelearn_harness::{load_environment, write_automatic_places};
+use placelearn_harness::{files::load_environment, ops::write_automatic_places};
 use placelearn_sim::{MapGeometryOptions, SegmentationParams, UnknownCells};
 use std::path::PathBuf;
 

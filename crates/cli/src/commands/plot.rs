@@ -2,8 +2,8 @@
 
 use anyhow::Result;
 use clap::{Args, ValueEnum};
-use placelearn_harness::Measure;
 use placelearn_harness::figures::plot_csv;
+use placelearn_harness::protocol::Measure;
 use std::path::PathBuf;
 
 /// The measure to plot, as a flag.

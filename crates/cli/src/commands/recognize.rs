@@ -8,9 +8,12 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use placelearn_grid::export::parse_pgm;
 use placelearn_grid::{EvidenceGrid, Point2, log_odds_from_probability};
-use placelearn_harness::readings_csv::read_readings;
+use placelearn_harness::files::readings_csv::read_readings;
 use placelearn_harness::{
-    HarnessError, Settings, SimulationSettings, heading_error_deg, load_environment,
+    HarnessError,
+    files::load_environment,
+    protocol::heading_error_deg,
+    settings::{Settings, SimulationSettings},
 };
 use placelearn_learner::{PlaceLibrary, Recognition};
 use std::path::{Path, PathBuf};

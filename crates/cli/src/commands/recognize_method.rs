@@ -3,8 +3,10 @@
 //! memory from labelled recorded cases (only the evidence-grid library has a library file).
 
 use anyhow::{Context, Result, anyhow, bail};
-use placelearn_harness::readings_csv::{RecordedCase, read_readings};
-use placelearn_harness::{SimulationSettings, method_of_kind, recorded_sensed_case};
+use placelearn_harness::files::readings_csv::{RecordedCase, read_readings};
+use placelearn_harness::{
+    experiment::method_of_kind, settings::SimulationSettings, simulate::recorded_sensed_case,
+};
 use placelearn_learner::{PlaceRecognizer, SensedCase};
 use std::path::Path;
 

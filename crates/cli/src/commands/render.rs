@@ -6,7 +6,7 @@ use anyhow::{Result, bail};
 use clap::Args;
 use placelearn_grid::Point2;
 use placelearn_harness::figures::render_environment;
-use placelearn_harness::{load_environment, rng_for};
+use placelearn_harness::{files::load_environment, seeds::rng_for};
 use placelearn_sim::sample_position;
 use rand::RngExt;
 use std::path::PathBuf;

@@ -3,7 +3,11 @@
 use anyhow::Result;
 use clap::Args;
 use placelearn_harness::progress::TerminalProgress;
-use placelearn_harness::{Experiment, RunOptions, Scale, Shard, StudyRunner, run_experiment};
+use placelearn_harness::{
+    experiment::{Experiment, Scale},
+    ops::run_experiment,
+    study::{RunOptions, Shard, StudyRunner},
+};
 use std::path::PathBuf;
 
 /// Options of `run`.

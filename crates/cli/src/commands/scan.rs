@@ -4,8 +4,10 @@ use crate::sim_args::SimArgs;
 use crate::site::{Site, SiteArgs};
 use anyhow::{Result, bail};
 use clap::Args;
-use placelearn_harness::readings_csv::{ReadingRow, read_rows, readings_csv, write_readings};
-use placelearn_harness::{HarnessError, load_environment};
+use placelearn_harness::files::readings_csv::{
+    ReadingRow, read_rows, readings_csv, write_readings,
+};
+use placelearn_harness::{HarnessError, files::load_environment};
 use std::path::PathBuf;
 
 /// Options of `scan`.

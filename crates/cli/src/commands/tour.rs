@@ -5,7 +5,10 @@ use crate::sim_args::SimArgs;
 use anyhow::Result;
 use clap::Args;
 use placelearn_harness::{
-    HarnessError, LEARNING_TOUR, load_environment, simulate_tour, tour_csv, write_atomic,
+    HarnessError,
+    files::{load_environment, write_atomic},
+    simulate::{simulate_tour, tour_csv},
+    study::LEARNING_TOUR,
 };
 use std::path::PathBuf;
 

@@ -5,9 +5,12 @@ use crate::sim_args::{SimArgs, StrategyArg};
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use placelearn_grid::{EvidenceGrid, Point2};
-use placelearn_harness::readings_csv::{RecordedCase, read_readings};
+use placelearn_harness::files::readings_csv::{RecordedCase, read_readings};
 use placelearn_harness::{
-    HarnessError, SimulationSettings, load_environment, simulate_grid, write_atomic,
+    HarnessError,
+    files::{load_environment, write_atomic},
+    settings::SimulationSettings,
+    simulate::simulate_grid,
 };
 use placelearn_learner::PlaceLibrary;
 use rayon::prelude::*;

@@ -3,8 +3,8 @@
 //! output is a verdict with the numbers and the rule in words.
 
 use super::{Judgement, Verdict};
-use crate::results::CurvePoint;
-use crate::statistics::{Estimate, PairedDifference, crossover};
+use crate::protocol::rows::{CurvePoint, cases_to};
+use crate::protocol::statistics::{Estimate, PairedDifference};
 
 /// `x` as a percentage with one decimal.
 pub(crate) fn pct(x: f64) -> String {
@@ -35,12 +35,6 @@ fn metres(d: &PairedDifference) -> String {
         "{:+.2} ± {:.2} m (larger in {}, smaller in {} of {} datasets)",
         d.estimate.mean, d.estimate.ci95, d.positive, d.negative, d.estimate.n
     )
-}
-
-/// Training cases at which a pooled curve first reaches `level` (interpolated).
-pub(crate) fn cases_to(curve: &[CurvePoint], level: f64) -> Option<f64> {
-    let xy: Vec<(f64, f64)> = curve.iter().map(|p| (p.n_train as f64, p.mean)).collect();
-    crossover(&xy, level)
 }
 
 /// Reproduced when the rule holds in all `of` cases, not reproduced in none, partly otherwise.

@@ -1,8 +1,8 @@
 //! Shared plotting machinery: the embedded DejaVu font, PNG/SVG output (written atomically),
 //! the colour palette, point markers and text styles used by every figure.
 
-use crate::atomic_file::write_atomic;
 use crate::error::{HarnessError, Result};
+use crate::files::atomic::write_atomic;
 use plotters::coord::{CoordTranslate, Shift};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -70,7 +70,8 @@ pub(crate) fn write_figure(fig: &impl Figure, path: &Path) -> Result<()> {
     }
 }
 
-/// Renders to a temporary PNG beside `path`, then renames it over `path`.
+/// Renders to a temporary PNG beside `path` (plotters' encoder picks the format from the
+/// extension), then writes its bytes over `path` by the one atomic write, [`write_atomic`].
 fn write_png(fig: &impl Figure, path: &Path) -> Result<()> {
     if let Some(dir) = path.parent()
         && !dir.as_os_str().is_empty()
@@ -81,17 +82,16 @@ fn write_png(fig: &impl Figure, path: &Path) -> Result<()> {
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
-    // The encoder picks the format from the extension, so the temporary name ends in `.png`.
-    let tmp = path.with_file_name(format!(".{stem}.tmp-{}.png", std::process::id()));
+    let tmp = path.with_file_name(format!(".{stem}.render-{}.png", std::process::id()));
     let drawn = {
         let root = BitMapBackend::new(&tmp, fig.size()).into_drawing_area();
         fig.draw(&root).and_then(|()| root.present().map_err(msg))
     };
-    if let Err(m) = drawn {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(plot_error(path, m));
-    }
-    std::fs::rename(&tmp, path).map_err(|e| HarnessError::io(path, e))
+    let bytes = drawn
+        .map_err(|m| plot_error(path, m))
+        .and_then(|()| std::fs::read(&tmp).map_err(|e| HarnessError::io(&tmp, e)));
+    let _ = std::fs::remove_file(&tmp);
+    write_atomic(path, &bytes?)
 }
 
 /// Line colours: distinct, print-friendly, readable on white.

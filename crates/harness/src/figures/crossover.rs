@@ -4,10 +4,10 @@
 
 use super::canvas::{FONT, Figure, draw_marked_line, frame, msg, text, title_band};
 use super::select::{label, selected};
-use crate::experiment::FigureSpec;
-use crate::measure::Measure;
-use crate::statistics::crossover;
-use crate::study_runner::StudyResults;
+use crate::experiment::file::FigureSpec;
+use crate::protocol::measure::Measure;
+use crate::protocol::rows::{cases_to, curve};
+use crate::study::results::StudyResults;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -55,15 +55,12 @@ pub(crate) fn crossover_table(spec: &FigureSpec, results: &StudyResults) -> Cros
     excluded.push(&x_key);
     let mut lines: Vec<CrossoverLine> = Vec::new();
     for (identity, c, rows) in selected(&results.conditions, &spec.filter, &excluded) {
-        let curve: Vec<(f64, f64)> = crate::results::curve(rows, Measure::Accuracy)
-            .iter()
-            .map(|p| (p.n_train as f64, p.mean))
-            .collect();
+        let curve = curve(rows, Measure::Accuracy);
         let x_label = c.value(&x_key).unwrap_or("").to_string();
         let point = CrossoverPoint {
             x: x_label.parse().unwrap_or(f64::NAN),
             x_label,
-            cases: crossover(&curve, spec.threshold),
+            cases: cases_to(&curve, spec.threshold),
         };
         match lines.iter_mut().find(|l| l.identity == identity) {
             Some(l) => l.points.push(point),
@@ -129,7 +126,7 @@ impl CrossoverTable {
                     .points
                     .iter()
                     .filter(|p| p.cases.is_none())
-                    .map(|p| crate::words::describe(&self.x_key, &p.x_label, None))
+                    .map(|p| crate::experiment::words::describe(&self.x_key, &p.x_label, None))
                     .collect();
                 if xs.is_empty() {
                     return None;
@@ -202,7 +199,7 @@ impl Figure for CrossoverPlot {
             .y_label_formatter(&whole)
             .label_style(text(14.0))
             .axis_desc_style(text(16.0))
-            .x_desc(crate::words::axis_title(&t.x_key))
+            .x_desc(crate::experiment::words::axis_title(&t.x_key))
             .y_desc(y_desc)
             .draw()
             .map_err(msg)?;

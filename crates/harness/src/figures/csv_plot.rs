@@ -5,8 +5,8 @@ use super::canvas::write_figure;
 use super::curves::{CurvePlot, Line, measure_label};
 use super::select::label;
 use crate::error::Result;
-use crate::measure::Measure;
-use crate::results::StudyTable;
+use crate::protocol::measure::Measure;
+use crate::protocol::rows::StudyTable;
 use std::path::Path;
 
 /// Reads a study CSV (header `study,<keys...>,n_train,measure,runs,mean,ci95,seed`) and draws

@@ -4,8 +4,8 @@
 //! distance).
 
 use super::canvas::{FONT, Figure, colour, draw_marked_line, frame, msg, text, title_band};
-use crate::measure::Measure;
-use crate::results::{CurvePoint, CurveRow, curve};
+use crate::protocol::measure::Measure;
+use crate::protocol::rows::{CurvePoint, CurveRow, curve};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 

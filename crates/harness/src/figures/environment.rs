@@ -2,10 +2,10 @@
 //! optionally robot poses with their sonar cones, in metres with equal aspect ratio.
 
 use super::canvas::{Figure, centred, colour, msg, text, title_band, write_figure};
-use super::learned_map::draw_layout;
+use super::layout_layer::draw_layout;
 use super::map_layers::{draw_map_pixels, label_anchor, px_per_m, wrap_name};
 use crate::error::Result;
-use crate::map_layout::MapLayout;
+use crate::figures::map_layout::MapLayout;
 use placelearn_grid::Point2;
 use placelearn_sim::{Environment, RobotSpec};
 use plotters::coord::Shift;

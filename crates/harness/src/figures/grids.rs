@@ -3,9 +3,9 @@
 //! plus PGM and ROS map_server exports of the two grids.
 
 use super::canvas::{Figure, centred, msg, plot_error, text, title_band, write_figure};
-use crate::atomic_file::write_atomic;
-use crate::dataset::{Dataset, LabelledGrid};
 use crate::error::Result;
+use crate::files::atomic::write_atomic;
+use crate::simulate::dataset::{Dataset, LabelledGrid};
 use placelearn_grid::EvidenceGrid;
 use placelearn_grid::export::{grey_image, map_server_yaml, to_pgm};
 use plotters::coord::Shift;

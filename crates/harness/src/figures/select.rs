@@ -2,9 +2,9 @@
 //! [`Condition::matches`]), the sweep values that tell its lines apart, legend labels and chance
 //! levels.
 
-use crate::experiment::Condition;
-use crate::results::CurveRow;
-use crate::words::{describe, describe_in};
+use crate::experiment::file::Condition;
+use crate::experiment::words::describe;
+use crate::protocol::rows::CurveRow;
 
 /// The sweep values of `c` except those of the `excluded` keys: what tells a line apart.
 pub(crate) fn identity(c: &Condition, excluded: &[&str]) -> Vec<(String, String)> {
@@ -29,21 +29,6 @@ pub(crate) fn label(
         identity
             .iter()
             .map(|(k, v)| describe(k, v, scans_per_position))
-            .collect::<Vec<_>>()
-            .join(", "),
-    )
-}
-
-/// A legend label in words of condition `c`'s line identity (see [`describe_in`]: a method
-/// reads as its words); `None` when there is nothing to tell apart.
-pub(crate) fn condition_label(identity: &[(String, String)], c: &Condition) -> Option<String> {
-    if identity.is_empty() {
-        return None;
-    }
-    Some(
-        identity
-            .iter()
-            .map(|(k, v)| describe_in(c, k, v))
             .collect::<Vec<_>>()
             .join(", "),
     )

@@ -4,12 +4,13 @@
 //! (`kind = "by-distance"`). Both are [`CurvePlot`]s with another x axis.
 
 use super::curves::{CurvePlot, Line, PlotPoint};
-use super::select::{chance, condition_label, selected};
-use crate::experiment::FigureSpec;
-use crate::measure::{Measure, NEAREST_BINS, nearest_bin};
-use crate::results::CurveRow;
-use crate::study_runner::StudyResults;
-use crate::words::axis_title;
+use super::select::{chance, selected};
+use crate::experiment::file::FigureSpec;
+use crate::experiment::words::axis_title;
+use crate::experiment::words::values_in_words;
+use crate::protocol::measure::{Measure, NEAREST_BINS, nearest_bin};
+use crate::protocol::rows::CurveRow;
+use crate::study::results::StudyResults;
 
 /// The pooled row of `measure` after `n_train` cases, or, for a measure without a row there
 /// (those of an unsupervised study, recorded once after the last stop), its pooled row of the
@@ -45,7 +46,7 @@ pub(crate) fn sweep_plot(spec: &FigureSpec, results: &StudyResults) -> CurvePlot
             Some((_, line)) => line.points.push(point),
             None => {
                 let line = Line {
-                    label: condition_label(&identity, c),
+                    label: values_in_words(c, &identity),
                     points: vec![point],
                     chance: chance(c),
                 };
@@ -92,7 +93,7 @@ pub(crate) fn by_distance_plot(spec: &FigureSpec, results: &StudyResults) -> Cur
                 })
                 .collect();
             Line {
-                label: condition_label(&identity, c),
+                label: values_in_words(c, &identity),
                 points,
                 chance: chance(c),
             }

@@ -1,12 +1,15 @@
 //! Tests of the figures: files of the expected size and content from small synthetic results.
 
 use super::*;
-use crate::dataset::{Dataset, LabelledGrid};
-use crate::experiment::{Condition, ExperimentFile};
-use crate::measure::Measure;
-use crate::results::CurveRow;
-use crate::settings::Settings;
+use crate::experiment::Experiment;
+use crate::experiment::file::{Condition, ExperimentFile};
+use crate::protocol::measure::Measure;
+use crate::protocol::rows::CurveRow;
+use crate::settings::raw::Settings;
+use crate::simulate::dataset::{Dataset, LabelledGrid};
+use crate::study::StudyResults;
 use placelearn_grid::{EvidenceGrid, GridGeometry, Point2};
+use std::path::Path;
 use std::path::PathBuf;
 
 /// A fresh scratch folder for one test.
@@ -102,7 +105,7 @@ fn study(figures: &str) -> (Experiment, StudyResults) {
     let exp = Experiment {
         path: PathBuf::from("syn.toml"),
         file,
-        environment: crate::EnvironmentSource::File(PathBuf::from("e.toml")),
+        environment: crate::experiment::EnvironmentSource::File(PathBuf::from("e.toml")),
         conditions: conditions.iter().map(|(c, _)| c.clone()).collect(),
     };
     let results = StudyResults {
@@ -172,7 +175,7 @@ fn filter_values_match_numerically() {
 fn office_map_is_drawn_with_equal_aspect() {
     let dir = scratch("office");
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/office.toml");
-    let env = crate::environment_file::load_environment(&path).unwrap();
+    let env = crate::files::environment::load_environment(&path).unwrap();
     draw_office(&env, &["upper-left-room".into()], &dir).unwrap();
     let (w, h) = png_size(&dir.join("fig1.png"));
     assert_eq!(w, 900);
@@ -241,7 +244,7 @@ fn a_study_csv_plots_as_learning_curves() {
     let (_, results) = study("");
     let csv = dir.join("syn.csv");
     std::fs::write(&csv, results.to_csv()).unwrap();
-    let table = crate::results::StudyTable::parse(&csv, &results.to_csv()).unwrap();
+    let table = crate::protocol::rows::StudyTable::parse(&csv, &results.to_csv()).unwrap();
     let plot = csv_plot::curves_from_table(&csv, &table, Measure::Accuracy);
     assert_eq!(plot.lines.len(), 4);
     assert_eq!(plot.lines[0].points.len(), 4);

@@ -4,9 +4,9 @@
 #![allow(dead_code)]
 
 use placelearn_grid::{EvidenceGrid, Point2, Pose, build_grid, readings_in_believed_frame};
-use placelearn_harness::Settings;
-use placelearn_harness::load_environment;
-use placelearn_harness::rng_for;
+use placelearn_harness::files::load_environment;
+use placelearn_harness::seeds::rng_for;
+use placelearn_harness::settings::Settings;
 use placelearn_sim::{Compass, Environment, sample_nearby_position, sample_position};
 use rand::RngExt;
 use std::path::Path;

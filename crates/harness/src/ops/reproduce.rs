@@ -1,0 +1,96 @@
+//! Reproducing every study of a folder of experiment files: run, then draw figures and write
+//! the report. Shared by `cargo xtask reproduce-figures` and `placelearn run`.
+
+use crate::error::{HarnessError, Result};
+use crate::experiment::file::{Experiment, Scale};
+use crate::progress::Progress;
+use crate::study::results::StudyOutcome;
+use crate::study::runner::{RunOptions, StudyRunner};
+use std::path::{Path, PathBuf};
+
+/// The experiment files of a folder, sorted by name.
+pub fn experiment_files(dir: &Path) -> Result<Vec<PathBuf>> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|e| HarnessError::io(dir, e))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    Ok(files)
+}
+
+/// Loads and checks every experiment of `dir` before any work starts.
+pub fn load_all(dir: &Path, scale: Scale) -> Result<Vec<Experiment>> {
+    experiment_files(dir)?
+        .iter()
+        .map(|f| Experiment::load(f, scale))
+        .collect()
+}
+
+/// Runs one experiment into `out_dir`: CSV, then its figures.
+pub fn run_experiment(
+    runner: &mut StudyRunner,
+    exp: &Experiment,
+    out_dir: &Path,
+    options: RunOptions,
+    progress: &dyn Progress,
+) -> Result<Option<StudyOutcome>> {
+    let outcome = runner.run_study(exp, out_dir, options, progress)?;
+    if let Some(o) = &outcome {
+        crate::figures::draw_study_figures(exp, &o.results, out_dir)?;
+        crate::figures::draw_learned_maps(runner, exp, out_dir)?;
+    }
+    Ok(outcome)
+}
+
+/// Merges the part files a sharded run of `exp` left in `parts_dir` into `out_dir`: the CSV an
+/// unsharded run writes (byte for byte), then its figures. Returns the results and the number of
+/// parts merged.
+pub fn merge_experiment(
+    exp: &Experiment,
+    parts_dir: &Path,
+    out_dir: &Path,
+) -> Result<(crate::study::results::StudyResults, usize)> {
+    let count = crate::study::shards::part_count(exp, parts_dir)?;
+    let results = crate::study::shards::merge_parts(exp, parts_dir, count)?;
+    crate::files::atomic::write_atomic(
+        &crate::study::runner::study_csv(out_dir, exp.name()),
+        results.to_csv().as_bytes(),
+    )?;
+    crate::figures::draw_study_figures(exp, &results, out_dir)?;
+    crate::figures::draw_learned_maps(&mut StudyRunner::new(), exp, out_dir)?;
+    Ok((results, count))
+}
+
+/// Runs every experiment of `dir` into `out_dir`, then draws the office and example grids and
+/// writes `REPORT.md`. Returns the outcomes in file order.
+pub fn reproduce(
+    dir: &Path,
+    out_dir: &Path,
+    scale: Scale,
+    options: RunOptions,
+    progress: &dyn Progress,
+) -> Result<Vec<(Experiment, StudyOutcome)>> {
+    let experiments = load_all(dir, scale)?;
+    let mut runner = StudyRunner::new();
+    for exp in &experiments {
+        runner.check_places(exp)?;
+    }
+    let mut outcomes = Vec::new();
+    for exp in experiments {
+        if let Some(o) = run_experiment(&mut runner, &exp, out_dir, options, progress)? {
+            progress.note(&format!(
+                "{}: done in {:.1} s",
+                exp.name(),
+                o.elapsed.as_secs_f64()
+            ));
+            outcomes.push((exp, o));
+        } else {
+            return Ok(outcomes);
+        }
+    }
+    crate::figures::draw_office_and_grids(&mut runner, &outcomes, out_dir)?;
+    crate::report::markdown::write_report(&outcomes, scale, out_dir)?;
+    crate::report::markdown::write_timings(&outcomes, out_dir)?;
+    Ok(outcomes)
+}

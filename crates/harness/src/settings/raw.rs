@@ -1,0 +1,165 @@
+//! Every knob of one experimental condition as written under `[settings]` in an experiment file
+//! (or in a CLI settings file): the raw, unchecked form. [`Settings::check`] turns it into the
+//! [`CheckedSettings`](crate::settings::CheckedSettings) that datasets, studies and the protocol take.
+
+use placelearn_grid::{DEFAULT_CLAMP_LOG_ODDS, GridGeometry, SensingStrategy, SensorModel};
+use placelearn_learner::{MbLogBase, MetricKind, RotationWindow};
+use placelearn_sim::{RobotSpec, SonarParams};
+use serde::{Deserialize, Serialize};
+
+/// Grid shape and clamp.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GridSettings {
+    /// Rows of every grid.
+    pub rows: usize,
+    /// Columns of every grid.
+    pub cols: usize,
+    /// Cell side, metres.
+    pub cell_m: f64,
+    /// Largest magnitude of a cell's log-odds.
+    pub clamp_log_odds: f32,
+}
+
+impl Default for GridSettings {
+    fn default() -> Self {
+        let g = GridGeometry::default();
+        Self {
+            rows: g.rows,
+            cols: g.cols,
+            cell_m: g.cell_m,
+            clamp_log_odds: DEFAULT_CLAMP_LOG_ODDS,
+        }
+    }
+}
+
+impl GridSettings {
+    /// The grid geometry.
+    pub fn geometry(&self) -> GridGeometry {
+        GridGeometry {
+            rows: self.rows,
+            cols: self.cols,
+            cell_m: self.cell_m,
+        }
+    }
+}
+
+/// The match metric, the registration window and the rotations searched.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LearnerSettings {
+    /// The cell match: `"ternary"` (with `tau`) or `"moravec-blackwell"`.
+    pub metric: MetricKind,
+    /// Confidence threshold of the ternary match, on certainty 2p − 1 (ignored otherwise).
+    pub tau: f32,
+    /// Largest registration shift in rows and columns, cells; `None` = half the grid.
+    pub max_shift_cells: Option<usize>,
+    /// Base of the Moravec/Blackwell logarithm: `"2"` (default; unknown cells score 0), `"e"`
+    /// or `"10"` (ignored by the ternary match).
+    pub mb_log_base: MbLogBase,
+    /// Largest rotation of the short-term grid searched either way, degrees (Θ, in `[0, 180]`);
+    /// 0 (the default) searches none: the paper's translation-only registration.
+    pub rotation_window_deg: f64,
+    /// Spacing of the rotations searched, degrees (Δ > 0, at most the window when it is on).
+    pub rotation_step_deg: f64,
+}
+
+impl Default for LearnerSettings {
+    fn default() -> Self {
+        Self {
+            metric: MetricKind::Ternary,
+            tau: placelearn_learner::DEFAULT_TAU,
+            max_shift_cells: None,
+            mb_log_base: MbLogBase::Two,
+            rotation_window_deg: RotationWindow::off().rotation_window_deg,
+            rotation_step_deg: RotationWindow::off().rotation_step_deg,
+        }
+    }
+}
+
+/// The experimental protocol: how many independent datasets, which places, how many grids, runs
+/// and cases.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ProtocolSettings {
+    /// Independent draws of the whole dataset (positions, headings, noise), each from its own
+    /// derived seed; the runs below happen inside each. Verdicts use the variation between
+    /// datasets.
+    pub datasets: usize,
+    /// Places whose grids make the dataset, in order (may be empty with `place_count`).
+    pub places: Vec<String>,
+    /// When set, each dataset uses this many places drawn at random (from its seed) from
+    /// `places`, or from every place of the environment when `places` is empty; a larger count
+    /// keeps the places of a smaller one, so conditions that differ only in the count share
+    /// grids.
+    pub place_count: Option<usize>,
+    /// When set, the training cases per run are this many per place of a run (`n_train` is
+    /// then ignored): the protocol for comparing different numbers of places.
+    pub train_per_place: Option<usize>,
+    /// Grids generated per place (the pool).
+    pub grids_per_place: usize,
+    /// Runs (random partitions and storage orders) per dataset, or per dataset and subset of
+    /// places.
+    pub runs: usize,
+    /// Training cases stored per run; the curve is recorded after each one.
+    pub n_train: usize,
+    /// Test cases per run.
+    pub n_test: usize,
+    /// When set, every subset of this many of `places` is run separately and the curves are
+    /// averaged over subsets (Figure 5).
+    pub subset_size: Option<usize>,
+    /// Every place region scaled by this factor about its centroid before positions are drawn
+    /// (1: the regions of the environment file; smaller: places of smaller extent).
+    pub place_scale: f64,
+}
+
+impl Default for ProtocolSettings {
+    fn default() -> Self {
+        Self {
+            places: [
+                "lower-left-room",
+                "lower-right-room",
+                "middle-right-room",
+                "upper-left-room",
+                "left-of-table",
+                "right-of-table",
+            ]
+            .map(String::from)
+            .to_vec(),
+            place_count: None,
+            train_per_place: None,
+            datasets: 20,
+            grids_per_place: 6,
+            runs: 400,
+            n_train: 33,
+            n_test: 3,
+            subset_size: None,
+            place_scale: 1.0,
+        }
+    }
+}
+
+/// All the settings of one condition, as written in a file. Every table and key is optional;
+/// defaults are the paper's.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct Settings {
+    /// Robot body and ring.
+    pub robot: RobotSpec,
+    /// Sonar physics.
+    pub sonar: SonarParams,
+    /// Sensing strategy.
+    pub strategy: SensingStrategy,
+    /// Grid shape.
+    pub grid: GridSettings,
+    /// Sensor model.
+    pub sensor_model: SensorModel,
+    /// Metric and registration.
+    pub learner: LearnerSettings,
+    /// Protocol.
+    pub protocol: ProtocolSettings,
+    /// A tour through the environment (studies of `kind = "unsupervised"`).
+    pub tour: crate::settings::tour::TourSettings,
+    /// Unsupervised place learning (studies of `kind = "unsupervised"`).
+    pub unsupervised: crate::settings::tour::UnsupervisedSettings,
+}

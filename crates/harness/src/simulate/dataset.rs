@@ -1,0 +1,149 @@
+//! Datasets: evidence grids of labelled places, simulated with a condition's robot, sonar,
+//! strategy and sensor model along the [`ScanPlan`] of each grid.
+
+use crate::error::Result;
+use crate::progress::Progress;
+use crate::seeds::{STREAM_PLACE_CHOICE, rng_for};
+use crate::settings::checked::{CheckedProtocol, CheckedSettings, SimulationSettings};
+use crate::simulate::scan_plan::ScanPlan;
+use crate::simulate::simulation_cache::SimulationCache;
+use placelearn_grid::{EvidenceGrid, Point2};
+use placelearn_sim::Environment;
+use rand::seq::SliceRandom;
+use rayon::prelude::*;
+
+/// One grid of a dataset, with its ground truth.
+#[derive(Debug, Clone)]
+pub struct LabelledGrid {
+    /// Index into [`Dataset::places`].
+    pub place: usize,
+    /// The robot's (first) position: the grid's centre.
+    pub position: Point2,
+    /// Every position the robot scanned from (one or two).
+    pub scan_positions: Vec<Point2>,
+    /// The grid, in the robot's believed frame.
+    pub grid: EvidenceGrid,
+    /// The compass error the grid was built with, degrees counter-clockwise (0 for a perfect
+    /// compass): the grid is the world turned by it about [`LabelledGrid::position`].
+    pub compass_error_deg: f64,
+}
+
+/// Labelled grids, `grids_per_place` per place, place-major.
+#[derive(Debug, Clone)]
+pub struct Dataset {
+    /// Place names, in protocol order.
+    pub places: Vec<String>,
+    /// The grids: place 0's first, then place 1's, ...
+    pub grids: Vec<LabelledGrid>,
+}
+
+impl Dataset {
+    /// The dataset of its first `places` places only (their grids come first: place-major).
+    ///
+    /// # Panics
+    ///
+    /// When `places` exceeds the dataset's places.
+    pub fn prefix(&self, places: usize) -> Dataset {
+        assert!(places <= self.places.len(), "a prefix of {places} places");
+        Dataset {
+            places: self.places[..places].to_vec(),
+            grids: self
+                .grids
+                .iter()
+                .filter(|g| g.place < places)
+                .cloned()
+                .collect(),
+        }
+    }
+
+    /// Indices of the grids whose place is in `places` (indices into [`Dataset::places`]).
+    pub fn pool(&self, places: &[usize]) -> Vec<usize> {
+        (0..self.grids.len())
+            .filter(|&i| places.contains(&self.grids[i].place))
+            .collect()
+    }
+}
+
+/// The places of the dataset seeded `seed`, in order: the protocol's places, or `place_count`
+/// of them drawn at random — the first of one seeded permutation, so that a larger count keeps
+/// the places of a smaller one.
+pub fn dataset_places(protocol: &CheckedProtocol, seed: u64) -> Vec<String> {
+    match protocol.place_count {
+        None => protocol.places.clone(),
+        Some(k) => {
+            let mut order: Vec<&String> = protocol.places.iter().collect();
+            order.shuffle(&mut rng_for(seed, &[STREAM_PLACE_CHOICE]));
+            order.into_iter().take(k).cloned().collect()
+        }
+    }
+}
+
+/// Grid `index` of the environment's place `name`, labelled as place `label` of a dataset.
+fn labelled_grid(
+    env: (u64, &Environment),
+    settings: &SimulationSettings,
+    seed: u64,
+    (label, name): (usize, &str),
+    index: usize,
+    cache: &SimulationCache,
+) -> Result<LabelledGrid> {
+    let place = env.1.place_index(name)?;
+    let plan = ScanPlan::for_grid(env.1, settings, seed, place, index)?;
+    let mut noise = ScanPlan::noise_for_grid(seed, place, index);
+    let (_, grid) = cache.simulate(env, settings, &plan, &mut noise)?;
+    Ok(LabelledGrid {
+        place: label,
+        position: plan.positions[0],
+        scan_positions: plan.positions,
+        grid,
+        compass_error_deg: plan.compass_error_deg,
+    })
+}
+
+/// Simulates every grid of the dataset in parallel; the result is the same for any thread count.
+pub fn build_dataset(
+    env: &Environment,
+    settings: &CheckedSettings,
+    seed: u64,
+    progress: &dyn Progress,
+) -> Result<Dataset> {
+    build_dataset_sharing(env, 0, settings, seed, &SimulationCache::new(), progress)
+}
+
+/// [`build_dataset`] sharing ray casts and first-position evidence with other datasets through
+/// `cache`; `environment_id` identifies the environment's geometry in the cache.
+pub fn build_dataset_sharing(
+    env: &Environment,
+    environment_id: u64,
+    settings: &CheckedSettings,
+    seed: u64,
+    cache: &SimulationCache,
+    progress: &dyn Progress,
+) -> Result<Dataset> {
+    let protocol = settings.protocol();
+    let places = dataset_places(protocol, seed);
+    let per = protocol.grids_per_place;
+    let n = places.len() * per;
+    progress.begin("simulating grids", n as u64);
+    let grids = (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let place = (i / per, places[i / per].as_str());
+            let g = labelled_grid(
+                (environment_id, env),
+                settings.simulation(),
+                seed,
+                place,
+                i % per,
+                cache,
+            );
+            progress.advance(1);
+            g
+        })
+        .collect::<Result<Vec<_>>>();
+    progress.end();
+    Ok(Dataset {
+        places,
+        grids: grids?,
+    })
+}

@@ -1,0 +1,352 @@
+//! Work that conditions of a study can share when they simulate the same scans: the noise-free
+//! ranges of a scan position (the ray casts do not depend on the sonar error, so every noise
+//! level of a study casts them once), the ray hits they come from (nor do the hits depend on the
+//! critical grazing angle, so a sweep over it casts once; up to [`HITS_HELD`] hits are kept, and
+//! forgotten between studies), and the summed evidence of a grid's first scan position (a
+//! two-position grid starts with exactly the readings of the one-position grid of the same
+//! draws, so it only adds its second position).
+//!
+//! Every cache is keyed by content (SHA-256 of everything the value depends on), never by a
+//! judgement of which settings matter, and a cached grid is bit for bit the grid of the direct
+//! path ([`ScanPlan::readings`] and [`ScanPlan::grid`]; tested).
+
+use crate::error::Result;
+use crate::settings::checked::SimulationSettings;
+use crate::simulate::scan_plan::ScanPlan;
+use placelearn_grid::{Evidence, EvidenceGrid, Pose, SonarReading};
+use placelearn_sim::{Environment, RayHit};
+use rand_chacha::ChaCha8Rng;
+use sha2::{Digest, Sha256};
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
+
+type Key = [u8; 32];
+
+/// The most ray hits the cache keeps (24 bytes each: about 200 MB); past it, hits are cast
+/// again for each critical angle (the results do not depend on what is kept).
+pub const HITS_HELD: usize = 1 << 23;
+
+/// Ray hits by scan position, and how many hits they hold in all.
+type HitStore = (HashMap<Key, Arc<Vec<Option<RayHit>>>>, usize);
+
+/// Shared noise-free ranges, ray hits and first-position evidence; safe to use from many threads.
+#[derive(Debug, Default)]
+pub struct SimulationCache {
+    ranges: Mutex<HashMap<Key, Arc<Vec<Option<f64>>>>>,
+    hits: Mutex<HitStore>,
+    evidence: Mutex<HashMap<Key, Arc<Evidence>>>,
+}
+
+/// SHA-256 of a sequence of 64-bit words.
+fn digest(words: impl IntoIterator<Item = u64>) -> Key {
+    let mut h = Sha256::new();
+    for w in words {
+        h.update(w.to_le_bytes());
+    }
+    h.finalize().into()
+}
+
+fn pose_words(poses: &[Pose]) -> impl Iterator<Item = u64> + '_ {
+    poses.iter().flat_map(|p| {
+        [
+            p.position.x.to_bits(),
+            p.position.y.to_bits(),
+            p.heading_rad.to_bits(),
+        ]
+    })
+}
+
+/// Everything the ray hits of the scans at `poses` depend on: the environment, the sonar's cone,
+/// rays and range, the ring, and the poses.
+fn hit_words<'a>(
+    environment_id: u64,
+    settings: &SimulationSettings,
+    poses: &'a [Pose],
+) -> impl Iterator<Item = u64> + 'a {
+    let (sonar, robot) = (settings.sonar(), settings.robot());
+    [
+        environment_id,
+        sonar.halfcone_deg.to_bits(),
+        sonar.rays_per_cone as u64,
+        sonar.max_range_m.to_bits(),
+        robot.sonar_count as u64,
+        robot.ring_radius_m.to_bits(),
+    ]
+    .into_iter()
+    .chain(pose_words(poses))
+}
+
+fn reading_words(readings: &[SonarReading]) -> impl Iterator<Item = u64> + '_ {
+    readings.iter().flat_map(|r| {
+        [
+            r.origin.x.to_bits(),
+            r.origin.y.to_bits(),
+            r.bearing_rad.to_bits(),
+            r.range_m.to_bits(),
+            r.halfcone_rad.to_bits(),
+            r.max_range_m.to_bits(),
+        ]
+    })
+}
+
+impl SimulationCache {
+    /// An empty cache.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The noise-free ranges of the scans at `poses` in the environment identified by
+    /// `environment_id` (the caller's: equal ids must mean equal geometry), cast once.
+    fn true_ranges(
+        &self,
+        (environment_id, env): (u64, &Environment),
+        settings: &SimulationSettings,
+        poses: &[Pose],
+    ) -> Arc<Vec<Option<f64>>> {
+        let sonar = settings.sonar();
+        let key = digest(
+            [sonar.critical_grazing_deg.to_bits()]
+                .into_iter()
+                .chain(hit_words(environment_id, settings, poses)),
+        );
+        if let Some(r) = self.ranges.lock().expect("cache lock").get(&key) {
+            return r.clone();
+        }
+        let hits = self.ray_hits((environment_id, env), settings, poses);
+        let ranges = Arc::new(sonar.true_ranges_from_hits(&hits));
+        self.ranges
+            .lock()
+            .expect("cache lock")
+            .insert(key, ranges.clone());
+        ranges
+    }
+
+    /// The ray hits of the scans at `poses` ([`placelearn_sim::SonarParams::ray_hits`]), cast
+    /// once while the cache holds fewer than [`HITS_HELD`] hits.
+    fn ray_hits(
+        &self,
+        (environment_id, env): (u64, &Environment),
+        settings: &SimulationSettings,
+        poses: &[Pose],
+    ) -> Arc<Vec<Option<RayHit>>> {
+        let key = digest(hit_words(environment_id, settings, poses));
+        if let Some(h) = self.hits.lock().expect("cache lock").0.get(&key) {
+            return h.clone();
+        }
+        let hits = Arc::new(settings.sonar().ray_hits(env, settings.robot(), poses));
+        let mut store = self.hits.lock().expect("cache lock");
+        if store.1 + hits.len() <= HITS_HELD {
+            store.1 += hits.len();
+            store.0.insert(key, hits.clone());
+        }
+        hits
+    }
+
+    /// The readings of `plan` (noise from `noise`; true, world-frame readings) and its grid in
+    /// the robot's believed frame: the same as
+    /// [`ScanPlan::readings`] followed by [`ScanPlan::grid`], with the ray casts and the first
+    /// position's evidence shared through the cache.
+    pub fn simulate(
+        &self,
+        env: (u64, &Environment),
+        settings: &SimulationSettings,
+        plan: &ScanPlan,
+        noise: &mut ChaCha8Rng,
+    ) -> Result<(Vec<SonarReading>, EvidenceGrid)> {
+        let poses = plan.poses(settings);
+        let per_position = settings.strategy().scans_per_position;
+        let mut true_ranges = Vec::with_capacity(poses.len() * settings.robot().sonar_count);
+        for chunk in poses.chunks(per_position) {
+            true_ranges.extend(self.true_ranges(env, settings, chunk).iter().copied());
+        }
+        let readings = settings.sonar().readings_from_true_ranges(
+            settings.robot(),
+            &poses,
+            &true_ranges,
+            noise,
+        );
+        let first = per_position * settings.robot().sonar_count;
+        let believed = plan.believed(&readings)?;
+        let evidence = self.first_evidence(settings, plan, &believed[..first])?;
+        let mut evidence = (*evidence).clone();
+        evidence.add(settings.sensor_model(), &believed[first..])?;
+        let grid = evidence.to_grid(settings.clamp_log_odds())?;
+        Ok((readings, grid))
+    }
+
+    /// The evidence of a plan's first-position readings (as the robot records them), summed
+    /// once.
+    fn first_evidence(
+        &self,
+        settings: &SimulationSettings,
+        plan: &ScanPlan,
+        readings: &[SonarReading],
+    ) -> Result<Arc<Evidence>> {
+        let g = settings.geometry();
+        let model = settings.sensor_model();
+        let key = digest(
+            [
+                g.rows as u64,
+                g.cols as u64,
+                g.cell_m.to_bits(),
+                plan.positions[0].x.to_bits(),
+                plan.positions[0].y.to_bits(),
+                model.k_empty.to_bits(),
+                model.k_occupied.to_bits(),
+                model.range_uncertainty_m.to_bits(),
+                model.min_range_m.to_bits(),
+                match model.no_echo {
+                    placelearn_grid::NoEchoPolicy::Ignore => u64::MAX,
+                    placelearn_grid::NoEchoPolicy::ClearTo { range_m } => range_m.to_bits(),
+                },
+            ]
+            .into_iter()
+            .chain(reading_words(readings)),
+        );
+        if let Some(e) = self.evidence.lock().expect("cache lock").get(&key) {
+            return Ok(e.clone());
+        }
+        let mut evidence = Evidence::new(g, plan.positions[0])?;
+        evidence.add(model, readings)?;
+        let evidence = Arc::new(evidence);
+        self.evidence
+            .lock()
+            .expect("cache lock")
+            .insert(key, evidence.clone());
+        Ok(evidence)
+    }
+
+    /// Forgets the ray hits: they serve the critical angles of one study's sweep, while the
+    /// ranges cast from them stay for every study.
+    pub fn forget_ray_hits(&self) {
+        *self.hits.lock().expect("cache lock") = HitStore::default();
+    }
+
+    /// Forgets everything (to bound memory).
+    pub fn clear(&self) {
+        self.ranges.lock().expect("cache lock").clear();
+        self.forget_ray_hits();
+        self.evidence.lock().expect("cache lock").clear();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::files::environment::load_environment;
+    use crate::settings::raw::Settings;
+    use placelearn_sim::NoiseScope;
+
+    fn office() -> Environment {
+        load_environment(
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/office.toml"),
+        )
+        .unwrap()
+    }
+
+    /// Cached simulation is bit for bit the direct path, for every noise level, scope and
+    /// strategy, in an order where every cache entry is reused.
+    #[test]
+    fn cached_grids_equal_direct_grids() {
+        let env = office();
+        let cache = SimulationCache::new();
+        for positions in [1, 2] {
+            for error in [0.0, 0.15, 0.45] {
+                for scope in [
+                    NoiseScope::Reading,
+                    NoiseScope::Scan,
+                    NoiseScope::Transducer,
+                ] {
+                    let mut raw = Settings::default();
+                    raw.strategy.positions = positions;
+                    raw.strategy.scans_per_position = 9;
+                    raw.sonar.error = error;
+                    raw.sonar.noise_scope = scope;
+                    let s = raw.check_simulation().unwrap();
+                    for (place, index) in [(0, 0), (3, 2)] {
+                        let plan = ScanPlan::for_grid(&env, &s, 11, place, index).unwrap();
+                        let mut noise = ScanPlan::noise_for_grid(11, place, index);
+                        let direct_readings = plan.readings(&env, &s, &mut noise);
+                        let direct = plan.grid(&s, &direct_readings).unwrap();
+                        let mut noise = ScanPlan::noise_for_grid(11, place, index);
+                        let (readings, grid) =
+                            cache.simulate((1, &env), &s, &plan, &mut noise).unwrap();
+                        assert_eq!(readings, direct_readings);
+                        assert_eq!(grid, direct, "{positions} {error} {scope:?}");
+                    }
+                }
+            }
+        }
+        // Ray casts were shared between noise levels and strategies.
+        assert!(cache.ranges.lock().unwrap().len() < 2 * 2 * 3 * 3);
+    }
+
+    /// A sweep over the critical angle casts its rays once: the ranges and grids are those of
+    /// the direct path for every angle, from one set of ray hits per scan position.
+    #[test]
+    fn critical_angles_share_their_ray_hits() {
+        let env = office();
+        let cache = SimulationCache::new();
+        let mut echoes = Vec::new();
+        for critical in [0.0, 30.0, 60.0] {
+            let mut raw = Settings::default();
+            raw.strategy.scans_per_position = 9;
+            raw.sonar.critical_grazing_deg = critical;
+            let s = raw.check_simulation().unwrap();
+            let plan = ScanPlan::for_grid(&env, &s, 11, 2, 1).unwrap();
+            let mut noise = ScanPlan::noise_for_grid(11, 2, 1);
+            let direct_readings = plan.readings(&env, &s, &mut noise);
+            let direct = plan.grid(&s, &direct_readings).unwrap();
+            let mut noise = ScanPlan::noise_for_grid(11, 2, 1);
+            let (readings, grid) = cache.simulate((1, &env), &s, &plan, &mut noise).unwrap();
+            assert_eq!(readings, direct_readings, "{critical}");
+            assert_eq!(grid, direct, "{critical}");
+            echoes.push(readings.iter().filter(|r| r.is_echo()).count());
+        }
+        // The angle matters (more rays reflect away at steeper angles), yet one set of hits
+        // served all three.
+        assert!(
+            echoes[0] >= echoes[1] && echoes[1] > echoes[2],
+            "{echoes:?}"
+        );
+        assert_eq!(cache.ranges.lock().unwrap().len(), 3);
+        assert_eq!(cache.hits.lock().unwrap().0.len(), 1);
+    }
+
+    /// Under compass error the cached grid is still the direct path's, the error is drawn per
+    /// grid from its own stream (positions and noise untouched), and the grid differs from the
+    /// perfect compass's.
+    #[test]
+    fn cached_grids_equal_direct_grids_under_compass_error() {
+        let env = office();
+        let cache = SimulationCache::new();
+        for positions in [1, 2] {
+            let mut raw = Settings::default();
+            raw.strategy.positions = positions;
+            raw.strategy.scans_per_position = 9;
+            let perfect = raw.check_simulation().unwrap();
+            raw.robot.compass_error_deg = 8.0;
+            let s = raw.check_simulation().unwrap();
+            for (place, index) in [(0, 0), (3, 2)] {
+                let plan = ScanPlan::for_grid(&env, &s, 11, place, index).unwrap();
+                let straight = ScanPlan::for_grid(&env, &perfect, 11, place, index).unwrap();
+                assert_eq!(straight.compass_error_deg, 0.0);
+                assert_eq!(plan.positions, straight.positions);
+                assert_eq!(plan.heading_rad, straight.heading_rad);
+                assert!(plan.compass_error_deg.abs() <= 8.0 && plan.compass_error_deg != 0.0);
+                let mut noise = ScanPlan::noise_for_grid(11, place, index);
+                let direct_readings = plan.readings(&env, &s, &mut noise);
+                let direct = plan.grid(&s, &direct_readings).unwrap();
+                let mut noise = ScanPlan::noise_for_grid(11, place, index);
+                let (readings, grid) = cache.simulate((1, &env), &s, &plan, &mut noise).unwrap();
+                assert_eq!(readings, direct_readings);
+                assert_eq!(grid, direct, "{positions} {place} {index}");
+                let mut noise = ScanPlan::noise_for_grid(11, place, index);
+                let (_, straight_grid) = cache
+                    .simulate((1, &env), &perfect, &straight, &mut noise)
+                    .unwrap();
+                assert_ne!(grid, straight_grid);
+            }
+        }
+    }
+}

@@ -1,0 +1,208 @@
+//! A tour: the robot led along a collision-free route through the environment, stopping at
+//! sampled poses in a sequence of places; at each stop it makes one grid (by the condition's
+//! sensing strategy, through [`ScanPlan`]). Between stops it records odometry: the true
+//! displacement with a drift whose size grows with the path length driven.
+//!
+//! - **Route**: the first place is drawn uniformly; each next place is drawn uniformly from the
+//!   two places (other than the current one) that were visited least often so far, nearer
+//!   centroids first among equal counts: a random walk that prefers the nearest unvisited
+//!   places and revisits once every place has been seen.
+//! - **Stop**: a uniform collision-free position in the place (`sample_position`) and a uniform
+//!   turret heading; further positions of a multi-position strategy nearby. A position with no
+//!   collision-free path from the previous stop (a pocket of the place the robot cannot drive
+//!   into) is drawn again, up to [`MAX_STOP_DRAWS`] times; the draws of a tour whose every
+//!   position is reachable are unchanged by this rule.
+//! - **Path length**: the shortest collision-free path on a raster of `tour.raster_cell_m`
+//!   (default 0.1 m) of free space inflated by the robot radius ([`FreeSpace`]).
+//! - **Odometry** of the leg into stop `i`: the true displacement `d` turned by a heading error
+//!   `e ~ N(0, drift_heading_deg²)`, plus `N(0, (drift_translation · L)²)` on each axis, `L` the
+//!   leg's path length. The standard normal deviates are drawn whatever the drift, so tours
+//!   that differ only in drift share them (and zero drift is the true displacement exactly).
+//!
+//! The true place and pose of every stop are kept for evaluation only.
+
+use crate::error::{HarnessError, Result};
+use crate::seeds::{STREAM_TOUR, STREAM_TOUR_NOISE, STREAM_TOUR_ODOMETRY, rng_for};
+use crate::settings::checked::SimulationSettings;
+use crate::settings::tour::TourSettings;
+use crate::simulate::scan_plan::ScanPlan;
+use placelearn_grid::{EvidenceGrid, Point2};
+use placelearn_sim::{Environment, FreeSpace, sample_position, standard_normal};
+use rand::RngExt;
+use rayon::prelude::*;
+
+/// How many positions a stop draws in its place before a tour gives up for want of a
+/// collision-free path from the previous stop (a place split by furniture, or a room whose
+/// doors are narrower than the robot).
+pub const MAX_STOP_DRAWS: usize = 100;
+
+/// One stop of a tour.
+#[derive(Debug, Clone)]
+pub struct TourStop {
+    /// The true place: its position in the environment's list of places (evaluation only).
+    pub place: usize,
+    /// Where the grid was scanned from.
+    pub plan: ScanPlan,
+    /// Length of the collision-free path from the previous stop's position, metres (0 for the
+    /// first stop).
+    pub path_m: f64,
+    /// The stop's grid, centred on its first position.
+    pub grid: EvidenceGrid,
+}
+
+impl TourStop {
+    /// The true position of the stop (the grid's centre).
+    pub fn position(&self) -> Point2 {
+        self.plan.positions[0]
+    }
+}
+
+/// The stops of a tour, in order.
+#[derive(Debug, Clone)]
+pub struct Tour {
+    /// The stops.
+    pub stops: Vec<TourStop>,
+    /// Per stop, the standard normal deviates of its odometry error: heading, x, y (the first
+    /// stop's are unused).
+    deviates: Vec<[f64; 3]>,
+}
+
+impl Tour {
+    /// The odometry of each stop: the measured displacement `(dx, dy)` from the previous stop,
+    /// metres, under the drift of `tour` (`(0, 0)` for the first stop).
+    pub fn odometry(&self, tour: &TourSettings) -> Vec<(f64, f64)> {
+        let sigma_heading = tour.drift_heading_deg.to_radians();
+        self.stops
+            .iter()
+            .enumerate()
+            .map(|(i, stop)| {
+                if i == 0 {
+                    return (0.0, 0.0);
+                }
+                let (a, b) = (self.stops[i - 1].position(), stop.position());
+                let (dx, dy) = (b.x - a.x, b.y - a.y);
+                let [zh, zx, zy] = self.deviates[i];
+                let e = sigma_heading * zh;
+                let (s, c) = e.sin_cos();
+                let sigma = tour.drift_translation * stop.path_m;
+                (c * dx - s * dy + sigma * zx, s * dx + c * dy + sigma * zy)
+            })
+            .collect()
+    }
+
+    /// The true places of the stops, in order.
+    pub fn true_places(&self) -> Vec<usize> {
+        self.stops.iter().map(|s| s.place).collect()
+    }
+}
+
+/// The order of places a tour visits: `stops` place indices drawn from `places` (see the
+/// module's route rule).
+fn route(
+    env: &Environment,
+    places: &[usize],
+    stops: usize,
+    rng: &mut impl rand::Rng,
+) -> Vec<usize> {
+    let centroid = |p: usize| env.places()[p].region.centroid();
+    let mut visits = vec![0usize; places.len()];
+    let mut current = rng.random_range(0..places.len());
+    let mut order = Vec::with_capacity(stops);
+    for step in 0..stops {
+        if step > 0 && places.len() > 1 {
+            let here = centroid(places[current]);
+            let mut others: Vec<usize> = (0..places.len()).filter(|&k| k != current).collect();
+            others.sort_by(|&a, &b| {
+                visits[a].cmp(&visits[b]).then(
+                    here.distance(centroid(places[a]))
+                        .total_cmp(&here.distance(centroid(places[b]))),
+                )
+            });
+            current = others[rng.random_range(0..others.len().min(2))];
+        }
+        visits[current] += 1;
+        order.push(current);
+    }
+    order.into_iter().map(|k| places[k]).collect()
+}
+
+/// Tour number `tour_index` of `env` under `seed`: `tour.stops` stops in the places numbered
+/// `places` (positions in the environment's list), each grid simulated by `settings`.
+///
+/// Errors when a place has no free position or two consecutive stops are not joined by a
+/// collision-free path.
+pub fn simulate_tour(
+    env: &Environment,
+    settings: &SimulationSettings,
+    tour: &TourSettings,
+    places: &[usize],
+    seed: u64,
+    tour_index: u64,
+) -> Result<Tour> {
+    if places.is_empty() {
+        return Err(HarnessError::Settings {
+            path: None,
+            error: Box::new(crate::settings::SettingsError::NoPlaces),
+        });
+    }
+    let free = FreeSpace::new(env, settings.robot().radius_m, tour.raster_cell_m)?;
+    let mut rng = rng_for(seed, &[STREAM_TOUR, tour_index]);
+    let order = route(env, places, tour.stops, &mut rng);
+    let mut plans: Vec<(usize, ScanPlan, f64)> = Vec::with_capacity(order.len());
+    for &place in &order {
+        let region = &env.places()[place];
+        let mut draws = 0;
+        let (plan, path_m) = loop {
+            let first = sample_position(env, settings.robot(), region, &mut rng)?;
+            let heading = rng.random_range(0.0..std::f64::consts::TAU);
+            let plan = ScanPlan::starting_at(env, settings, region, first, heading, &mut rng)?;
+            let Some((from, prev, _)) = plans.last() else {
+                break (plan, 0.0);
+            };
+            if let Some(path_m) = free.path_length(prev.positions[0], first) {
+                break (plan, path_m);
+            }
+            draws += 1;
+            if draws == MAX_STOP_DRAWS {
+                return Err(HarnessError::config(
+                    env.name(),
+                    format!(
+                        "no collision-free path for the robot from {} to {} on a raster of {} m \
+                         ({MAX_STOP_DRAWS} positions drawn in {})",
+                        env.places()[*from].name,
+                        region.name,
+                        tour.raster_cell_m,
+                        region.name
+                    ),
+                ));
+            }
+        };
+        plans.push((place, plan, path_m));
+    }
+    let mut odometry_rng = rng_for(seed, &[STREAM_TOUR_ODOMETRY, tour_index]);
+    let deviates = (0..plans.len())
+        .map(|_| {
+            [
+                standard_normal(&mut odometry_rng),
+                standard_normal(&mut odometry_rng),
+                standard_normal(&mut odometry_rng),
+            ]
+        })
+        .collect();
+    let stops = plans
+        .into_par_iter()
+        .enumerate()
+        .map(|(i, (place, plan, path_m))| {
+            let mut noise = rng_for(seed, &[STREAM_TOUR_NOISE, tour_index, i as u64]);
+            let readings = plan.readings(env, settings, &mut noise);
+            let grid = plan.grid(settings, &readings)?;
+            Ok(TourStop {
+                place,
+                plan,
+                path_m,
+                grid,
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(Tour { stops, deviates })
+}

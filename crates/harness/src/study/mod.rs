@@ -1,0 +1,22 @@
+//! Running studies: the runner with its typed caches and resumable partial results (`runner`),
+//! the results of a study (`results`), the cache keys, unsupervised studies, and shards with
+//! their merge. May import: `experiment` and below.
+
+pub(crate) mod cache_keys;
+pub(crate) mod results;
+pub(crate) mod runner;
+pub(crate) mod shards;
+pub(crate) mod unsupervised;
+
+pub use cache_keys::{DatasetKey, MatrixKey, MetricKey, condition_fingerprint};
+pub use results::{StudyOutcome, StudyResults};
+pub use runner::{
+    RunOptions, StudyRunner, condition_fingerprints, partial_dir, study_csv, with_pooled_rows,
+};
+pub use shards::{
+    Shard, ShardOutcome, Unit, merge_parts, part_count, part_files, study_fingerprint, study_units,
+};
+pub use unsupervised::{
+    LEARNING_TOUR, TEST_TOUR, learn_stops, learn_tour, second_tour_accuracy, unsupervised_learner,
+    unsupervised_rows,
+};

@@ -1,0 +1,558 @@
+//! Running a study: for each condition, the dataset and its score matrix (computed once and
+//! shared between the conditions and studies that need them), the protocol, and the condition's
+//! rows, saved atomically as soon as it is finished so that an interrupted sweep resumes where it
+//! stopped.
+
+use crate::error::{HarnessError, Result};
+use crate::experiment::file::{Condition, Experiment, StudyKind};
+use crate::files::atomic::write_atomic;
+use crate::progress::Progress;
+use crate::progress::Silent;
+use crate::protocol::learning_curve::{run_protocol_answers, run_protocol_with_heading};
+use crate::protocol::method_answers::MethodAnswers;
+use crate::protocol::rows::{CurveRow, StudyTable, curve_rows, pooled_rows};
+use crate::protocol::score_matrix::ScoreMatrix;
+use crate::seeds::dataset_seed;
+use crate::simulate::dataset::{Dataset, build_dataset_sharing};
+use crate::simulate::sensed_dataset::{SensedDataset, build_sensed_dataset_sharing};
+use crate::simulate::simulation_cache::SimulationCache;
+use crate::simulate::tour::{Tour, simulate_tour};
+use crate::study::cache_keys::{DatasetKey, MatrixKey, condition_fingerprint, rotation_bits};
+use crate::study::results::{StudyOutcome, StudyResults};
+use crate::study::unsupervised::{LEARNING_TOUR, TEST_TOUR, unsupervised_rows};
+use placelearn_learner::{Metric, RecognizerSpec, RotationWindow};
+use placelearn_sim::Environment;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Instant;
+
+/// Options of a study run.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RunOptions {
+    /// Recompute every condition even if an interrupted run left it finished.
+    pub force: bool,
+    /// Stop after this many freshly computed conditions (to test interruption); `None` = all.
+    pub stop_after: Option<usize>,
+}
+
+/// Runs studies, keeping the environments, datasets and score matrices it computed so that
+/// conditions and studies that need the same ones share them.
+#[derive(Default)]
+pub struct StudyRunner {
+    /// Environments by identity (`EnvironmentSource::identity`) and place scale (`f64` bits).
+    environments: HashMap<(String, u64), Arc<Environment>>,
+    datasets: HashMap<DatasetKey, Arc<Dataset>>,
+    /// The same datasets with each case's readings, for the baselines' methods.
+    sensed: HashMap<DatasetKey, Arc<SensedDataset>>,
+    matrices: HashMap<MatrixKey, Arc<ScoreMatrix>>,
+    /// Ray casts and first-position evidence shared by all datasets.
+    simulation: SimulationCache,
+    /// Tours of unsupervised studies, by environment, grid-making settings, places, stops and
+    /// seed.
+    tours: HashMap<String, Arc<(Tour, Tour)>>,
+}
+
+impl std::fmt::Debug for StudyRunner {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("StudyRunner")
+            .field("environments", &self.environments.len())
+            .field("datasets", &self.datasets.len())
+            .field("matrices", &self.matrices.len())
+            .finish()
+    }
+}
+
+/// Folder of the finished conditions of an unfinished study (or shard, `<study>.part-I-of-N`).
+pub fn partial_dir(out_dir: &Path, study: &str) -> PathBuf {
+    out_dir.join(".partial").join(study)
+}
+
+/// Removes a finished study's (or shard's) partial folder, and `.partial` itself once empty.
+pub(crate) fn remove_partial(partial: &Path) -> Result<()> {
+    std::fs::remove_dir_all(partial).map_err(|e| HarnessError::io(partial, e))?;
+    if let Some(parent) = partial.parent() {
+        let _ = std::fs::remove_dir(parent); // only succeeds when empty
+    }
+    Ok(())
+}
+
+/// The rows of the one condition a saved partial file (of a condition or a shard's unit)
+/// holds.
+pub(crate) fn read_saved_rows(file: &Path) -> Result<Vec<CurveRow>> {
+    Ok(StudyTable::read(file)?
+        .conditions
+        .into_iter()
+        .next()
+        .map(|c| c.rows)
+        .unwrap_or_default())
+}
+
+/// Dataset `d` of a condition: its seed, its environment's identity and its cache key.
+fn dataset_key(exp: &Experiment, c: &Condition, d: usize) -> (u64, String, DatasetKey) {
+    let seed = dataset_seed(exp.file.seed, d);
+    let identity = exp.environment.identity(exp.file.seed, d);
+    let key = DatasetKey::new(&identity, &c.settings, seed);
+    (seed, identity, key)
+}
+
+/// The simulation cache's key of an environment, from its identity
+/// (`EnvironmentSource::identity`).
+fn environment_id(identity: &str) -> u64 {
+    crate::seeds::derive_seed(0, &identity.bytes().map(u64::from).collect::<Vec<_>>())
+}
+
+/// The CSV a study writes: `<out_dir>/<study>.csv`.
+pub fn study_csv(out_dir: &Path, study: &str) -> PathBuf {
+    out_dir.join(format!("{study}.csv"))
+}
+
+/// A condition's per-dataset rows followed by the rows pooled over its datasets: the order of
+/// the study CSV.
+pub fn with_pooled_rows(mut rows: Vec<CurveRow>) -> Vec<CurveRow> {
+    let pooled = pooled_rows(&rows);
+    rows.extend(pooled);
+    rows
+}
+
+/// The fingerprint of each condition of an experiment (environment, settings, seed, version,
+/// and whether the study records heading errors): the key of its saved partial results.
+pub fn condition_fingerprints(exp: &Experiment) -> Result<Vec<String>> {
+    let env_bytes = exp.environment.fingerprint_bytes()?;
+    let env_name = exp.environment.to_string();
+    Ok(exp
+        .conditions
+        .iter()
+        .map(|c| {
+            let method = c.method.as_ref().map(|m| &m.spec);
+            condition_fingerprint(
+                &env_name,
+                &env_bytes,
+                &c.settings,
+                exp.file.seed,
+                method,
+                exp.records_heading(),
+            )
+        })
+        .collect())
+}
+
+impl StudyRunner {
+    /// A runner with empty caches.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Dataset `d`'s environment of a study, loaded (or generated) once.
+    pub fn environment(&mut self, exp: &Experiment, d: usize) -> Result<Arc<Environment>> {
+        self.scaled_environment(exp, d, 1.0)
+    }
+
+    /// Dataset `d`'s environment with its place regions scaled by `place_scale`, built once.
+    fn scaled_environment(
+        &mut self,
+        exp: &Experiment,
+        d: usize,
+        place_scale: f64,
+    ) -> Result<Arc<Environment>> {
+        let key = (
+            exp.environment.identity(exp.file.seed, d),
+            place_scale.to_bits(),
+        );
+        if let Some(e) = self.environments.get(&key) {
+            return Ok(e.clone());
+        }
+        let env = if place_scale == 1.0 {
+            Arc::new(exp.environment.load(exp.file.seed, d)?)
+        } else {
+            Arc::new(self.environment(exp, d)?.with_places_scaled(place_scale))
+        };
+        self.environments.insert(key, env.clone());
+        Ok(env)
+    }
+
+    /// The environment dataset `d` of a condition is drawn in: the experiment's (dataset `d`'s
+    /// building, when generated), with the condition's place scale.
+    pub fn condition_environment(
+        &mut self,
+        exp: &Experiment,
+        c: &Condition,
+        d: usize,
+    ) -> Result<Arc<Environment>> {
+        self.scaled_environment(exp, d, c.settings.protocol().place_scale)
+    }
+
+    /// Checks, before any work, that the robot fits somewhere in every place of every condition
+    /// (a place filled by furniture, or too narrow for the robot's disc, would otherwise be found
+    /// only when its first grid is simulated).
+    pub fn check_places(&mut self, exp: &Experiment) -> Result<()> {
+        let mut checked: Vec<(String, String, u64, u64)> = Vec::new();
+        // A shared environment is checked once; generated buildings, each dataset's.
+        let datasets = |c: &Condition| match exp.environment.is_shared() {
+            true => 1,
+            false => c.settings.protocol().datasets,
+        };
+        for (c, d) in exp
+            .conditions
+            .iter()
+            .flat_map(|c| (0..datasets(c)).map(move |d| (c, d)))
+        {
+            let env = self.condition_environment(exp, c, d)?;
+            let robot = *c.settings.robot();
+            let scale = c.settings.protocol().place_scale;
+            for name in &c.settings.protocol().places {
+                let key = (
+                    exp.environment.identity(exp.file.seed, d),
+                    name.clone(),
+                    robot.radius_m.to_bits(),
+                    scale.to_bits(),
+                );
+                if checked.contains(&key) {
+                    continue;
+                }
+                let place = env.place(name)?;
+                let mut rng =
+                    crate::seeds::rng_for(exp.file.seed, &[crate::seeds::STREAM_PLACE_CHECK]);
+                placelearn_sim::sample_position(&env, &robot, place, &mut rng).map_err(|e| {
+                    HarnessError::config(
+                        &exp.path,
+                        format!(
+                            "{e} (robot radius {} m, protocol.place_scale = {scale}); enlarge the place, raise protocol.place_scale or move the furniture",
+                            robot.radius_m
+                        ),
+                    )
+                })?;
+                checked.push(key);
+            }
+        }
+        Ok(())
+    }
+
+    /// Dataset `d` of a condition, simulated once.
+    pub fn dataset(
+        &mut self,
+        exp: &Experiment,
+        c: &Condition,
+        d: usize,
+        progress: &dyn Progress,
+    ) -> Result<(DatasetKey, Arc<Dataset>)> {
+        let (seed, identity, key) = dataset_key(exp, c, d);
+        if let Some(d) = self.datasets.get(&key) {
+            return Ok((key, d.clone()));
+        }
+        if let Some(bigger) = self.datasets.iter().find(|(k, _)| key.is_prefix_of(k)) {
+            let d = Arc::new(bigger.1.prefix(key.places.len()));
+            self.datasets.insert(key.clone(), d.clone());
+            return Ok((key, d));
+        }
+        let env = self.condition_environment(exp, c, d)?;
+        let environment_id = environment_id(&identity);
+        let d = Arc::new(build_dataset_sharing(
+            &env,
+            environment_id,
+            &c.settings,
+            seed,
+            &self.simulation,
+            progress,
+        )?);
+        self.datasets.insert(key.clone(), d.clone());
+        Ok((key, d))
+    }
+
+    /// Dataset `d` of a condition with every case's readings, simulated once (through the same
+    /// simulation cache as [`StudyRunner::dataset`], so its grids are that dataset's).
+    pub fn sensed_dataset(
+        &mut self,
+        exp: &Experiment,
+        c: &Condition,
+        d: usize,
+        progress: &dyn Progress,
+    ) -> Result<Arc<SensedDataset>> {
+        let (seed, identity, key) = dataset_key(exp, c, d);
+        if let Some(d) = self.sensed.get(&key) {
+            return Ok(d.clone());
+        }
+        let env = self.condition_environment(exp, c, d)?;
+        let environment_id = environment_id(&identity);
+        let d = Arc::new(build_sensed_dataset_sharing(
+            &env,
+            environment_id,
+            &c.settings,
+            seed,
+            &self.simulation,
+            progress,
+        )?);
+        self.sensed.insert(key, d.clone());
+        Ok(d)
+    }
+
+    /// The score matrix of dataset `d` of a condition under its metric and window, computed
+    /// once.
+    pub fn matrix(
+        &mut self,
+        exp: &Experiment,
+        c: &Condition,
+        d: usize,
+        progress: &dyn Progress,
+    ) -> Result<(Arc<Dataset>, Arc<ScoreMatrix>)> {
+        let registrar = (c.settings.metric(), c.settings.rotations());
+        self.matrix_with(exp, c, d, registrar, progress)
+    }
+
+    /// The score matrix of dataset `d` of a condition under `metric`, the condition's window and
+    /// `rotations`, computed once.
+    fn matrix_with(
+        &mut self,
+        exp: &Experiment,
+        c: &Condition,
+        d: usize,
+        (metric, rotations): (Metric, RotationWindow),
+        progress: &dyn Progress,
+    ) -> Result<(Arc<Dataset>, Arc<ScoreMatrix>)> {
+        let (dataset_key, dataset) = self.dataset(exp, c, d, progress)?;
+        let key = MatrixKey {
+            metric: metric.into(),
+            rotation_bits: rotation_bits(rotations),
+            ..MatrixKey::new(dataset_key, &c.settings)
+        };
+        if let Some(m) = self.matrices.get(&key) {
+            return Ok((dataset, m.clone()));
+        }
+        let bigger = self
+            .matrices
+            .iter()
+            .find(|(k, _)| k.same_registration(&key) && key.dataset.is_prefix_of(&k.dataset));
+        if let Some((_, m)) = bigger {
+            let m = Arc::new(m.prefix(dataset.grids.len()));
+            self.matrices.insert(key, m.clone());
+            return Ok((dataset, m));
+        }
+        let m = Arc::new(ScoreMatrix::compute_rotated(
+            &dataset,
+            metric,
+            c.settings.window(),
+            rotations,
+            progress,
+        )?);
+        self.matrices.insert(key, m.clone());
+        Ok((dataset, m))
+    }
+
+    /// Computes one condition's rows: the rows of each of its datasets, then the rows pooled
+    /// over datasets.
+    pub fn run_condition(
+        &mut self,
+        exp: &Experiment,
+        c: &Condition,
+        progress: &dyn Progress,
+    ) -> Result<Vec<CurveRow>> {
+        let datasets = c.settings.protocol().datasets;
+        progress.begin(&format!("{} [{}]", exp.name(), c.label()), datasets as u64);
+        let mut rows = Vec::new();
+        for d in 0..datasets {
+            rows.extend(self.dataset_rows(exp, c, d)?);
+            progress.advance(1);
+        }
+        progress.end();
+        Ok(with_pooled_rows(rows))
+    }
+
+    /// The study's measurement inside dataset `d` of a condition (by the study's kind): the
+    /// unit of work a shard computes.
+    pub fn dataset_rows(
+        &mut self,
+        exp: &Experiment,
+        c: &Condition,
+        d: usize,
+    ) -> Result<Vec<CurveRow>> {
+        match exp.file.kind {
+            StudyKind::LearningCurves => self.learning_curve_rows(exp, c, d),
+            StudyKind::Baselines => self.baseline_rows(exp, c, d),
+            StudyKind::Unsupervised => self.unsupervised_rows(exp, c, d),
+        }
+    }
+
+    /// The paper's protocol inside dataset `d` with the condition's method: the evidence-grid
+    /// library through the dataset's score matrix (as in the paper's studies), every other
+    /// method through [`MethodAnswers`] on the same cases; the partitions and storage orders
+    /// are the same for every method.
+    fn baseline_rows(
+        &mut self,
+        exp: &Experiment,
+        c: &Condition,
+        d: usize,
+    ) -> Result<Vec<CurveRow>> {
+        let method = c.method.as_ref().ok_or_else(|| {
+            HarnessError::config(
+                &exp.path,
+                format!("condition [{}] has no method", c.label()),
+            )
+        })?;
+        let seed = dataset_seed(exp.file.seed, d);
+        let protocol = c.settings.protocol();
+        let curve = match method.spec {
+            RecognizerSpec::EvidenceGrid { metric, tau, .. } => {
+                // The method's own rotation window, or the study's.
+                let rotations = method.spec.rotations().unwrap_or(c.settings.rotations());
+                let registrar = (Metric::new(metric, tau), rotations);
+                let (dataset, matrix) = self.matrix_with(exp, c, d, registrar, &Silent)?;
+                let heading = |t, s| matrix.heading_correction_deg(t, s);
+                run_protocol_with_heading(
+                    &dataset,
+                    &c.settings.geometry(),
+                    protocol,
+                    seed,
+                    &|t, s| *matrix.get(t, s),
+                    exp.records_heading()
+                        .then_some(&heading as &(dyn Fn(usize, usize) -> f64 + Sync)),
+                )
+            }
+            spec => {
+                let (_, dataset) = self.dataset(exp, c, d, &Silent)?;
+                let cases = self.sensed_dataset(exp, c, d, &Silent)?;
+                let answers = MethodAnswers::new(&spec, c.settings.window(), cases)?;
+                answers.check_aligned(&dataset)?;
+                run_protocol_answers(&dataset, protocol, seed, &|test, train| {
+                    answers.answers(test, train)
+                })?
+            }
+        };
+        Ok(curve_rows(&curve, d))
+    }
+
+    /// The learning and test tours of dataset `d` of a condition, simulated once (conditions
+    /// that differ only in drift or in the learner share them).
+    pub fn tours(
+        &mut self,
+        exp: &Experiment,
+        c: &Condition,
+        d: usize,
+    ) -> Result<Arc<(Tour, Tour)>> {
+        let seed = dataset_seed(exp.file.seed, d);
+        let identity = exp.environment.identity(exp.file.seed, d);
+        let t = c.settings.tour();
+        let key = format!(
+            "{identity}|{}|{:?}|{}|{}|{seed}",
+            DatasetKey::new(&identity, &c.settings, seed).grid_making,
+            crate::simulate::dataset::dataset_places(c.settings.protocol(), seed),
+            t.stops,
+            t.raster_cell_m.to_bits(),
+        );
+        if let Some(t) = self.tours.get(&key) {
+            return Ok(t.clone());
+        }
+        let env = self.condition_environment(exp, c, d)?;
+        let places = crate::simulate::dataset::dataset_places(c.settings.protocol(), seed)
+            .iter()
+            .map(|name| env.place_index(name))
+            .collect::<std::result::Result<Vec<_>, _>>()?;
+        let tour = |index| simulate_tour(&env, &c.settings, t, &places, seed, index);
+        let tours = Arc::new((tour(LEARNING_TOUR)?, tour(TEST_TOUR)?));
+        self.tours.insert(key, tours.clone());
+        Ok(tours)
+    }
+
+    /// Unsupervised place learning inside dataset `d` of a condition.
+    fn unsupervised_rows(
+        &mut self,
+        exp: &Experiment,
+        c: &Condition,
+        d: usize,
+    ) -> Result<Vec<CurveRow>> {
+        let tours = self.tours(exp, c, d)?;
+        unsupervised_rows(&c.settings, &tours.0, &tours.1, d)
+    }
+
+    /// The paper's protocol inside dataset `d` of a condition.
+    fn learning_curve_rows(
+        &mut self,
+        exp: &Experiment,
+        c: &Condition,
+        d: usize,
+    ) -> Result<Vec<CurveRow>> {
+        let (dataset, matrix) = self.matrix(exp, c, d, &Silent)?;
+        let heading = |t, s| matrix.heading_correction_deg(t, s);
+        let curve = run_protocol_with_heading(
+            &dataset,
+            &c.settings.geometry(),
+            c.settings.protocol(),
+            dataset_seed(exp.file.seed, d),
+            &|t, s| *matrix.get(t, s),
+            exp.records_heading()
+                .then_some(&heading as &(dyn Fn(usize, usize) -> f64 + Sync)),
+        );
+        Ok(curve_rows(&curve, d))
+    }
+
+    /// Runs every condition of a study. Finished conditions are written to
+    /// `<out_dir>/.partial/<study>/` as they finish; a rerun reuses them (unless `force`), and
+    /// the folder is removed when the study completes. Returns `Ok(None)` when stopped early by
+    /// `options.stop_after`.
+    pub fn run_study(
+        &mut self,
+        exp: &Experiment,
+        out_dir: &Path,
+        options: RunOptions,
+        progress: &dyn Progress,
+    ) -> Result<Option<StudyOutcome>> {
+        let start = Instant::now();
+        self.check_places(exp)?;
+        self.simulation.forget_ray_hits();
+        let keys = exp.sweep_keys();
+        let partial = partial_dir(out_dir, exp.name());
+        if options.force && partial.exists() {
+            std::fs::remove_dir_all(&partial).map_err(|e| HarnessError::io(&partial, e))?;
+        }
+        let fingerprints = condition_fingerprints(exp)?;
+        let mut conditions = Vec::with_capacity(exp.conditions.len());
+        let (mut resumed, mut computed) = (0, 0);
+        for ((i, c), fingerprint) in exp.conditions.iter().enumerate().zip(&fingerprints) {
+            let file = partial.join(format!("{i:03}-{fingerprint}.csv"));
+            let rows = if file.exists() {
+                resumed += 1;
+                read_saved_rows(&file)?
+            } else {
+                if options.stop_after == Some(computed) {
+                    return Ok(None);
+                }
+                progress.note(&format!(
+                    "{}: condition {}/{} [{}]",
+                    exp.name(),
+                    i + 1,
+                    exp.conditions.len(),
+                    c.label()
+                ));
+                let rows = self.run_condition(exp, c, progress)?;
+                let one = StudyResults {
+                    name: exp.name().to_string(),
+                    keys: keys.clone(),
+                    seed: exp.file.seed,
+                    conditions: vec![(c.clone(), rows.clone())],
+                };
+                write_atomic(&file, one.to_csv().as_bytes())?;
+                computed += 1;
+                rows
+            };
+            conditions.push((c.clone(), rows));
+        }
+        if resumed > 0 {
+            progress.note(&format!(
+                "{}: resumed {resumed} finished condition(s) of an interrupted run",
+                exp.name()
+            ));
+        }
+        let results = StudyResults {
+            name: exp.name().to_string(),
+            keys,
+            seed: exp.file.seed,
+            conditions,
+        };
+        write_atomic(&study_csv(out_dir, exp.name()), results.to_csv().as_bytes())?;
+        remove_partial(&partial)?;
+        Ok(Some(StudyOutcome {
+            results,
+            elapsed: start.elapsed(),
+            resumed,
+        }))
+    }
+}
