@@ -5,7 +5,7 @@
 //! `placelearn_grid::readings_in_believed_frame(readings, first_position, error_rad)`.
 
 use crate::error::{SimError, invalid};
-use crate::sonar::{ErrorModel, standard_normal};
+use crate::error_model::{ErrorModel, standard_normal};
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
 

@@ -35,6 +35,7 @@ mod contour;
 mod environment;
 mod environment_spec;
 mod error;
+mod error_model;
 mod free_space;
 mod map_environment;
 mod occupancy_map;
@@ -52,6 +53,7 @@ pub use environment_spec::{
     EnvironmentSpec, PlaceSpec, PointSpec, RectSpec, RegularSpec, ShapeSpec, WallSpec,
 };
 pub use error::SimError;
+pub use error_model::{ErrorModel, standard_normal};
 pub use free_space::{FreeSpace, MAX_FREE_SPACE_CELLS};
 pub use map_environment::{MapGeometryOptions, has_free_pixel, map_environment, map_wall_rings};
 pub use occupancy_map::{
@@ -63,4 +65,4 @@ pub use polygon::Polygon;
 pub use robot::RobotSpec;
 pub use room_segmentation::{RoomSegmentation, SegmentationParams, segment_rooms};
 pub use sampling::{MAX_SAMPLING_ATTEMPTS, sample_nearby_position, sample_position};
-pub use sonar::{ErrorModel, FarEcho, INCH_M, NoiseScope, SonarParams, standard_normal};
+pub use sonar::{FarEcho, INCH_M, NoiseScope, SonarParams};

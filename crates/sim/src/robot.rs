@@ -2,7 +2,7 @@
 
 use crate::compass::Compass;
 use crate::error::{SimError, invalid};
-use crate::sonar::ErrorModel;
+use crate::error_model::ErrorModel;
 use placelearn_grid::{Point2, Pose};
 use serde::{Deserialize, Serialize};
 

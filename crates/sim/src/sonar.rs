@@ -3,6 +3,7 @@
 
 use crate::environment::{Environment, RayHit};
 use crate::error::{SimError, invalid};
+use crate::error_model::{ErrorModel, standard_normal};
 use crate::robot::RobotSpec;
 use placelearn_grid::{Pose, SonarReading};
 use rand::{Rng, RngExt};
@@ -10,17 +11,6 @@ use serde::{Deserialize, Serialize};
 
 /// One inch in metres: the Nomad reported ranges in whole inches.
 pub const INCH_M: f64 = 0.0254;
-
-/// The distribution of the multiplicative range error.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum ErrorModel {
-    /// `r · (1 + U(−error, +error))`: the default, bounded by ±error.
-    #[default]
-    Uniform,
-    /// `r · (1 + N(0, error²))`: standard deviation `error`, unbounded.
-    Gaussian,
-}
 
 /// Which readings share one draw of the range error.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -354,11 +344,4 @@ impl SonarParams {
             max_range_m: self.max_range_m,
         }
     }
-}
-
-/// A standard normal deviate by the Box–Muller transform.
-pub fn standard_normal<R: Rng + ?Sized>(rng: &mut R) -> f64 {
-    let u1: f64 = rng.random_range(f64::EPSILON..1.0);
-    let u2: f64 = rng.random_range(0.0..1.0);
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }
