@@ -10,7 +10,7 @@
 //!
 //! The branch and bound over shifts (`shift_tree.rs`) takes its bounds from one of two sources
 //! (`pair_bound.rs`). Most pairs have a **spectral bound** of every shift at once
-//! (`spectra.rs`, `quantized.rs`, `upper_poly.rs`, `spectral_search.rs`): exact for every pair
+//! (`spectra.rs`, `components.rs`, `quantized.rs`, `upper_poly.rs`, `spectral_search.rs`): exact for every pair
 //! of cells one of which is at the grid's saturation, an upper polynomial for the others, from
 //! one inverse FFT per pair; only one to a few shifts per pair then reach an exact sum. Where
 //! that bound would be loose, or the grids' saturations differ, the **per-cell bound** serves.
@@ -36,6 +36,7 @@ use placelearn_grid::{EvidenceGrid, GridGeometry};
 use spectra::Spectra;
 use std::sync::OnceLock;
 
+mod components;
 mod log2_bound;
 mod pair_bound;
 mod quantized;

@@ -10,7 +10,7 @@
 //! the frequencies), and the inverse transform of `P_r·P_c` points divides it by `P_r·P_c`
 //! after doubling it for the mirrored half of the spectrum that a real signal leaves implicit.
 
-use super::spectra::COMPONENTS;
+use super::components::COMPONENTS;
 use rustfft::num_complex::Complex;
 
 /// Frequencies sharing a scale.

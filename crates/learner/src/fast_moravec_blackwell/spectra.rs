@@ -4,7 +4,7 @@
 //! Three quarters of the cells a grid has off the prior sit at its saturation `±c` (the largest
 //! certainty it holds; `tanh(2)` with the default clamp). Call them saturated, the others
 //! unsaturated. The term `log2(1 + a·b)` of a pair of cells then splits exactly into sums of
-//! products of a function of `a` and a function of `b`:
+//! products of a function of `a` and a function of `b` (`components.rs`):
 //!
 //! - `a = ±c`: `log2(1 ± c·b)`, a function of `b` alone (two correlations);
 //! - `a` unsaturated, `b = ±c`: `log2(1 ± a·c)`, a function of `a` alone (two more);
@@ -21,10 +21,10 @@
 //! rounding of the transforms in `f64` (the norms of the components, from their spectra's by
 //! Parseval: [`Quantized::spatial_size`]).
 
+use super::components::{COMPONENTS, Split};
 use super::quantized::Quantized;
-use super::upper_poly::{DEGREE, UpperPoly};
+use super::upper_poly::UpperPoly;
 use crate::baselines::fft_correlation::{process, smooth_size};
-use crate::moravec_blackwell::mb_term;
 use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
 use rustfft::num_complex::Complex;
 use rustfft::{Fft, FftPlanner};
@@ -34,9 +34,6 @@ use std::sync::{Arc, Mutex};
 /// spectra: pairs of unsaturated cells are bounded loosely, and past it the per-cell search is
 /// faster (grids of few ring scans, whose cells rarely reach the clamp, are 90% unsaturated).
 const MAX_UNSATURATED: f64 = 0.5;
-
-/// Correlations summed by the bound.
-pub(super) const COMPONENTS: usize = 4 + DEGREE + 1;
 
 /// The transforms of one padded size `(P_r, P_c)`, planned once and shared.
 struct Plans {
@@ -103,39 +100,18 @@ impl Spectra {
     pub fn new(cert: &[f64], rows: usize, cols: usize, size: (usize, usize)) -> Option<Self> {
         let saturation = cert.iter().fold(0.0f64, |m, &c| m.max(c.abs()));
         let poly = UpperPoly::shared(saturation * saturation)?;
-        let c = saturation;
-        let unsaturated = |a: f64| a != 0.0 && a.abs() != c;
+        let split = Split::new(saturation, &poly);
         let known = cert.iter().filter(|&&x| x != 0.0).count();
-        let loose = cert.iter().filter(|&&x| unsaturated(x)).count();
+        let loose = cert.iter().filter(|&&x| split.unsaturated(x)).count();
         if loose as f64 > MAX_UNSATURATED * known as f64 {
             return None;
         }
-        let short_of = |k: usize, a: f64| -> f64 {
-            match k {
-                0 => f64::from(u8::from(a == c)),
-                1 => f64::from(u8::from(a == -c)),
-                2 if unsaturated(a) => mb_term(a, c),
-                3 if unsaturated(a) => mb_term(a, -c),
-                j if j >= 4 && unsaturated(a) => a.powi((j - 4) as i32),
-                _ => 0.0,
-            }
-        };
-        let stored_of = |k: usize, b: f64| -> f64 {
-            match k {
-                0 => mb_term(c, b),
-                1 => mb_term(-c, b),
-                2 => f64::from(u8::from(b == c)),
-                3 => f64::from(u8::from(b == -c)),
-                j if j >= 4 && unsaturated(b) => poly.coef[j - 4] * b.powi((j - 4) as i32),
-                _ => 0.0,
-            }
-        };
         let plans = Plans::shared(size);
         let mut short = Vec::with_capacity(COMPONENTS);
         let mut stored = Vec::with_capacity(COMPONENTS);
         for k in 0..COMPONENTS {
-            let u: Vec<f64> = cert.iter().map(|&a| short_of(k, a)).collect();
-            let v: Vec<f64> = cert.iter().map(|&b| stored_of(k, b)).collect();
+            let u: Vec<f64> = cert.iter().map(|&a| split.short(k, a)).collect();
+            let v: Vec<f64> = cert.iter().map(|&b| split.stored(k, b)).collect();
             short.push(transform(&plans, &u, rows, cols));
             stored.push(transform(&plans, &v, rows, cols));
         }
@@ -237,6 +213,7 @@ fn transform(plans: &Plans, plane: &[f64], rows: usize, cols: usize) -> Vec<Comp
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::moravec_blackwell::mb_term;
     use proptest::prelude::*;
 
     /// Certainties with saturated cells at ±c, unsaturated ones and prior cells.
