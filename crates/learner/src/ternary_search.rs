@@ -21,6 +21,7 @@ use crate::shift_tree::{LineMax, Need, SetBound, TOP_LEVEL, best_shift, best_shi
 
 mod batch;
 mod batch_avx2;
+mod batch_planes;
 pub(crate) use batch::Batch;
 
 const _: () = assert!(TOP_LEVEL == LEVELS, "one dilation level per tree level");

@@ -2,13 +2,13 @@
 //! popcount of every byte by a nibble look-up (`vpshufb`), and the byte counts summed over up to
 //! 31 rows before they are widened (`vpsadbw`), which the compiler does not do by itself.
 //!
-//! They compute the same integers as the portable kernels of `batch.rs` (a property test holds
-//! every tier equal to the single-pair kernels).
+//! They read their inputs from `batch_planes.rs` and compute the same integers as the portable
+//! kernels of `batch.rs` (a property test holds every tier equal to the single-pair kernels).
 
 #![cfg(target_arch = "x86_64")]
 
 use super::Job;
-use super::batch::{Interleaved, LANES, bound_stored, exact_stored, stretches};
+use super::batch_planes::{Interleaved, LANES, bound_stored, exact_stored, stretches};
 use crate::fast_ternary::TernaryGrid;
 use std::arch::x86_64::*;
 
