@@ -1,14 +1,16 @@
 //! Summed log-odds evidence of readings, before it is added to a grid and clamped. A grid is
 //! built from one batch of readings by summing their evidence and clamping once, so evidence can
 //! be accumulated in steps (the readings of a first scan position, then of a second) and give
-//! exactly the grid of the whole batch.
+//! exactly the grid of the whole batch. The sensor model's update of a grid
+//! ([`SensorModel::update`], [`SensorModel::fuse`]) is this, in one step.
 
+use crate::beam_footprint::accumulate;
 use crate::error::GridError;
 use crate::evidence_grid::EvidenceGrid;
 use crate::geometry::Point2;
 use crate::grid_geometry::GridGeometry;
-use crate::reading::SonarReading;
-use crate::sensor_model::{SensorModel, check_reading};
+use crate::reading::{SonarReading, check_reading};
+use crate::sensor_model::SensorModel;
 
 /// The summed evidence of the readings added so far, per cell, unclamped.
 #[derive(Debug, Clone, PartialEq)]
@@ -36,7 +38,7 @@ impl Evidence {
             check_reading(r)?;
         }
         for r in readings {
-            model.accumulate(&mut self.sums, &self.geometry, self.centre, r);
+            accumulate(model, &mut self.sums, &self.geometry, self.centre, r);
         }
         Ok(())
     }
@@ -51,6 +53,30 @@ impl Evidence {
         let mut grid = EvidenceGrid::with_clamp(self.geometry, self.centre, clamp_log_odds)?;
         grid.add_evidence(&self.sums);
         Ok(grid)
+    }
+}
+
+impl SensorModel {
+    /// Folds one reading into the grid with the Bayesian log-odds update, clamping after it.
+    ///
+    /// Errors on a reading with a NaN or negative range, a non-finite origin or bearing, or a
+    /// half-cone outside (0, 90°).
+    pub fn update(&self, grid: &mut EvidenceGrid, reading: &SonarReading) -> Result<(), GridError> {
+        self.fuse(grid, std::slice::from_ref(reading))
+    }
+
+    /// Folds a batch of readings into the grid: their evidence is summed, then added to the
+    /// grid and clamped once, so the result does not depend on the order of the batch (up to
+    /// float rounding). Every reading is checked before the grid changes.
+    pub fn fuse(
+        &self,
+        grid: &mut EvidenceGrid,
+        readings: &[SonarReading],
+    ) -> Result<(), GridError> {
+        let mut evidence = Evidence::new(*grid.geometry(), grid.centre())?;
+        evidence.add(self, readings)?;
+        grid.add_evidence(evidence.sums());
+        Ok(())
     }
 }
 

@@ -28,6 +28,7 @@
 
 mod beam;
 mod beam_batch;
+mod beam_footprint;
 mod believed_frame;
 mod error;
 mod evidence;
@@ -48,6 +49,6 @@ pub use evidence_grid::{
 };
 pub use geometry::{Point2, Pose};
 pub use grid_geometry::{GridGeometry, MAX_CELLS};
-pub use reading::SonarReading;
-pub use sensor_model::{NoEchoPolicy, SensorModel, check_reading};
+pub use reading::{SonarReading, check_reading};
+pub use sensor_model::{NoEchoPolicy, SensorModel};
 pub use strategy::{SensingStrategy, build_grid};

@@ -1,6 +1,7 @@
 //! One sonar reading as plain data, the boundary between the simulator (or a real robot) and
-//! the evidence grid.
+//! the evidence grid, and the check that rejects readings no update can interpret.
 
+use crate::error::GridError;
 use crate::geometry::Point2;
 use serde::{Deserialize, Serialize};
 
@@ -27,4 +28,39 @@ impl SonarReading {
     pub fn is_echo(&self) -> bool {
         self.range_m < self.max_range_m
     }
+}
+
+/// Rejects readings that cannot be interpreted.
+pub fn check_reading(r: &SonarReading) -> Result<(), GridError> {
+    if !(r.origin.x.is_finite() && r.origin.y.is_finite()) {
+        return Err(GridError::InvalidReading(format!(
+            "non-finite origin {:?}",
+            r.origin
+        )));
+    }
+    if !r.bearing_rad.is_finite() {
+        return Err(GridError::InvalidReading(format!(
+            "non-finite bearing {}",
+            r.bearing_rad
+        )));
+    }
+    if !(r.range_m.is_finite() && r.range_m >= 0.0) {
+        return Err(GridError::InvalidReading(format!(
+            "range {} m: must be a finite number ≥ 0",
+            r.range_m
+        )));
+    }
+    if !(r.max_range_m.is_finite() && r.max_range_m > 0.0) {
+        return Err(GridError::InvalidReading(format!(
+            "max range {} m: must be a finite number > 0",
+            r.max_range_m
+        )));
+    }
+    if !(r.halfcone_rad > 0.0 && r.halfcone_rad < std::f64::consts::FRAC_PI_2) {
+        return Err(GridError::InvalidReading(format!(
+            "half-cone {}°: allowed range is 0° < halfcone < 90°",
+            r.halfcone_rad.to_degrees()
+        )));
+    }
+    Ok(())
 }
