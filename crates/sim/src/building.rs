@@ -13,6 +13,10 @@
 //! Places: one per room (`room-1` … in band order, south row then north row, west to east), the
 //! room's interior inset by 5 cm; optionally corridor places (`corridor-B-J`), each band
 //! corridor cut into pieces of about 8 m. Coordinates are rounded to centimetres.
+//!
+//! Door and corridor widths may be drawn from other ranges ([`BuildingWidths`], opt-in; the
+//! same draws in the same order, so only the widths and what they move change), and the
+//! generator reports where each room is ([`BuildingLayout`]) for ground-truth label images.
 
 use crate::environment_spec::{
     EnvironmentSpec, PlaceSpec, RectSpec, RegularSpec, ShapeSpec, WallSpec,
@@ -33,6 +37,62 @@ pub struct BuildingParams {
     /// Also make places of the corridors.
     #[serde(default)]
     pub corridor_places: bool,
+}
+
+/// The ranges that door and band-corridor widths are drawn from, metres. The default is the
+/// generator's original layout (doors 0.9–1.1 m, corridors 1.8–2.6 m), so that a building of a
+/// seed stays the same; other ranges are opt-in ([`generate_building_layout`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BuildingWidths {
+    /// Door widths `[least, most)`, metres (0.6 to 2.2, least below most).
+    pub door_m: [f64; 2],
+    /// Band-corridor widths `[least, most)`, metres (1.0 to 4.0, least below most).
+    pub corridor_m: [f64; 2],
+}
+
+impl Default for BuildingWidths {
+    fn default() -> Self {
+        Self {
+            door_m: [0.9, 1.1],
+            corridor_m: [1.8, 2.6],
+        }
+    }
+}
+
+impl BuildingWidths {
+    fn validate(&self) -> Result<(), SimError> {
+        let ok = |r: [f64; 2], lo: f64, hi: f64| {
+            r.iter().all(|v| v.is_finite() && (lo..=hi).contains(v)) && r[0] < r[1]
+        };
+        if !ok(self.door_m, 0.6, 2.2) {
+            return Err(invalid(
+                "door_m",
+                format!("{:?}", self.door_m),
+                "[least, most] with 0.6 ≤ least < most ≤ 2.2 (metres; a room is at least 3 m wide)",
+            ));
+        }
+        if !ok(self.corridor_m, 1.0, 4.0) {
+            return Err(invalid(
+                "corridor_m",
+                format!("{:?}", self.corridor_m),
+                "[least, most] with 1.0 ≤ least < most ≤ 4.0 (metres)",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// A generated building and where its rooms are: what [`generate_building_layout`] returns.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BuildingLayout {
+    /// The building.
+    pub spec: EnvironmentSpec,
+    /// Each room's extent `[x0, y0, x1, y1]` between its walls' centre lines, metres, in the
+    /// order of the places `room-1`, `room-2`, ….
+    pub rooms: Vec<[f64; 4]>,
+    /// The extents of the corridor system (band corridors, and the spine when there is one),
+    /// one open space.
+    pub corridors: Vec<[f64; 4]>,
 }
 
 /// Rooms per row at most.
@@ -167,9 +227,19 @@ fn furnish(rng: &mut ChaCha8Rng, label: &str, room: &RoomBox, out: &mut Vec<Shap
 
 /// Generates the building `params` asks for (see the module docs for the layout).
 pub fn generate_building(params: &BuildingParams) -> Result<EnvironmentSpec, SimError> {
+    generate_building_layout(params, &BuildingWidths::default()).map(|layout| layout.spec)
+}
+
+/// Generates the building `params` asks for with door and corridor widths drawn from `widths`,
+/// and says where its rooms are. With the default widths the spec is [`generate_building`]'s.
+pub fn generate_building_layout(
+    params: &BuildingParams,
+    widths: &BuildingWidths,
+) -> Result<BuildingLayout, SimError> {
     if !(2..=500).contains(&params.rooms) {
         return Err(invalid("rooms", params.rooms, "2 to 500"));
     }
+    widths.validate()?;
     let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
     let bands = params.rooms.div_ceil(2 * MAX_ROOMS_PER_ROW);
     let x_start = if bands > 1 { SPINE_WIDTH_M } else { 0.0 };
@@ -181,7 +251,7 @@ pub fn generate_building(params: &BuildingParams) -> Result<EnvironmentSpec, Sim
         let south = row(&mut rng, n / 2);
         let north = row(&mut rng, n - n / 2);
         rows_raw.push([south, north]);
-        corridors.push(rng.random_range(1.8..2.6));
+        corridors.push(rng.random_range(widths.corridor_m[0]..widths.corridor_m[1]));
     }
     let length = rows_raw
         .iter()
@@ -191,17 +261,17 @@ pub fn generate_building(params: &BuildingParams) -> Result<EnvironmentSpec, Sim
     let rows: Vec<[Row; 2]> = rows_raw
         .into_iter()
         .map(|pair| {
-            pair.map(|(widths, depth)| {
-                let scale = length / widths.iter().sum::<f64>();
+            pair.map(|(room_widths, depth)| {
+                let scale = length / room_widths.iter().sum::<f64>();
                 let mut bounds = vec![x_start];
-                for w in &widths {
+                for w in &room_widths {
                     bounds.push(bounds.last().copied().unwrap_or(0.0) + w * scale);
                 }
                 let bounds: Vec<f64> = bounds.into_iter().map(cm).collect();
                 let doors = bounds
                     .windows(2)
                     .map(|s| {
-                        let door = rng.random_range(0.9..1.1);
+                        let door = rng.random_range(widths.door_m[0]..widths.door_m[1]);
                         let a = rng.random_range(s[0] + 0.3..s[1] - 0.3 - door);
                         (cm(a), cm(a + door))
                     })
@@ -218,6 +288,8 @@ pub fn generate_building(params: &BuildingParams) -> Result<EnvironmentSpec, Sim
     let mut obstacles = Vec::new();
     let mut places = Vec::new();
     let mut corridor_places = Vec::new();
+    let mut room_boxes = Vec::new();
+    let mut corridor_boxes = Vec::new();
     let mut y0 = 0.0f64;
     let mut room = 0;
     for (b, [south, north]) in rows.iter().enumerate() {
@@ -248,6 +320,7 @@ pub fn generate_building(params: &BuildingParams) -> Result<EnvironmentSpec, Sim
                     door_south,
                 };
                 furnish(&mut rng, &label, &extent, &mut obstacles);
+                room_boxes.push([s[0], ya, s[1], yb]);
                 places.push(PlaceSpec {
                     name: label,
                     polygon: None,
@@ -259,6 +332,7 @@ pub fn generate_building(params: &BuildingParams) -> Result<EnvironmentSpec, Sim
             }
         }
         let (ca, cb) = (ys[0].1, ys[1].0);
+        corridor_boxes.push([x_start, ca, x_end, cb]);
         let pieces = ((x_end - x_start) / CORRIDOR_PLACE_M).round().max(1.0) as usize;
         let step = (x_end - x_start) / pieces as f64;
         for j in 0..pieces {
@@ -287,7 +361,10 @@ pub fn generate_building(params: &BuildingParams) -> Result<EnvironmentSpec, Sim
     if params.corridor_places {
         places.extend(corridor_places);
     }
-    Ok(EnvironmentSpec {
+    if bands > 1 {
+        corridor_boxes.push([0.0, 0.0, x_start, cm(y0)]);
+    }
+    let spec = EnvironmentSpec {
         name: format!("building-{}-rooms-seed-{}", params.rooms, params.seed),
         description: format!(
             "Generated office floor: {} rooms in {bands} band(s) of two rows along a corridor{}, seed {}",
@@ -302,6 +379,11 @@ pub fn generate_building(params: &BuildingParams) -> Result<EnvironmentSpec, Sim
         walls,
         obstacles,
         places,
+    };
+    Ok(BuildingLayout {
+        spec,
+        rooms: room_boxes,
+        corridors: corridor_boxes,
     })
 }
 

@@ -30,7 +30,9 @@
 #![warn(missing_docs)]
 
 mod building;
+mod building_truth;
 mod compass;
+pub mod constriction_segmentation;
 mod contour;
 mod environment;
 mod environment_spec;
@@ -43,9 +45,15 @@ mod polygon;
 mod robot;
 mod room_segmentation;
 mod sampling;
+mod segmentation_score;
 mod sonar;
 
-pub use building::{BuildingParams, generate_building};
+pub use building::{
+    BuildingLayout, BuildingParams, BuildingWidths, generate_building, generate_building_layout,
+};
+pub use building_truth::{
+    BuildingRaster, WALL_HALF_THICKNESS_M, label_pgm, map_pgm, map_yaml, rasterise_building,
+};
 pub use compass::{Compass, MAX_COMPASS_ERROR_DEG};
 pub use environment::{Environment, Obstacle, Place, RayHit};
 pub use environment_spec::{
@@ -61,6 +69,9 @@ pub use occupancy_map::{
 pub use place_labels::{LabelImage, places_from_labels};
 pub use polygon::Polygon;
 pub use robot::RobotSpec;
-pub use room_segmentation::{RoomSegmentation, SegmentationParams, segment_rooms};
+pub use room_segmentation::{
+    RoomSegmentation, SegmentationMethod, SegmentationParams, segment_rooms,
+};
+pub use segmentation_score::{MATCH_IOU, SegmentationScore, score_segmentation};
 pub use sampling::{MAX_SAMPLING_ATTEMPTS, sample_nearby_position, sample_position};
 pub use sonar::{ErrorModel, FarEcho, INCH_M, NoiseScope, SonarParams, standard_normal};

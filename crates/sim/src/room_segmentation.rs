@@ -1,6 +1,8 @@
-//! Automatic places: the free space of a map segmented into rooms, in the manner of the
+//! Automatic places: the free space of a map segmented into rooms, by one of two methods
+//! ([`SegmentationMethod`]): `auto` (the default, [`crate::constriction_segmentation`]: doors
+//! found as short constrictions of the clearance map, no width to tune) or `door-width`, the
 //! distance-transform segmentation surveyed by Bormann et al. (ICRA 2016, "Room segmentation:
-//! survey, implementation, and analysis"), with the door width as its explicit parameter.
+//! survey, implementation, and analysis"), with the door width as its explicit parameter:
 //!
 //! 1. The exact Euclidean distance transform of the free pixels (to the nearest solid pixel;
 //!    outside the image counts as solid). A pixel's *clearance* is its distance to the nearest
@@ -10,6 +12,9 @@
 //!    separates the seeds of the rooms it joins.
 //! 3. The seeds grow back over all free pixels by a priority flood in decreasing clearance
 //!    (ties by pixel index), so two rooms meet where the free space is narrowest: in the door.
+//!
+//! Both methods then share the last steps:
+//!
 //! 4. Rooms smaller than `min_room_area_m2` merge into the neighbouring room they share the
 //!    longest border with (smallest first), or are dropped when they touch no room. Free pixels
 //!    no seed reaches (pockets narrower than a door everywhere) belong to no room.
@@ -17,6 +22,7 @@
 //!
 //! The output is deterministic: no step depends on hashing or thread order.
 
+use crate::constriction_segmentation::constriction_basins;
 use crate::environment_spec::PlaceSpec;
 use crate::error::{SimError, invalid};
 use crate::occupancy_map::{OccupancyMap, UnknownCells};
@@ -25,11 +31,60 @@ use serde::{Deserialize, Serialize};
 use std::cmp::Reverse;
 use std::collections::{BTreeMap, BinaryHeap};
 
-/// Parameters of the room segmentation.
+/// How rooms are told apart.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SegmentationMethod {
+    /// Doors are the short constrictions of the free space, whatever their width
+    /// ([`crate::constriction_segmentation`]); needs no per-map tuning.
+    #[default]
+    Auto,
+    /// Doors are the gaps at most `door_width_m` wide (the module docs' steps 1–3).
+    DoorWidth,
+}
+
+impl SegmentationMethod {
+    /// The method a settings file means: the one it names, else `door-width` when it gives a
+    /// `door_width_m` (files written before `auto` existed), else `auto`.
+    pub fn implied(named: Option<Self>, door_width_given: bool) -> Self {
+        named.unwrap_or(if door_width_given {
+            Self::DoorWidth
+        } else {
+            Self::Auto
+        })
+    }
+}
+
+/// [`SegmentationParams`] as a settings file spells them: every key optional.
+#[derive(Debug, Clone, Copy, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SegmentationKeys {
+    method: Option<SegmentationMethod>,
+    door_width_m: Option<f64>,
+    min_room_area_m2: Option<f64>,
+    unknown: Option<UnknownCells>,
+}
+
+impl From<SegmentationKeys> for SegmentationParams {
+    fn from(k: SegmentationKeys) -> Self {
+        let d = Self::default();
+        Self {
+            method: SegmentationMethod::implied(k.method, k.door_width_m.is_some()),
+            door_width_m: k.door_width_m.unwrap_or(d.door_width_m),
+            min_room_area_m2: k.min_room_area_m2.unwrap_or(d.min_room_area_m2),
+            unknown: k.unknown.unwrap_or(d.unknown),
+        }
+    }
+}
+
+/// Parameters of the room segmentation. In a settings file every key is optional; a file that
+/// gives `door_width_m` but no `method` means `door-width` ([`SegmentationMethod::implied`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[serde(from = "SegmentationKeys")]
 pub struct SegmentationParams {
-    /// The widest gap, metres, that separates two rooms (0.3 to 5; default 1.0: office doors are
+    /// How rooms are told apart (default `auto`).
+    pub method: SegmentationMethod,
+    /// With `door-width` only: the widest gap, metres, that separates two rooms (0.3 to 5; default 1.0: office doors are
     /// 0.8–1.0 m and a corridor narrower than this would be cut at every constriction).
     pub door_width_m: f64,
     /// Rooms smaller than this, square metres, merge into a neighbour (0 to 10 000; default 4,
@@ -42,6 +97,7 @@ pub struct SegmentationParams {
 impl Default for SegmentationParams {
     fn default() -> Self {
         Self {
+            method: SegmentationMethod::Auto,
             door_width_m: 1.0,
             min_room_area_m2: 4.0,
             unknown: UnknownCells::Obstacle,
@@ -143,7 +199,7 @@ fn distance_1d(f: &[f64], out: &mut [f64], v: &mut [usize], z: &mut [f64]) {
 
 /// Exact squared Euclidean distance (pixels²) from each pixel to the nearest solid pixel, with
 /// a frame of solid pixels around the image.
-fn squared_distance_transform(width: usize, height: usize, solid: &[bool]) -> Vec<f64> {
+pub(crate) fn squared_distance_transform(width: usize, height: usize, solid: &[bool]) -> Vec<f64> {
     let (w, h) = (width + 2, height + 2);
     let big = ((w * w + h * h) as f64) * 4.0;
     let mut grid = vec![0.0f64; w * h];
@@ -177,7 +233,7 @@ fn squared_distance_transform(width: usize, height: usize, solid: &[bool]) -> Ve
 }
 
 /// The 4-neighbours of pixel `i` inside a `width × height` image.
-fn neighbours(i: usize, width: usize, height: usize) -> impl Iterator<Item = usize> {
+pub(crate) fn neighbours(i: usize, width: usize, height: usize) -> impl Iterator<Item = usize> {
     let (c, r) = (i % width, i / width);
     [
         (r > 0).then(|| i - width),
@@ -196,10 +252,26 @@ pub fn segment_rooms(
 ) -> Result<RoomSegmentation, SimError> {
     params.validate()?;
     let (w, h) = (map.width(), map.height());
-    let n = w * h;
     let solid = map.solid_mask(params.unknown);
     let d2 = squared_distance_transform(w, h, &solid);
     let res = map.resolution();
+    let (label, rooms) = match params.method {
+        SegmentationMethod::DoorWidth => door_width_seeds_grown(w, h, &solid, &d2, res, params),
+        SegmentationMethod::Auto => constriction_basins(w, h, &solid, &d2, res),
+    };
+    Ok(merged_and_numbered(w, h, &d2, res, params, label, rooms))
+}
+
+/// Steps 1–3 of the module docs: the room of each pixel (0 = none) and the number of rooms.
+fn door_width_seeds_grown(
+    w: usize,
+    h: usize,
+    solid: &[bool],
+    d2: &[f64],
+    res: f64,
+    params: &SegmentationParams,
+) -> (Vec<u32>, u32) {
+    let n = w * h;
     let clearance = |i: usize| (d2[i].sqrt() - 0.5) * res;
     let seed_clearance = params.door_width_m / 2.0;
     // Seeds: components of high-clearance pixels.
@@ -234,6 +306,19 @@ pub fn segment_rooms(
             }
         }
     }
+    (label, next_label)
+}
+
+/// Steps 4–5 of the module docs on rooms labelled `1..=next_label` in `label`.
+fn merged_and_numbered(
+    w: usize,
+    h: usize,
+    d2: &[f64],
+    res: f64,
+    params: &SegmentationParams,
+    mut label: Vec<u32>,
+    next_label: u32,
+) -> RoomSegmentation {
     // Merge small rooms.
     let mut members: Vec<Vec<usize>> = vec![Vec::new(); next_label as usize + 1];
     for (i, &k) in label.iter().enumerate() {
@@ -292,14 +377,14 @@ pub fn segment_rooms(
     for k in &mut label {
         *k = renumber[*k as usize];
     }
-    Ok(RoomSegmentation {
+    RoomSegmentation {
         labels: LabelImage {
             width: w,
             height: h,
             labels: label,
         },
         rooms,
-    })
+    }
 }
 
 #[cfg(test)]
@@ -380,7 +465,11 @@ mod tests {
             })
             .collect();
         let map = OccupancyMap::from_cells(w, h, 0.1, [0.0, 0.0, 0.0], cells).unwrap();
-        let seg = segment_rooms(&map, &SegmentationParams::default()).unwrap();
+        let door_width = SegmentationParams {
+            method: SegmentationMethod::DoorWidth,
+            ..Default::default()
+        };
+        let seg = segment_rooms(&map, &door_width).unwrap();
         assert_eq!(seg.rooms.len(), 2, "{:?}", seg.rooms);
         // The split is in the door: every free pixel left of it is room 1, right of it room 2.
         assert_eq!(seg.labels.labels[10 * w + 10], 1);
@@ -388,7 +477,7 @@ mod tests {
         // A wider door joins them.
         let wide = SegmentationParams {
             door_width_m: 0.6,
-            ..Default::default()
+            ..door_width
         };
         assert_eq!(segment_rooms(&map, &wide).unwrap().rooms.len(), 1);
     }
