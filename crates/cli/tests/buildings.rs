@@ -74,7 +74,7 @@ fn places_options_change_the_segmentation_and_are_checked() {
     let dir = TempDir::new("places-options");
     let (toml, overlay) = (dir.file("p.toml"), dir.file("overlay.svg"));
     let map = willow("willow-full-0.10");
-    let default_rooms = rooms_found(&ok(args!("places {} -o {}", map, toml)));
+    let default_rooms = rooms_found(&ok(args!("places {} -o {} --method door-width", map, toml)));
     // Narrower doors: fewer gaps separate rooms, so fewer rooms; a larger minimum area merges
     // small rooms into their neighbours.
     let narrow = "places {} -o {} --door-width-m 0.6 --overlay {}";
@@ -84,7 +84,7 @@ fn places_options_change_the_segmentation_and_are_checked() {
         "{narrow_rooms} vs {default_rooms}"
     );
     assert!(std::fs::read_to_string(&overlay).unwrap().contains("<svg"));
-    let merged = "places {} -o {} --min-room-area-m2 40";
+    let merged = "places {} -o {} --method door-width --min-room-area-m2 40";
     let merged_rooms = rooms_found(&ok(args!(merged, map, toml)));
     assert!(
         merged_rooms < default_rooms,
@@ -92,7 +92,7 @@ fn places_options_change_the_segmentation_and_are_checked() {
     );
     let text = std::fs::read_to_string(&toml).unwrap();
     assert!(
-        text.contains("door_width_m = 1, min_room_area_m2 = 40"),
+        text.contains("door width 1 m, minimum room 40 m²"),
         "{text}"
     );
 
@@ -178,7 +178,7 @@ fn a_toml_naming_a_map_adds_places_and_furniture() {
     std::fs::write(
         &toml,
         format!(
-            "name = \"willow-annotated\"\nmap = \"{map}\"\n[segmentation]\n\
+            "name = \"willow-annotated\"\nmap = \"{map}\"\n[segmentation]\nmethod = \"door-width\"\n\
              [[places]]\nname = \"kitchen-corner\"\nrect = {{ min = [10.0, 45.5], max = [12.0, 46.8] }}\n\
              [[obstacles]]\nname = \"crate\"\nrect = {{ min = [10.2, 47.4], max = [10.6, 47.8] }}\n"
         ),

@@ -12,7 +12,7 @@
 //! names = { 1 = "kitchen", 4 = "lab" }  # optional; others are "place-k"
 //!
 //! [segmentation]                        # places found automatically (room-1, room-2, …)
-//! door_width_m = 1.0
+//! method = "auto"                       # or "door-width" (implied by a door_width_m)
 //! min_room_area_m2 = 2.0
 //!
 //! [[places]]                            # and/or polygons, as in any environment file
@@ -31,8 +31,9 @@ use crate::occupancy_map_file::load_occupancy_map;
 use crate::raster_file::read_label_image;
 use crate::toml_file::{parse_toml, read_text};
 use placelearn_sim::{
-    Environment, EnvironmentSpec, MapGeometryOptions, PlaceSpec, SegmentationParams, ShapeSpec,
-    UnknownCells, WallSpec, map_environment, places_from_labels, segment_rooms,
+    Environment, EnvironmentSpec, MapGeometryOptions, PlaceSpec, SegmentationMethod,
+    SegmentationParams, ShapeSpec, UnknownCells, WallSpec, map_environment, places_from_labels,
+    segment_rooms,
 };
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -103,18 +104,23 @@ pub struct LabelsSpec {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SegmentationSpec {
-    /// The widest gap that separates two rooms, metres.
-    pub door_width_m: f64,
+    /// How rooms are told apart; absent: `door-width` when `door_width_m` is given, else `auto`
+    /// ([`SegmentationMethod::implied`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub method: Option<SegmentationMethod>,
+    /// The widest gap that separates two rooms, metres (`door-width` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub door_width_m: Option<f64>,
     /// Rooms smaller than this merge into a neighbour, square metres.
     pub min_room_area_m2: f64,
 }
 
 impl Default for SegmentationSpec {
     fn default() -> Self {
-        let d = SegmentationParams::default();
         Self {
-            door_width_m: d.door_width_m,
-            min_room_area_m2: d.min_room_area_m2,
+            method: None,
+            door_width_m: None,
+            min_room_area_m2: SegmentationParams::default().min_room_area_m2,
         }
     }
 }
@@ -122,8 +128,10 @@ impl Default for SegmentationSpec {
 impl SegmentationSpec {
     /// The simulator's parameters with the unknown-pixel policy `unknown`.
     pub fn params(&self, unknown: UnknownCells) -> SegmentationParams {
+        let d = SegmentationParams::default();
         SegmentationParams {
-            door_width_m: self.door_width_m,
+            method: SegmentationMethod::implied(self.method, self.door_width_m.is_some()),
+            door_width_m: self.door_width_m.unwrap_or(d.door_width_m),
             min_room_area_m2: self.min_room_area_m2,
             unknown,
         }

@@ -100,10 +100,9 @@ pub fn write_automatic_places(
     let file = MapEnvironmentFile {
         name: None,
         description: format!(
-            "{} rooms found automatically (door_width_m = {}, min_room_area_m2 = {})",
+            "{} rooms found automatically ({})",
             found.places.len(),
-            params.door_width_m,
-            params.min_room_area_m2
+            params.describe()
         ),
         map: relative_to(map_yaml, &folder),
         unknown: params.unknown,
@@ -117,8 +116,9 @@ pub fn write_automatic_places(
     let body = toml::to_string(&file)
         .map_err(|e| HarnessError::config(toml_out, format!("cannot write TOML: {e}")))?;
     let text = format!(
-        "# Places found by `placelearn places` on {}: one per room, from a distance-transform\n# room segmentation of the free space (doors are the gaps at most door_width_m wide).\n{body}",
-        map_yaml.display()
+        "# Places found by `placelearn places` on {}: one per room, from an automatic room\n# segmentation of the free space ({}).\n{body}",
+        map_yaml.display(),
+        params.describe()
     );
     write_atomic(toml_out, text.as_bytes())?;
     let names: Vec<OverlayLabel> = found
@@ -128,11 +128,10 @@ pub fn write_automatic_places(
         .map(|r| (r.label.to_string(), r.centre_pixel))
         .collect();
     let title = format!(
-        "{}: {} rooms (door width {} m, minimum room {} m²)",
+        "{}: {} rooms ({})",
         map_yaml.file_name().unwrap_or_default().to_string_lossy(),
         found.segmentation.rooms.len(),
-        params.door_width_m,
-        params.min_room_area_m2
+        params.describe()
     );
     let unknown: UnknownCells = params.unknown;
     render_room_overlay(

@@ -10,8 +10,8 @@ use placelearn_harness::load_occupancy_map;
 use placelearn_harness::write_automatic_places;
 use placelearn_harness::{Experiment, Scale};
 use placelearn_sim::{
-    Environment, MapGeometryOptions, OccupancyMap, RobotSpec, SegmentationParams, UnknownCells,
-    sample_position,
+    Environment, MapGeometryOptions, OccupancyMap, RobotSpec, SegmentationMethod,
+    SegmentationParams, UnknownCells, sample_position,
 };
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -126,7 +126,7 @@ fn willow_with_tolerance(tolerance_px: f64) -> Environment {
     let dir = common::scratch("willow-tolerance");
     let path = dir.join("willow.toml");
     let text = format!(
-        "map = {:?}\nsimplify_tolerance_px = {tolerance_px}\n[segmentation]\n",
+        "map = {:?}\nsimplify_tolerance_px = {tolerance_px}\n[segmentation]\nmethod = \"door-width\"\n",
         willow(FULL).display().to_string()
     );
     std::fs::write(&path, text).unwrap();
@@ -186,7 +186,10 @@ fn automatic_places_find_the_willow_rooms_and_draw_them() {
     let (toml_out, png_out) = (dir.join("places.toml"), dir.join("places.png"));
     let found = write_automatic_places(
         &willow(FULL),
-        &SegmentationParams::default(),
+        &SegmentationParams {
+            method: SegmentationMethod::DoorWidth,
+            ..Default::default()
+        },
         1.0,
         &toml_out,
         &png_out,

@@ -34,7 +34,11 @@ pub fn rasterise_building(
     resolution_m: f64,
 ) -> Result<BuildingRaster, SimError> {
     if !(resolution_m.is_finite() && (0.01..=0.5).contains(&resolution_m)) {
-        return Err(invalid("resolution_m", resolution_m, "0.01 to 0.5 (metres per pixel)"));
+        return Err(invalid(
+            "resolution_m",
+            resolution_m,
+            "0.01 to 0.5 (metres per pixel)",
+        ));
     }
     let env = layout.spec.build()?;
     let (lo, hi) = env.bounds();

@@ -11,8 +11,10 @@
 //!    of the processed 4-neighbour whose peak is highest (ties: the older basin), or start a new
 //!    basin. Where a pixel touches a second basin, the first such pixel (the highest) is the
 //!    *saddle* between the two.
-//! 2. A saddle of clearance `s` is a door when it is a short constriction: on each side, within
-//!    [`SIDE_REACH`]` · s` of it, its basin reaches a clearance of at least [`WIDENING`]` · s`.
+//! 2. A saddle of clearance `s` is a door when it is a short constriction: on each side of its
+//!    critical line (the line through it towards its nearest solid pixel), within
+//!    [`SIDE_REACH`]` · s` of it, the free space reaches a clearance of at least
+//!    [`WIDENING`]` · s`.
 //!    The ratio is scale-free, so a door may be of any width: a 2 m door onto a 2 m corridor
 //!    widens by 25 % into the junction in front of it, while a corridor between two doors (a
 //!    long constriction) does not widen on both sides within that reach.
@@ -28,8 +30,10 @@
 use crate::room_segmentation::neighbours;
 use std::collections::BTreeMap;
 
-/// A door's basins must widen to this multiple of its clearance on both sides.
-pub const WIDENING: f64 = 1.15;
+/// A door must widen to this multiple of its clearance on both sides. Chosen with
+/// [`SIDE_REACH`] on generated buildings of seeds 101–105 (doors 0.8–2 m, corridors 1.5–3 m),
+/// which the quality test (seeds 1–5) does not use.
+pub const WIDENING: f64 = 1.12;
 /// How far from the saddle, in multiples of its clearance, each side may widen.
 pub const SIDE_REACH: f64 = 1.25;
 /// Solid components smaller than this, square metres, are furniture, not walls.
@@ -183,10 +187,11 @@ pub(crate) fn constriction_basins(
             .collect();
         touching.sort_unstable();
         touching.dedup();
-        let Some(&joined) = touching
-            .iter()
-            .max_by(|&&a, &&b| peak[a as usize].total_cmp(&peak[b as usize]).then(b.cmp(&a)))
-        else {
+        let Some(&joined) = touching.iter().max_by(|&&a, &&b| {
+            peak[a as usize]
+                .total_cmp(&peak[b as usize])
+                .then(b.cmp(&a))
+        }) else {
             basin[p] = peak.len() as u32;
             peak.push(d2[p]);
             continue;

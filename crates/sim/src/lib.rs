@@ -72,6 +72,6 @@ pub use robot::RobotSpec;
 pub use room_segmentation::{
     RoomSegmentation, SegmentationMethod, SegmentationParams, segment_rooms,
 };
-pub use segmentation_score::{MATCH_IOU, SegmentationScore, score_segmentation};
 pub use sampling::{MAX_SAMPLING_ATTEMPTS, sample_nearby_position, sample_position};
+pub use segmentation_score::{MATCH_IOU, SegmentationScore, score_segmentation};
 pub use sonar::{ErrorModel, FarEcho, INCH_M, NoiseScope, SonarParams, standard_normal};

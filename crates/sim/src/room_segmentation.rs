@@ -106,6 +106,16 @@ impl Default for SegmentationParams {
 }
 
 impl SegmentationParams {
+    /// The method and its parameters in words, e.g. `auto doors, minimum room 4 m²` or
+    /// `door width 1 m, minimum room 4 m²`.
+    pub fn describe(&self) -> String {
+        let doors = match self.method {
+            SegmentationMethod::Auto => "auto doors (constrictions)".to_string(),
+            SegmentationMethod::DoorWidth => format!("door width {} m", self.door_width_m),
+        };
+        format!("{doors}, minimum room {} m²", self.min_room_area_m2)
+    }
+
     /// Checks each parameter against its range.
     pub fn validate(&self) -> Result<(), SimError> {
         if !(self.door_width_m.is_finite() && (0.3..=5.0).contains(&self.door_width_m)) {
@@ -504,5 +514,27 @@ mod tests {
             let e = segment_rooms(&map, &p).unwrap_err().to_string();
             assert!(e.contains(key), "{e}");
         }
+    }
+}
+
+#[cfg(test)]
+mod settings_tests {
+    use super::*;
+
+    fn parse(text: &str) -> SegmentationParams {
+        serde_json::from_str(text).unwrap()
+    }
+
+    #[test]
+    fn a_door_width_without_a_method_means_the_door_width_method() {
+        assert_eq!(parse("{}").method, SegmentationMethod::Auto);
+        let old = parse(r#"{"door_width_m": 1.5}"#);
+        assert_eq!(
+            (old.method, old.door_width_m),
+            (SegmentationMethod::DoorWidth, 1.5)
+        );
+        let named = parse(r#"{"door_width_m": 1.5, "method": "auto"}"#);
+        assert_eq!(named.method, SegmentationMethod::Auto);
+        assert!(serde_json::from_str::<SegmentationParams>(r#"{"door_width": 1}"#).is_err());
     }
 }

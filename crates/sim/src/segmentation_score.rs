@@ -141,7 +141,10 @@ mod tests {
         let a = image(4, vec![1, 1, 2, 2, 1, 1, 2, 0, 3, 3, 3, 0]);
         let s = score_segmentation(&a, &a).unwrap();
         assert_eq!((s.truth_rooms, s.found_rooms, s.matches.len()), (3, 3, 3));
-        assert_eq!((s.recall(), s.precision(), s.mean_iou()), (1.0, 1.0, Some(1.0)));
+        assert_eq!(
+            (s.recall(), s.precision(), s.mean_iou()),
+            (1.0, 1.0, Some(1.0))
+        );
     }
 
     #[test]
@@ -152,11 +155,15 @@ mod tests {
         let s = score_segmentation(&found, &truth).unwrap();
         assert_eq!(s.matches, vec![(1, 5, 0.75)]);
         assert_eq!((s.recall(), s.precision()), (0.5, 1.0));
-        // Split in two halves of room 1 plus room 2: no half reaches IoU 0.5 with room 1.
-        let found = image(4, vec![1, 1, 2, 3, 1, 2, 2, 3]);
+        // Room 1 split in thirds, room 2 found: no third reaches IoU 0.5 with room 1.
+        let found = image(4, vec![1, 1, 2, 3, 4, 4, 2, 3]);
         let s = score_segmentation(&found, &truth).unwrap();
         assert_eq!(s.matches, vec![(2, 3, 1.0)]);
-        assert!((s.precision() - 1.0 / 3.0).abs() < 1e-12);
+        assert_eq!((s.recall(), s.precision()), (0.5, 0.25));
+        // A half of room 1 (IoU exactly 0.5) matches.
+        let found = image(4, vec![1, 1, 2, 3, 1, 2, 2, 3]);
+        let s = score_segmentation(&found, &truth).unwrap();
+        assert_eq!(s.matches, vec![(2, 3, 1.0), (1, 1, 0.5)]);
     }
 
     #[test]

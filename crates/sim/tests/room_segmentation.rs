@@ -8,7 +8,7 @@
 use placelearn_grid::Point2;
 use placelearn_sim::{
     BuildingParams, EnvironmentSpec, MapGeometryOptions, Occupancy, OccupancyMap,
-    SegmentationParams, generate_building, map_environment, segment_rooms,
+    SegmentationMethod, SegmentationParams, generate_building, map_environment, segment_rooms,
 };
 
 /// The building rasterised: a pixel is occupied when its centre lies within 6 cm of a wall or
@@ -63,6 +63,7 @@ fn check_floor(rooms: usize, seed: u64, furnished: bool) {
     let map = rasterise(&spec, 0.05);
     // Doors are 0.9–1.1 m between wall ends; the rasterised walls narrow them by 12 cm.
     let params = SegmentationParams {
+        method: SegmentationMethod::DoorWidth,
         door_width_m: 1.2,
         ..Default::default()
     };

@@ -4,8 +4,11 @@
 use crate::output_path::{as_flag, as_named_flag, check_extension, check_image_extension};
 use anyhow::{Result, bail};
 use clap::{Args, ValueEnum};
-use placelearn_harness::{load_environment, write_automatic_places};
-use placelearn_sim::{MapGeometryOptions, SegmentationParams, UnknownCells};
+use placelearn_harness::{load_environment, read_label_image, write_automatic_places};
+use placelearn_sim::{
+    MATCH_IOU, MapGeometryOptions, SegmentationMethod, SegmentationParams, UnknownCells,
+    score_segmentation,
+};
 use std::path::PathBuf;
 
 /// What unknown pixels of the map are.
@@ -26,6 +29,24 @@ impl From<UnknownArg> for UnknownCells {
     }
 }
 
+/// How rooms are told apart.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MethodArg {
+    /// Doors are the short constrictions of the free space, of any width (no tuning)
+    Auto,
+    /// Doors are the gaps at most --door-width-m wide
+    DoorWidth,
+}
+
+impl From<MethodArg> for SegmentationMethod {
+    fn from(m: MethodArg) -> Self {
+        match m {
+            MethodArg::Auto => SegmentationMethod::Auto,
+            MethodArg::DoorWidth => SegmentationMethod::DoorWidth,
+        }
+    }
+}
+
 /// Options of `places`.
 #[derive(Debug, Args)]
 pub struct PlacesArgs {
@@ -41,10 +62,13 @@ pub struct PlacesArgs {
     /// the extension .png]
     #[arg(long, value_name = "FILE.png")]
     pub overlay: Option<PathBuf>,
-    /// The widest gap that separates two rooms, metres, 0.3 to 5: free space narrower than this
-    /// (a door) splits the rooms it joins
-    #[arg(long, value_name = "W", allow_negative_numbers = true, default_value_t = SegmentationParams::default().door_width_m)]
-    pub door_width_m: f64,
+    /// How rooms are told apart [default: auto, or door-width when --door-width-m is given]
+    #[arg(long, value_enum)]
+    pub method: Option<MethodArg>,
+    /// With the door-width method: the widest gap that separates two rooms, metres, 0.3 to 5
+    /// (free space narrower than this, a door, splits the rooms it joins) [default: 1]
+    #[arg(long, value_name = "W", allow_negative_numbers = true)]
+    pub door_width_m: Option<f64>,
     /// Rooms smaller than this, square metres, 0 to 10000, merge into the neighbour they share
     /// the longest border with (or are dropped when they touch none)
     #[arg(long, value_name = "A", allow_negative_numbers = true, default_value_t = SegmentationParams::default().min_room_area_m2)]
@@ -57,6 +81,11 @@ pub struct PlacesArgs {
     /// loaded), pixels, 0 to 5 (0 keeps the exact pixel outline)
     #[arg(long, value_name = "T", allow_negative_numbers = true, default_value_t = MapGeometryOptions::default().simplify_tolerance_px)]
     pub tolerance_px: f64,
+    /// A label image of the map's size with the true rooms (PGM or PNG: the grey value or
+    /// palette index is the room, 0 none): prints recall, precision and mean IoU of the rooms
+    /// found, matched one-to-one at IoU ≥ 0.5
+    #[arg(long, value_name = "LABELS.png")]
+    pub truth: Option<PathBuf>,
 }
 
 /// Runs `places`.
@@ -74,7 +103,13 @@ pub fn run(args: &PlacesArgs) -> Result<()> {
         );
     }
     let params = SegmentationParams {
-        door_width_m: args.door_width_m,
+        method: SegmentationMethod::implied(
+            args.method.map(Into::into),
+            args.door_width_m.is_some(),
+        ),
+        door_width_m: args
+            .door_width_m
+            .unwrap_or(SegmentationParams::default().door_width_m),
         min_room_area_m2: args.min_room_area_m2,
         unknown: args.unknown.into(),
     };
@@ -85,6 +120,8 @@ pub fn run(args: &PlacesArgs) -> Result<()> {
     }
     .validate()
     .map_err(|e| as_named_flag(e, "--tolerance-px"))?;
+    // Read before anything is written, so that an unreadable truth file leaves no output behind.
+    let truth = args.truth.as_deref().map(read_label_image).transpose()?;
     let found = write_automatic_places(
         &args.map,
         &params,
@@ -115,15 +152,30 @@ pub fn run(args: &PlacesArgs) -> Result<()> {
         )
     };
     println!(
-        "found {} rooms in {} (door width {} m, minimum room {} m²{sizes}); wrote {} ({} places, {} wall segments) and {}",
+        "found {} rooms in {} ({}{sizes}); wrote {} ({} places, {} wall segments) and {}",
         found.segmentation.rooms.len(),
         args.map.display(),
-        params.door_width_m,
-        params.min_room_area_m2,
+        params.describe(),
         args.output.display(),
         env.places().len(),
         env.walls().len(),
         overlay.display()
     );
+    if let (Some(truth), Some(path)) = (truth, &args.truth) {
+        let score = score_segmentation(&found.segmentation.labels, &truth)
+            .map_err(|e| anyhow::anyhow!("--truth {}: {e}", path.display()))?;
+        println!(
+            "against {}: {} true rooms, {} found, {} matched at IoU ≥ {MATCH_IOU}: recall {:.3}, precision {:.3}, mean IoU of matched rooms {}",
+            path.display(),
+            score.truth_rooms,
+            score.found_rooms,
+            score.matches.len(),
+            score.recall(),
+            score.precision(),
+            score
+                .mean_iou()
+                .map_or("– (none matched)".to_string(), |m| format!("{m:.3}"))
+        );
+    }
     Ok(())
 }
