@@ -12,7 +12,7 @@
 //! names = { 1 = "kitchen", 4 = "lab" }  # optional; others are "place-k"
 //!
 //! [segmentation]                        # places found automatically (room-1, room-2, …)
-//! method = "auto"                       # or "door-width" (implied by a door_width_m)
+//! method = "door-width"                 # the default; or "auto" (doors as short constrictions)
 //! min_room_area_m2 = 2.0
 //!
 //! [[places]]                            # and/or polygons, as in any environment file

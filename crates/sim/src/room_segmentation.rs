@@ -37,20 +37,20 @@ use std::collections::{BTreeMap, BinaryHeap};
 pub enum SegmentationMethod {
     /// Doors are the short constrictions of the free space, whatever their width
     /// ([`crate::constriction_segmentation`]); needs no per-map tuning.
-    #[default]
     Auto,
     /// Doors are the gaps at most `door_width_m` wide (the module docs' steps 1–3).
+    #[default]
     DoorWidth,
 }
 
 impl SegmentationMethod {
     /// The method a settings file means: the one it names, else `door-width` when it gives a
-    /// `door_width_m` (files written before `auto` existed), else `auto`.
+    /// `door_width_m` (whatever the default), else the default.
     pub fn implied(named: Option<Self>, door_width_given: bool) -> Self {
         named.unwrap_or(if door_width_given {
             Self::DoorWidth
         } else {
-            Self::Auto
+            Self::default()
         })
     }
 }
@@ -97,7 +97,7 @@ pub struct SegmentationParams {
 impl Default for SegmentationParams {
     fn default() -> Self {
         Self {
-            method: SegmentationMethod::Auto,
+            method: SegmentationMethod::DoorWidth,
             door_width_m: 1.0,
             min_room_area_m2: 4.0,
             unknown: UnknownCells::Obstacle,
@@ -527,7 +527,7 @@ mod settings_tests {
 
     #[test]
     fn a_door_width_without_a_method_means_the_door_width_method() {
-        assert_eq!(parse("{}").method, SegmentationMethod::Auto);
+        assert_eq!(parse("{}").method, SegmentationMethod::DoorWidth);
         let old = parse(r#"{"door_width_m": 1.5}"#);
         assert_eq!(
             (old.method, old.door_width_m),

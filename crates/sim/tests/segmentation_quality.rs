@@ -1,4 +1,4 @@
-//! The default (`auto`) room segmentation scored against the true rooms of generated buildings
+//! The `auto` room segmentation scored against the true rooms of generated buildings
 //! whose door widths (0.8–2 m) and corridor widths (1.5–3 m) vary, rasterised at 5 cm: rooms
 //! matched at IoU ≥ 0.5 ([`score_segmentation`]). The goal of issue 26 is recall ≥ 0.9 and
 //! precision ≥ 0.9 on every evaluation set; the test fails below the figures it asserts.
@@ -56,12 +56,12 @@ fn evaluate(
 }
 
 #[test]
-fn default_segmentation_finds_the_rooms_of_varied_buildings() {
+fn auto_segmentation_finds_the_rooms_of_varied_buildings() {
     // (rooms, least recall, least precision): the goal is 0.9 and 0.9; where the method falls
     // short, the threshold is the measured figure rounded down (12 rooms: recall 0.892).
     let mut short = Vec::new();
     for (rooms, least_recall, least_precision) in [(12, 0.89, 0.9), (30, 0.9, 0.9)] {
-        let (recall, precision, _) = evaluate(SegmentationMethod::default(), rooms, 1..6);
+        let (recall, precision, _) = evaluate(SegmentationMethod::Auto, rooms, 1..6);
         if recall < least_recall || precision < least_precision {
             short.push(format!(
                 "{rooms} rooms: recall {recall:.3} (least {least_recall}), precision {precision:.3} (least {least_precision})"

@@ -62,7 +62,9 @@ pub struct PlacesArgs {
     /// the extension .png]
     #[arg(long, value_name = "FILE.png")]
     pub overlay: Option<PathBuf>,
-    /// How rooms are told apart [default: auto, or door-width when --door-width-m is given]
+    /// How rooms are told apart: door-width (gaps at most --door-width-m wide) or auto (short
+    /// constrictions of the free space, of any width; better on generated floors, not yet on
+    /// real maps: docs/DECISIONS.md) [default: door-width]
     #[arg(long, value_enum)]
     pub method: Option<MethodArg>,
     /// With the door-width method: the widest gap that separates two rooms, metres, 0.3 to 5
