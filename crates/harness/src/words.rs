@@ -135,6 +135,22 @@ pub(crate) fn method_words(spec: &RecognizerSpec) -> String {
         RecognizerSpec::FftCorrelation { tau: t } => {
             format!("ternary F by FFT correlation{}", tau(t))
         }
+        RecognizerSpec::LogOddsCorrelation {} => {
+            "plain log-odds correlation over the registration window".into()
+        }
+        RecognizerSpec::DftMagnitude {} => "cosine of normalised |2-D DFT| magnitudes".into(),
+        RecognizerSpec::ScanContextTranslation(p) => format!(
+            "Scan Context with a centre search ({} rings × {} sectors, centres ±{} cells in steps of {}, {})",
+            p.rings,
+            p.sectors,
+            p.max_offset_cells,
+            p.offset_step_cells,
+            match p.max_turn_sectors {
+                Some(0) => "no rotation".to_string(),
+                Some(n) => format!("turns up to ±{n} sectors"),
+                None => "every rotation".into(),
+            }
+        ),
     }
 }
 

@@ -10,6 +10,9 @@
 //! | [`EldenNearestLibrary`] (`elden-nearest`) | readings | stores per-bin ranges | smallest RMS range difference | case |
 //! | [`ScanContextLibrary`] (`scan-context`) | grid | stores polar descriptors | ring-key prefilter, then min cosine distance over rotations | case |
 //! | [`FftCorrelationLibrary`] (`fft-correlation`) | grid | stores class-plane spectra | best F by FFT (equals `evidence-grid` with F) | case + shift |
+//! | [`LogOddsCorrelationLibrary`] (`log-odds-correlation`) | grid | stores log-odds spectra | best plain log-odds correlation over the window | case + shift |
+//! | [`DftMagnitudeLibrary`] (`dft-magnitude`) | grid | stores normalised \|2-D DFT\| | highest cosine similarity | case |
+//! | [`ScanContextTranslationLibrary`] (`scan-context-translation`) | grid | stores polar descriptors | min cosine distance over query centres and rotations | case + centre shift |
 //!
 //! [`RecognizerSpec`] names a method and its parameters as configuration and builds it.
 //!
@@ -41,26 +44,39 @@
 //! ```
 
 mod bearing_profile;
+mod dft_magnitude;
 mod elden;
 mod elden_nearest;
 mod evidence_grid_recognizer;
 pub(crate) mod fft_correlation;
 mod fft_library;
+mod log_odds_correlation;
+mod log_odds_library;
 mod recognizer;
 mod rotating_library;
 mod scan_context;
 mod scan_context_library;
+mod scan_context_translation;
 mod spec;
 
 pub use bearing_profile::{BearingProfile, MAX_BEARING_BINS, bearing_bin, validate_bearing_bins};
+pub use dft_magnitude::{DftMagnitude, DftMagnitudeLibrary};
 pub use elden::{DEFAULT_BEARING_BINS, DEFAULT_MIN_STD_M, EldenLibrary, EldenParams, PlaceModel};
 pub use elden_nearest::{EldenNearestLibrary, EldenNearestParams};
 pub use fft_correlation::{ScoreSurface, TernaryCorrelator, TernarySpectrum};
 pub use fft_library::FftCorrelationLibrary;
+pub use log_odds_correlation::{
+    FFT_RELATIVE_TOLERANCE, LogOddsCorrelator, LogOddsProduct, LogOddsSpectrum, correlation_at,
+};
+pub use log_odds_library::LogOddsCorrelationLibrary;
 pub use recognizer::{PairScore, PlaceGuess, PlaceRecognizer, SensedCase};
 pub use rotating_library::RotatingLibrary;
 pub use scan_context::{
     DEFAULT_CANDIDATES, DEFAULT_RINGS, DEFAULT_SECTORS, PolarLayout, ScanContext, ScanContextParams,
 };
 pub use scan_context_library::{ScanContextLibrary, ScanContextMatch};
+pub use scan_context_translation::{
+    CentredMatch, CentredQuery, DEFAULT_MAX_OFFSET_CELLS, DEFAULT_OFFSET_STEP_CELLS,
+    ScanContextTranslationLibrary, ScanContextTranslationParams,
+};
 pub use spec::{RECOGNIZER_KINDS, RecognizerSpec};

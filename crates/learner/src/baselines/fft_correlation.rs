@@ -128,12 +128,7 @@ impl TernaryCorrelator {
     ) -> Result<Self, LearnerError> {
         validate_tau(tau)?;
         geometry.validate()?;
-        let m_r = *window.row_shifts(&geometry).end() as usize;
-        let m_c = *window.col_shifts(&geometry).end() as usize;
-        let padded = (
-            smooth_size(geometry.rows + m_r),
-            smooth_size(geometry.cols + m_c),
-        );
+        let padded = padded_for(&geometry, window);
         let mut planner = FftPlanner::new();
         Ok(Self {
             geometry,
@@ -286,6 +281,18 @@ impl TernaryCorrelator {
     }
 }
 
+/// The padded transform size `(P_r, P_c)` for grids of `geometry` and shifts of `window`: the
+/// smallest 5-smooth sizes with `P ≥ len + m` (`m` the window's largest shift, clipped to the
+/// grid), enough for the circular correlation to equal the linear one at every shift.
+pub(crate) fn padded_for(geometry: &GridGeometry, window: RegistrationWindow) -> (usize, usize) {
+    let m_r = *window.row_shifts(geometry).end() as usize;
+    let m_c = *window.col_shifts(geometry).end() as usize;
+    (
+        smooth_size(geometry.rows + m_r),
+        smooth_size(geometry.cols + m_c),
+    )
+}
+
 /// Runs `fft` on every consecutive chunk of its length in `buffer`.
 pub(crate) fn process(fft: &dyn Fft<f64>, buffer: &mut [Complex<f64>]) {
     if buffer.is_empty() {
@@ -296,7 +303,7 @@ pub(crate) fn process(fft: &dyn Fft<f64>, buffer: &mut [Complex<f64>]) {
 }
 
 /// The transpose of a row-major `rows × cols` matrix.
-fn transpose(m: &[Complex<f64>], rows: usize, cols: usize) -> Vec<Complex<f64>> {
+pub(crate) fn transpose(m: &[Complex<f64>], rows: usize, cols: usize) -> Vec<Complex<f64>> {
     let mut t = vec![Complex::new(0.0, 0.0); rows * cols];
     for r in 0..rows {
         for c in 0..cols {

@@ -195,13 +195,29 @@ impl PolarLayout {
     ///
     /// Errors when the grid's geometry differs.
     pub fn describe(&self, grid: &EvidenceGrid) -> Result<ScanContext, LearnerError> {
+        self.describe_around(grid, 0, 0)
+    }
+
+    /// The descriptor of a grid around a centre moved `d_row` rows down and `d_col` columns
+    /// right of the grid centre (Scan Context++'s translated centres): bin of cell `(r, c)`
+    /// takes grid cell `(r + d_row, c + d_col)`; cells beyond the grid are unknown (they add
+    /// nothing). Offset `(0, 0)` is [`describe`](Self::describe).
+    ///
+    /// Errors when the grid's geometry differs.
+    pub fn describe_around(
+        &self,
+        grid: &EvidenceGrid,
+        d_row: i32,
+        d_col: i32,
+    ) -> Result<ScanContext, LearnerError> {
         check_same_geometry(grid.geometry(), &self.geometry)?;
+        let (rows, cols) = (self.geometry.rows as i64, self.geometry.cols as i64);
         let mut columns = vec![0.0f64; self.rings * self.sectors];
         for (index, &bin) in self.bin_of_cell.iter().enumerate() {
-            if bin != u32::MAX {
-                let r = index / self.geometry.cols;
-                let c = index % self.geometry.cols;
-                let certainty = f64::from(grid.certainty(r, c)).max(0.0);
+            let r = (index / self.geometry.cols) as i64 + i64::from(d_row);
+            let c = (index % self.geometry.cols) as i64 + i64::from(d_col);
+            if bin != u32::MAX && (0..rows).contains(&r) && (0..cols).contains(&c) {
+                let certainty = f64::from(grid.certainty(r as usize, c as usize)).max(0.0);
                 let value = &mut columns[bin as usize];
                 *value = value.max(certainty);
             }

@@ -27,17 +27,33 @@
 //! [[methods]]
 //! kind = "fft-correlation"                      # F by FFT: must equal evidence-grid/ternary
 //! tau = 0.6667                                  # 0 < tau < 1
+//! [[methods]]
+//! kind = "log-odds-correlation"                 # Σ s·l of the log-odds over F's window
+//! [[methods]]
+//! kind = "dft-magnitude"                        # cosine of normalised |2-D DFT|
+//! [[methods]]
+//! kind = "scan-context-translation"             # Scan Context++-style centre search
+//! rings = 20                                    # as scan-context (no candidates)
+//! sectors = 60
+//! # max_turn_sectors = 2
+//! max_offset_cells = 8                          # 0 to 64
+//! offset_step_cells = 2                         # 1 to max_offset_cells
 //! ```
 //!
 //! Every parameter has a default, so `kind` alone is a complete method.
 
+use crate::baselines::dft_magnitude::DftMagnitudeLibrary;
 use crate::baselines::elden::{EldenLibrary, EldenParams};
 use crate::baselines::elden_nearest::{EldenNearestLibrary, EldenNearestParams};
 use crate::baselines::fft_library::FftCorrelationLibrary;
+use crate::baselines::log_odds_library::LogOddsCorrelationLibrary;
 use crate::baselines::recognizer::PlaceRecognizer;
 use crate::baselines::rotating_library::RotatingLibrary;
 use crate::baselines::scan_context::ScanContextParams;
 use crate::baselines::scan_context_library::ScanContextLibrary;
+use crate::baselines::scan_context_translation::{
+    ScanContextTranslationLibrary, ScanContextTranslationParams,
+};
 use crate::error::{LearnerError, invalid};
 use crate::library::PlaceLibrary;
 use crate::metric::{Metric, MetricKind};
@@ -47,12 +63,15 @@ use crate::ternary::{DEFAULT_TAU, validate_tau};
 use serde::{Deserialize, Serialize};
 
 /// The `kind` of every method, in the order of [`RecognizerSpec`]'s variants.
-pub const RECOGNIZER_KINDS: [&str; 5] = [
+pub const RECOGNIZER_KINDS: [&str; 8] = [
     "evidence-grid",
     "elden",
     "elden-nearest",
     "scan-context",
     "fft-correlation",
+    "log-odds-correlation",
+    "dft-magnitude",
+    "scan-context-translation",
 ];
 
 /// One place-recognition method and its parameters.
@@ -88,6 +107,13 @@ pub enum RecognizerSpec {
         #[serde(default = "default_tau")]
         tau: f32,
     },
+    /// Plain correlation of the log-odds grids over the registration window
+    /// ([`LogOddsCorrelationLibrary`]).
+    LogOddsCorrelation {},
+    /// Cosine of normalised 2-D DFT magnitudes ([`DftMagnitudeLibrary`]).
+    DftMagnitude {},
+    /// Scan Context with a search over its centre ([`ScanContextTranslationLibrary`]).
+    ScanContextTranslation(ScanContextTranslationParams),
 }
 
 fn default_tau() -> f32 {
@@ -103,6 +129,9 @@ impl RecognizerSpec {
             RecognizerSpec::EldenNearest(_) => RECOGNIZER_KINDS[2],
             RecognizerSpec::ScanContext(_) => RECOGNIZER_KINDS[3],
             RecognizerSpec::FftCorrelation { .. } => RECOGNIZER_KINDS[4],
+            RecognizerSpec::LogOddsCorrelation {} => RECOGNIZER_KINDS[5],
+            RecognizerSpec::DftMagnitude {} => RECOGNIZER_KINDS[6],
+            RecognizerSpec::ScanContextTranslation(_) => RECOGNIZER_KINDS[7],
         }
     }
 
@@ -156,11 +185,14 @@ impl RecognizerSpec {
             RecognizerSpec::EldenNearest(p) => p.validate(),
             RecognizerSpec::ScanContext(p) => p.validate(),
             RecognizerSpec::FftCorrelation { tau } => validate_tau(*tau),
+            RecognizerSpec::LogOddsCorrelation {} | RecognizerSpec::DftMagnitude {} => Ok(()),
+            RecognizerSpec::ScanContextTranslation(p) => p.validate(),
         }
     }
 
     /// An empty recogniser of this method. `window` is the registration window of the
-    /// grid-registration methods (`evidence-grid`, `fft-correlation`); the others ignore it.
+    /// grid-registration methods (`evidence-grid`, `fft-correlation`,
+    /// `log-odds-correlation`); the others ignore it.
     ///
     /// Errors when a parameter is out of range.
     pub fn build(
@@ -183,6 +215,13 @@ impl RecognizerSpec {
             RecognizerSpec::ScanContext(p) => Box::new(ScanContextLibrary::new(p)?),
             RecognizerSpec::FftCorrelation { tau } => {
                 Box::new(FftCorrelationLibrary::new(tau, window)?)
+            }
+            RecognizerSpec::LogOddsCorrelation {} => {
+                Box::new(LogOddsCorrelationLibrary::new(window))
+            }
+            RecognizerSpec::DftMagnitude {} => Box::new(DftMagnitudeLibrary::new()),
+            RecognizerSpec::ScanContextTranslation(p) => {
+                Box::new(ScanContextTranslationLibrary::new(p)?)
             }
         })
     }
@@ -269,6 +308,10 @@ mod tests {
         assert!(err.contains("bins"), "{err}");
         let err = parse("kind = \"fft-correlation\"\nsectors = 4").unwrap_err();
         assert!(err.contains("sectors"), "{err}");
+        let err = parse("kind = \"log-odds-correlation\"\ntau = 0.5").unwrap_err();
+        assert!(err.contains("tau"), "{err}");
+        let err = parse("kind = \"scan-context-translation\"\ncandidates = 10").unwrap_err();
+        assert!(err.contains("candidates"), "{err}");
         let bad = [
             ("kind = \"scan-context\"\nsectors = 30", "sectors"),
             ("kind = \"elden\"\nbearing_bins = 0", "bearing_bins"),
@@ -277,6 +320,14 @@ mod tests {
                 "bearing_bins",
             ),
             ("kind = \"fft-correlation\"\ntau = 1.0", "tau"),
+            (
+                "kind = \"scan-context-translation\"\nmax_offset_cells = 100",
+                "max_offset_cells",
+            ),
+            (
+                "kind = \"scan-context-translation\"\noffset_step_cells = 0",
+                "offset_step_cells",
+            ),
             (
                 "kind = \"evidence-grid\"\nrotation_window_deg = 200",
                 "rotation_window_deg",
