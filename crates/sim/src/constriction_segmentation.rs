@@ -27,7 +27,7 @@
 //! The shared steps of [`crate::segment_rooms`] (small rooms merged, rooms numbered) follow.
 //! Deterministic: the order of every step is fixed by clearance and pixel index.
 
-use crate::room_segmentation::neighbours;
+use crate::pixel_neighbours::neighbours;
 use std::collections::BTreeMap;
 
 /// A door must widen to this multiple of its clearance on both sides. Chosen with

@@ -41,6 +41,7 @@ mod error_model;
 mod free_space;
 mod map_environment;
 mod occupancy_map;
+mod pixel_neighbours;
 mod place_labels;
 mod polygon;
 mod robot;

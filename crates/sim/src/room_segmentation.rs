@@ -26,6 +26,7 @@ use crate::constriction_segmentation::constriction_basins;
 use crate::environment_spec::PlaceSpec;
 use crate::error::{SimError, invalid};
 use crate::occupancy_map::{OccupancyMap, UnknownCells};
+use crate::pixel_neighbours::neighbours;
 use crate::place_labels::{LabelImage, places_from_labels};
 use serde::{Deserialize, Serialize};
 use std::cmp::Reverse;
@@ -240,19 +241,6 @@ pub(crate) fn squared_distance_transform(width: usize, height: usize, solid: &[b
         d.extend_from_slice(&grid[(r + 1) * w + 1..(r + 1) * w + 1 + width]);
     }
     d
-}
-
-/// The 4-neighbours of pixel `i` inside a `width × height` image.
-pub(crate) fn neighbours(i: usize, width: usize, height: usize) -> impl Iterator<Item = usize> {
-    let (c, r) = (i % width, i / width);
-    [
-        (r > 0).then(|| i - width),
-        (c > 0).then(|| i - 1),
-        (c + 1 < width).then(|| i + 1),
-        (r + 1 < height).then(|| i + width),
-    ]
-    .into_iter()
-    .flatten()
 }
 
 /// Segments the free space of `map` into rooms (see the module docs for the method).
