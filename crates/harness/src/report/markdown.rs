@@ -196,7 +196,8 @@ fn departures(md: &mut String, checks: &[ClaimCheck], outcomes: &[(Experiment, S
 }
 
 /// Writes `<out_dir>/timings.csv`: each study's wall time and resumed conditions, and the
-/// machine's parallelism (these vary from run to run, so they stay out of `REPORT.md`).
+/// machine's parallelism (these vary from run to run, so they stay out of `REPORT.md`; the file is
+/// untracked, listed in `.gitignore`, and `docs/speed.md` is its curated copy).
 pub fn write_timings(outcomes: &[(Experiment, StudyOutcome)], out_dir: &Path) -> Result<()> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let threads = rayon::current_num_threads().to_string();
