@@ -58,6 +58,20 @@ pub struct Args {
     /// With --tour: datasets (learning tours) timed per condition.
     #[arg(long, default_value_t = 8, requires = "tour")]
     tour_datasets: usize,
+    /// Shrink the chosen mode to a smoke size (seconds, not minutes): one repetition, the
+    /// smallest sizes of each sweep, quick-scale studies. The figures are then meaningless;
+    /// `.ci/run` calls every mode so that none breaks silently.
+    #[arg(long)]
+    smoke: bool,
+}
+
+/// `settings` for a bench that simulates and scores grids but runs no learning-curve protocol:
+/// the check holds the protocol's split (`n_train + n_test`) to the pool of grids, so it is set
+/// to one training and one test case, which fit any pool a bench draws.
+pub fn simulation_only(mut settings: Settings) -> Settings {
+    settings.protocol.n_train = 1;
+    settings.protocol.n_test = 1;
+    settings
 }
 
 /// Median wall time of `reps` calls of `f` (the median by the harness's one rule).
@@ -76,7 +90,12 @@ fn us(d: Duration) -> f64 {
     d.as_secs_f64() * 1e6
 }
 
-pub fn run(args: Args, root: &Path) -> anyhow::Result<()> {
+pub fn run(mut args: Args, root: &Path) -> anyhow::Result<()> {
+    if args.smoke {
+        args.reps = 1;
+        args.tour_datasets = 1;
+        args.ternary_only = true;
+    }
     let env = load_environment(&root.join("configs/office.toml"))?;
     let raw = Settings::default();
     let places: Vec<&str> = raw.protocol.places.iter().map(String::as_str).collect();
@@ -88,19 +107,19 @@ pub fn run(args: Args, root: &Path) -> anyhow::Result<()> {
         return crate::export_grids::run(&dataset, dir);
     }
     if args.building {
-        return crate::bench_building::run();
+        return crate::bench_building::run(args.smoke);
     }
     if args.tour {
-        return crate::bench_tour::run(root, args.tour_datasets, args.reps);
+        return crate::bench_tour::run(root, args.tour_datasets, args.reps, args.smoke);
     }
     if args.baselines {
-        return crate::bench_baselines::run(root, args.reps);
+        return crate::bench_baselines::run(root, args.reps, args.smoke);
     }
     if args.scaling {
-        return crate::bench_scaling::run(&env, &one);
+        return crate::bench_scaling::run(&env, &one, args.smoke);
     }
     if args.library {
-        return crate::bench_library::run(&env, &one, 3);
+        return crate::bench_library::run(&env, &one, args.reps.min(3), args.smoke);
     }
     if args.pairs {
         let dataset = build_dataset(&env, &settings, 1995, &Silent)?;
@@ -118,7 +137,7 @@ pub fn run(args: Args, root: &Path) -> anyhow::Result<()> {
                 },
             ]
         };
-        return crate::bench_pairs::run(&dataset, settings.window(), 3, metrics);
+        return crate::bench_pairs::run(&dataset, settings.window(), args.reps.min(3), metrics);
     }
     // Grid 0 of the lower-left room, as the experiments draw it.
     let place = env.place_index("lower-left-room")?;
@@ -159,7 +178,7 @@ pub fn run(args: Args, root: &Path) -> anyhow::Result<()> {
     let (a, b) = (&dataset.grids[0].grid, &dataset.grids[1].grid);
     let window = RegistrationWindow::half_grid(a.geometry());
     let tau = 2.0 / 3.0;
-    let naive = median(3, || {
+    let naive = median(args.reps.min(3), || {
         register_naive(a, b, &placelearn_learner::TernaryMatch { tau }, window)
     });
     let (ta, tb) = (TernaryGrid::new(a, tau)?, TernaryGrid::new(b, tau)?);
@@ -177,7 +196,7 @@ pub fn run(args: Args, root: &Path) -> anyhow::Result<()> {
     );
     let mb = Metric::MoravecBlackwell;
     let (ma, mbb) = (mb.prepare(a), mb.prepare(b));
-    let mbt = median(3, || mb.register(&ma, &mbb, window));
+    let mbt = median(args.reps.min(3), || mb.register(&ma, &mbb, window));
     println!(
         "Moravec/Blackwell registration 64×64, ±32  {:>10.1} µs",
         us(mbt)
@@ -194,4 +213,26 @@ pub fn run(args: Args, root: &Path) -> anyhow::Result<()> {
         rayon::current_num_threads()
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::simulation_only;
+    use placelearn_harness::settings::Settings;
+
+    #[test]
+    fn simulation_only_settings_pass_the_check_on_the_smallest_pool() {
+        let mut raw = Settings::default();
+        let places: Vec<String> = raw.protocol.places.clone();
+        let names: Vec<&str> = places.iter().map(String::as_str).collect();
+        raw.protocol.grids_per_place = 1;
+        assert!(
+            raw.check(&names).is_err(),
+            "the default split needs a pool of 36"
+        );
+        let mut s = simulation_only(raw);
+        s.protocol.grids_per_place = 1;
+        s.check(&names)
+            .expect("one training and one test case fit 6 grids");
+    }
 }

@@ -12,9 +12,10 @@ use std::path::Path;
 /// Library sizes timed (those above the study's `n_train` are skipped).
 const SIZES: [usize; 4] = [6, 12, 24, 33];
 
-pub fn run(root: &Path, reps: usize) -> anyhow::Result<()> {
+pub fn run(root: &Path, reps: usize, smoke: bool) -> anyhow::Result<()> {
     let path = root.join("experiments/baselines.toml");
-    let exp = Experiment::load(&path, Scale::Full)?;
+    let scale = if smoke { Scale::Quick } else { Scale::Full };
+    let exp = Experiment::load(&path, scale)?;
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
     let timings =
         pool.install(|| time_recognitions(&mut StudyRunner::new(), &exp, &SIZES, reps))?;

@@ -17,21 +17,28 @@ use std::time::Instant;
 /// Rooms of the benchmark building and grids per place (issue 12's target case).
 const ROOMS: usize = 64;
 const GRIDS_PER_PLACE: usize = 18;
+/// The same at smoke size (`--smoke`).
+const SMOKE_ROOMS: usize = 4;
+const SMOKE_GRIDS_PER_PLACE: usize = 3;
 /// The 60 s target of issue 12 for simulating and scoring that dataset on 2 cores.
 const TARGET_S: f64 = 60.0;
 
-pub fn run() -> anyhow::Result<()> {
+pub fn run(smoke: bool) -> anyhow::Result<()> {
+    let (rooms, grids_per_place) = match smoke {
+        true => (SMOKE_ROOMS, SMOKE_GRIDS_PER_PLACE),
+        false => (ROOMS, GRIDS_PER_PLACE),
+    };
     let source = EnvironmentSource::Generated {
         generated: GeneratedSpec {
-            rooms: ROOMS,
+            rooms,
             corridor_places: false,
         },
     };
     let env = source.load(2024, 0)?;
-    let mut settings = Settings::default();
+    let mut settings = crate::bench::simulation_only(Settings::default());
     settings.sonar.error = 0.15;
     settings.protocol.places = env.places().iter().map(|p| p.name.clone()).collect();
-    settings.protocol.grids_per_place = GRIDS_PER_PLACE;
+    settings.protocol.grids_per_place = grids_per_place;
     let checked = settings.check_in(&env)?;
     let progress = TerminalProgress::default();
     let t = Instant::now();
@@ -46,7 +53,7 @@ pub fn run() -> anyhow::Result<()> {
     let pairs = n * (n - 1);
     let total = simulate + score;
     println!(
-        "generated building of {ROOMS} rooms, {GRIDS_PER_PLACE} grids per place: {n} grids, {pairs} ordered pairs ({} threads, ternary, 64 × 64, ±32):",
+        "generated building of {rooms} rooms, {grids_per_place} grids per place: {n} grids, {pairs} ordered pairs ({} threads, ternary, 64 × 64, ±32):",
         rayon::current_num_threads()
     );
     println!(

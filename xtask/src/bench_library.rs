@@ -12,9 +12,20 @@ use placelearn_learner::{Metric, RegistrationWindow, nearest_case, nearest_case_
 use placelearn_sim::Environment;
 use std::time::Instant;
 
-pub fn run(env: &Environment, settings: &Settings, reps: usize) -> anyhow::Result<()> {
-    let mut s = settings.clone();
-    s.protocol.grids_per_place = 100;
+/// Simulated grids per place that the library's cases are copied from, and library sizes
+/// (full, then `--smoke`).
+const SOURCES_PER_PLACE: usize = 100;
+const SIZES: [usize; 3] = [100, 1000, 10_000];
+const SMOKE_SOURCES_PER_PLACE: usize = 4;
+const SMOKE_SIZES: [usize; 1] = [48];
+
+pub fn run(env: &Environment, settings: &Settings, reps: usize, smoke: bool) -> anyhow::Result<()> {
+    let (sources_per_place, sizes): (usize, &[usize]) = match smoke {
+        true => (SMOKE_SOURCES_PER_PLACE, &SMOKE_SIZES),
+        false => (SOURCES_PER_PLACE, &SIZES),
+    };
+    let mut s = crate::bench::simulation_only(settings.clone());
+    s.protocol.grids_per_place = sources_per_place;
     let sources = build_dataset(env, &s.check_in(env)?, 1995, &Silent)?;
     s.protocol.grids_per_place = 2;
     let queries = build_dataset(env, &s.check_in(env)?, 7, &Silent)?;
@@ -30,7 +41,7 @@ pub fn run(env: &Environment, settings: &Settings, reps: usize) -> anyhow::Resul
         "recognition of {} queries, ternary, one thread (best of {reps}):",
         queries.len()
     );
-    for n in [100usize, 1000, 10_000] {
+    for &n in sizes {
         let cases: Vec<_> = perturbed_copies(&sources, n, 11)
             .iter()
             .map(|g| metric.prepare(g))

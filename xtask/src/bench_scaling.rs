@@ -41,7 +41,17 @@ pub fn mb(bytes: usize) -> f64 {
     bytes as f64 / (1024.0 * 1024.0)
 }
 
-pub fn run(env: &Environment, settings: &Settings) -> anyhow::Result<()> {
+/// Grids per place of the first sweep, and grid sides of the second (full, then `--smoke`).
+const PER_PLACE: [usize; 6] = [6, 12, 24, 48, 96, 192];
+const SMOKE_PER_PLACE: [usize; 2] = [2, 4];
+const SIDES: [usize; 3] = [64, 128, 256];
+const SMOKE_SIDES: [usize; 2] = [32, 64];
+
+pub fn run(env: &Environment, settings: &Settings, smoke: bool) -> anyhow::Result<()> {
+    let (per_place_sweep, sides, grids_per_side): (&[usize], &[usize], usize) = match smoke {
+        true => (&SMOKE_PER_PLACE, &SMOKE_SIDES, 2),
+        false => (&PER_PLACE, &SIDES, 6),
+    };
     let metric = Metric::default();
     let places = settings.protocol.places.len();
     println!(
@@ -53,8 +63,8 @@ pub fn run(env: &Environment, settings: &Settings) -> anyhow::Result<()> {
         "grids", "pairs", "matrix s", "wall µs/pair", "prepared MB", "matrix MB", "peak MB"
     );
     let mut by_count = Vec::new();
-    for per_place in [6usize, 12, 24, 48, 96, 192] {
-        let mut s = settings.clone();
+    for &per_place in per_place_sweep {
+        let mut s = crate::bench::simulation_only(settings.clone());
         s.protocol.grids_per_place = per_place;
         let dataset = build_dataset(env, &s.check_in(env)?, 1995, &Silent)?;
         let window = RegistrationWindow::half_grid(&s.grid.geometry());
@@ -86,16 +96,17 @@ pub fn run(env: &Environment, settings: &Settings) -> anyhow::Result<()> {
     );
 
     println!(
-        "against grid side (9.6 m square, window half the grid, 36 grids; registration on one thread):"
+        "against grid side (9.6 m square, window half the grid, {} grids; registration on one thread):",
+        places * grids_per_side
     );
     println!(
         "  {:>6} {:>10} {:>14} {:>16} {:>14}",
         "side", "window", "µs/ordered pair", "ms/grid simulated", "prepared KB"
     );
     let (mut reg_points, mut sim_points) = (Vec::new(), Vec::new());
-    for side in [64usize, 128, 256] {
-        let mut s = settings.clone();
-        s.protocol.grids_per_place = 6;
+    for &side in sides {
+        let mut s = crate::bench::simulation_only(settings.clone());
+        s.protocol.grids_per_place = grids_per_side;
         s.grid.rows = side;
         s.grid.cols = side;
         s.grid.cell_m = 9.6 / side as f64;

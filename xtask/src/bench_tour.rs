@@ -16,10 +16,11 @@ fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1e3
 }
 
-pub fn run(root: &Path, datasets: usize, reps: usize) -> anyhow::Result<()> {
+pub fn run(root: &Path, datasets: usize, reps: usize, smoke: bool) -> anyhow::Result<()> {
+    let scale = if smoke { Scale::Quick } else { Scale::Full };
     let mut runner = StudyRunner::new();
     for file in experiment_files(&root.join("experiments"))? {
-        let exp = Experiment::load(&file, Scale::Full)?;
+        let exp = Experiment::load(&file, scale)?;
         if exp.file.kind != StudyKind::Unsupervised {
             continue;
         }

@@ -7,8 +7,10 @@ mod bench_library;
 mod bench_pairs;
 mod bench_scaling;
 mod bench_tour;
+mod budget;
 mod export_grids;
 mod reproduce_figures;
+mod study_process;
 
 use clap::{Parser, Subcommand};
 
@@ -25,11 +27,15 @@ enum Command {
     ReproduceFigures(reproduce_figures::Args),
     /// Print speed figures: ring scans, grid fusion, registration (naive vs fast), score matrix.
     Bench(bench::Args),
+    /// One study in this process (what `reproduce-figures --budget` runs in each child).
+    #[command(hide = true)]
+    RunStudy(study_process::Args),
 }
 
 fn main() -> anyhow::Result<()> {
     match Cli::parse().command {
         Command::ReproduceFigures(args) => reproduce_figures::run(args),
         Command::Bench(args) => bench::run(args, &reproduce_figures::project_root()),
+        Command::RunStudy(args) => study_process::run(args),
     }
 }

@@ -1,11 +1,17 @@
 //! `cargo xtask reproduce-figures`: the paper's studies at full scale into `results/`, or the
 //! quick version into `results/quick/`; `--check` reruns the quick version in a scratch folder
-//! and fails if any CSV or the report differs from the committed `results/quick/`.
+//! and fails if any CSV or the report differs from the committed `results/quick/`. `--budget`
+//! runs each study in a child process instead (`study_process`), prints its wall time and peak
+//! resident memory against `budget.toml` and fails when one is over (`budget`).
 
 use anyhow::{Context, bail};
 use placelearn_harness::progress::TerminalProgress;
 
-use placelearn_harness::{experiment::Scale, ops::reproduce, study::RunOptions};
+use placelearn_harness::{
+    experiment::{Experiment, Scale},
+    ops::{load_all, reproduce, write_overview},
+    study::{RunOptions, StudyOutcome, StudyResults, StudyRunner, study_csv},
+};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -21,6 +27,11 @@ pub struct Args {
     /// Recompute conditions that an interrupted earlier run already finished.
     #[arg(long)]
     force: bool,
+    /// Run each study in its own process, print its wall time and peak resident memory against
+    /// budget.toml (full or quick scale), and fail when a study is over budget by more than the
+    /// file's tolerance. Results are the same bytes as without it.
+    #[arg(long)]
+    budget: bool,
 }
 
 /// The workspace root (the parent of the xtask crate).
@@ -43,16 +54,21 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if args.check {
         let scratch = std::env::temp_dir().join(format!("placelearn-check-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&scratch);
-        reproduce(
-            &experiments,
-            &scratch,
-            Scale::Quick,
-            RunOptions {
-                force: true,
-                stop_after: None,
-            },
-            &progress,
-        )?;
+        let measured = if args.budget {
+            Some(measured_reproduction(&root, &scratch, Scale::Quick)?)
+        } else {
+            reproduce(
+                &experiments,
+                &scratch,
+                Scale::Quick,
+                RunOptions {
+                    force: true,
+                    stop_after: None,
+                },
+                &progress,
+            )?;
+            None
+        };
         let committed = root.join("results").join("quick");
         let mut differ = Vec::new();
         for entry in std::fs::read_dir(&scratch)? {
@@ -84,6 +100,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "results/quick/ is up to date ({:.1} s)",
             start.elapsed().as_secs_f64()
         );
+        if let Some(measured) = measured {
+            check_budget(&root, Scale::Quick, &measured)?;
+        }
         return Ok(());
     }
     let (scale, out) = if args.quick {
@@ -91,6 +110,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     } else {
         (Scale::Full, root.join("results"))
     };
+    if args.budget {
+        let measured = measured_reproduction(&root, &out, scale)?;
+        return check_budget(&root, scale, &measured);
+    }
     let outcomes = reproduce(&experiments, &out, scale, options, &progress)?;
     eprintln!("\nstudy            time");
     for (exp, o) in &outcomes {
@@ -111,4 +134,58 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         out.display()
     );
     Ok(())
+}
+
+/// Every study of `experiments/` in its own child process into `out`, then the overview
+/// (office figures, REPORT.md, timings.csv) from the CSVs the children wrote. Returns each
+/// study's wall time and peak resident set.
+fn measured_reproduction(
+    root: &Path,
+    out: &Path,
+    scale: Scale,
+) -> anyhow::Result<Vec<(String, crate::budget::Measured)>> {
+    let experiments: Vec<Experiment> = load_all(&root.join("experiments"), scale)?;
+    let mut runner = StudyRunner::new();
+    for exp in &experiments {
+        runner.check_places(exp)?;
+    }
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let mut measured = Vec::new();
+    let mut outcomes = Vec::new();
+    for exp in experiments {
+        let m = crate::study_process::measure(&exp, scale, out)?;
+        eprintln!(
+            "{}: {:.2} s, peak {:.0} MiB (own process)",
+            exp.name(),
+            m.wall_s,
+            m.peak_mib
+        );
+        let results = StudyResults::read(&exp, &study_csv(out, exp.name()))?;
+        measured.push((exp.name().to_string(), m));
+        outcomes.push((
+            exp,
+            StudyOutcome {
+                results,
+                elapsed: std::time::Duration::from_secs_f64(m.wall_s),
+                resumed: 0,
+            },
+        ));
+    }
+    write_overview(&mut runner, &outcomes, scale, out)?;
+    Ok(measured)
+}
+
+/// Checks `measured` against `budget.toml` at `scale`.
+fn check_budget(
+    root: &Path,
+    scale: Scale,
+    measured: &[(String, crate::budget::Measured)],
+) -> anyhow::Result<()> {
+    let file = crate::budget::BudgetFile::load(&root.join("budget.toml"))?;
+    let name = if scale == Scale::Quick {
+        "quick"
+    } else {
+        "full"
+    };
+    crate::budget::check(&file, name, measured)
 }

@@ -89,8 +89,19 @@ pub fn reproduce(
             return Ok(outcomes);
         }
     }
-    crate::figures::draw_office_and_grids(&mut runner, &outcomes, out_dir)?;
-    crate::report::markdown::write_report(&outcomes, scale, out_dir)?;
-    crate::report::markdown::write_timings(&outcomes, out_dir)?;
+    write_overview(&mut runner, &outcomes, scale, out_dir)?;
     Ok(outcomes)
+}
+
+/// What a reproduction writes once every study has run: the office and example grids, then
+/// `REPORT.md` and `timings.csv`.
+pub fn write_overview(
+    runner: &mut StudyRunner,
+    outcomes: &[(Experiment, StudyOutcome)],
+    scale: Scale,
+    out_dir: &Path,
+) -> Result<()> {
+    crate::figures::draw_office_and_grids(runner, outcomes, out_dir)?;
+    crate::report::markdown::write_report(outcomes, scale, out_dir)?;
+    crate::report::markdown::write_timings(outcomes, out_dir)
 }

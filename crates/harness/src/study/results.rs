@@ -1,8 +1,10 @@
 //! The results of one study, in condition order, and how its run went: what every later stage
 //! (CSV, figures, claims, report, shards) takes from the runner.
 
-use crate::experiment::file::Condition;
+use crate::error::{HarnessError, Result};
+use crate::experiment::file::{Condition, Experiment};
 use crate::protocol::rows::{ConditionRows, CurveRow, StudyTable};
+use std::path::Path;
 use std::time::Duration;
 
 /// The results of one study, in condition order.
@@ -39,6 +41,43 @@ impl StudyResults {
     /// The whole CSV text.
     pub fn to_csv(&self) -> String {
         self.table().to_csv()
+    }
+
+    /// The results of `exp` as another process wrote them to `path` (its `<study>.csv`): the same
+    /// values as the run computed (the CSV writes each `f64` in its shortest form that reads back
+    /// exactly, as resuming an interrupted run relies on too). Refuses a file whose conditions
+    /// are not the study's, in order.
+    pub fn read(exp: &Experiment, path: &Path) -> Result<Self> {
+        let table = StudyTable::read(path)?;
+        let expected: Vec<Vec<String>> = exp
+            .conditions
+            .iter()
+            .map(|c| c.values.iter().map(|(_, v)| v.clone()).collect())
+            .collect();
+        let found: Vec<Vec<String>> = table.conditions.iter().map(|c| c.values.clone()).collect();
+        if table.study != exp.name() || found != expected {
+            return Err(HarnessError::config(
+                path,
+                format!(
+                    "holds study {:?} with {} condition(s), not the {} condition(s) of {} in order",
+                    table.study,
+                    found.len(),
+                    expected.len(),
+                    exp.path.display()
+                ),
+            ));
+        }
+        Ok(Self {
+            name: exp.name().to_string(),
+            keys: exp.sweep_keys(),
+            seed: exp.file.seed,
+            conditions: exp
+                .conditions
+                .iter()
+                .cloned()
+                .zip(table.conditions.into_iter().map(|c| c.rows))
+                .collect(),
+        })
     }
 }
 
