@@ -87,16 +87,11 @@ fn every_method_gives_rows_and_fft_equals_the_ternary_library() {
         &format!("kind = \"baselines\"\n{SETTINGS}\n{}", methods()),
     );
     assert_eq!(exp.sweep_keys(), ["method", "sonar.error"]);
-    let names = [
-        "evidence-grid",
-        "elden",
-        "elden-nearest",
-        "scan-context",
-        "fft-correlation",
-        "MB",
-        "sc-prefilter",
-        "F-rot",
-    ];
+    let names: Vec<&str> = RECOGNIZER_KINDS
+        .iter()
+        .copied()
+        .chain(["MB", "sc-prefilter", "F-rot"])
+        .collect();
     assert_eq!(results.conditions.len(), names.len() * 2);
     for name in names {
         for error in ["0.0", "0.45"] {
@@ -202,7 +197,9 @@ fn replaying_pair_scores_answers_as_storing_and_recognising() {
             }
         }
     }
-    assert_eq!(replayed, 6);
+    // All 11 methods but two score each stored case: not the prefiltered Scan Context, and not
+    // ELDEN's per-place means (no stored case to score).
+    assert_eq!(replayed, 9);
     let _ = std::fs::remove_dir_all(dir);
 }
 

@@ -20,7 +20,7 @@
 
 use crate::baselines::fft_correlation::{process, transpose};
 use crate::baselines::recognizer::{
-    PairScore, PlaceGuess, PlaceRecognizer, SensedCase, best_index, check_place,
+    PairScore, PlaceGuess, PlaceRecognizer, SensedCase, best_pair_guess, check_place,
 };
 use crate::error::LearnerError;
 use crate::registration::check_same_geometry;
@@ -130,13 +130,7 @@ impl PlaceRecognizer for DftMagnitudeLibrary {
 
     fn recognize(&self, case: &SensedCase) -> Result<PlaceGuess, LearnerError> {
         let scores = self.pair_scores_of(case)?;
-        let index = best_index(scores.iter().map(|s| s.score)).ok_or(LearnerError::EmptyLibrary)?;
-        Ok(PlaceGuess {
-            place: self.cases[index].0.clone(),
-            score: scores[index].score,
-            case_index: Some(index),
-            estimated_position: scores[index].estimated_position,
-        })
+        best_pair_guess(&scores, |i| &self.cases[i].0)
     }
 
     fn pair_scores(&self, case: &SensedCase) -> Option<Result<Vec<PairScore>, LearnerError>> {

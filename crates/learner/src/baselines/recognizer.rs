@@ -136,6 +136,22 @@ pub(crate) fn best_index(scores: impl IntoIterator<Item = f64>) -> Option<usize>
     best.map(|(index, _)| index)
 }
 
+/// The guess of a method that scores every stored case: the best-scoring case (by
+/// [`best_index`]) and its place, score and position estimate. `place_of` names case `i`'s
+/// place.
+pub(crate) fn best_pair_guess<'a>(
+    scores: &[PairScore],
+    place_of: impl Fn(usize) -> &'a str,
+) -> Result<PlaceGuess, LearnerError> {
+    let index = best_index(scores.iter().map(|s| s.score)).ok_or(LearnerError::EmptyLibrary)?;
+    Ok(PlaceGuess {
+        place: place_of(index).to_owned(),
+        score: scores[index].score,
+        case_index: Some(index),
+        estimated_position: scores[index].estimated_position,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
