@@ -55,3 +55,15 @@ fn unknown_place(env: &Environment, env_path: &Path, name: &str) -> anyhow::Erro
         names.len()
     )
 }
+
+/// The indices of the places `names` in `env` (every place, in file order, when `names` is
+/// empty), each looked up as [`place_index`] does.
+pub fn place_indices(env: &Environment, env_path: &Path, names: &[String]) -> Result<Vec<usize>> {
+    if names.is_empty() {
+        return Ok((0..env.places().len()).collect());
+    }
+    names
+        .iter()
+        .map(|n| place_index(env, env_path, n))
+        .collect()
+}

@@ -7,10 +7,15 @@ mod common;
 use common::{TempDir, fails, office, ok};
 
 #[test]
-fn tour_writes_one_row_per_stop_with_truth_and_odometry() {
+fn tour_writes_a_truth_table_of_one_row_per_stop_with_pose_and_odometry() {
     let dir = TempDir::new("tour");
-    let csv = dir.file("tour.csv");
-    ok(args!("tour {} --stops 5 --seed 3 -o {}", office(), csv));
+    let (recorded, csv) = (dir.file("recorded.csv"), dir.file("tour.csv"));
+    ok(args!(
+        "tour {} --stops 5 --seed 3 -o {} --truth {}",
+        office(),
+        recorded,
+        csv
+    ));
     let text = std::fs::read_to_string(&csv).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(
@@ -29,7 +34,12 @@ fn tour_writes_one_row_per_stop_with_truth_and_odometry() {
     }
     // Same seed, same tour.
     let again = dir.file("again.csv");
-    ok(args!("tour {} --stops 5 --seed 3 -o {}", office(), again));
+    ok(args!(
+        "tour {} --stops 5 --seed 3 -o {} --truth {}",
+        office(),
+        dir.file("recorded-again.csv"),
+        again
+    ));
     assert_eq!(text, std::fs::read_to_string(&again).unwrap());
 }
 
@@ -162,6 +172,22 @@ fn learn_runs_on_a_recorded_tour_and_writes_a_library() {
     );
 }
 
+/// `text` with field `field` of data line `row` (1-based, after the header) set to `value`.
+fn nth_field_replaced(text: &str, row: usize, field: usize, value: &str) -> String {
+    text.lines()
+        .enumerate()
+        .map(|(i, l)| {
+            if i == row {
+                let mut f: Vec<&str> = l.split(',').collect();
+                f[field] = value;
+                format!("{}\n", f.join(","))
+            } else {
+                format!("{l}\n")
+            }
+        })
+        .collect()
+}
+
 #[test]
 fn bad_recorded_tours_name_file_line_and_column() {
     let dir = TempDir::new("learn-recorded-bad");
@@ -184,6 +210,28 @@ fn bad_recorded_tours_name_file_line_and_column() {
                 .replacen(",0,NaN\n", ",0,0\n", 1),
             "tour.csv:3:",
             "column odometry_dy_m: found \"NaN\"",
+        ),
+        // A NaN range on the fourth data line (line 5).
+        (
+            nth_field_replaced(&text, 4, 6, "NaN"),
+            "tour.csv:5:",
+            "column range_m: found \"NaN\"",
+        ),
+        // One odometry column missing from the header.
+        (
+            text.replacen(",odometry_dy_m\n", "\n", 1)
+                .lines()
+                .enumerate()
+                .map(|(i, l)| {
+                    if i == 0 {
+                        format!("{l}\n")
+                    } else {
+                        format!("{}\n", &l[..l.rfind(',').unwrap()])
+                    }
+                })
+                .collect(),
+            "tour.csv:1:",
+            "missing column \"odometry_dy_m\"",
         ),
     ];
     for (body, at, what) in cases {

@@ -142,3 +142,44 @@ fn a_tour_of_the_real_willow_floor_redraws_stops_it_cannot_drive_to() {
         );
     }
 }
+
+#[test]
+fn a_tours_readings_rebuild_its_grids_and_read_back_as_a_recorded_tour() {
+    use placelearn_harness::files::parse_recorded_tour;
+    use placelearn_harness::simulate::recorded_tour_text;
+    let (env, t) = office_tour(4, 5, 0);
+    let settings = Settings::default().check_simulation().unwrap();
+    let readings = t.readings(&env, &settings);
+    for (stop, r) in t.stops.iter().zip(&readings) {
+        assert_eq!(stop.plan.grid(&settings, r).unwrap(), stop.grid);
+    }
+    let drift = TourSettings::default();
+    let text = recorded_tour_text(&env, &settings, &t, &drift);
+    let stops = parse_recorded_tour(
+        std::path::Path::new("t.csv"),
+        text.as_bytes(),
+        settings.robot(),
+        settings.sonar(),
+    )
+    .unwrap();
+    assert_eq!(stops.len(), 4);
+    for ((stop, recorded), odometry) in t.stops.iter().zip(&stops).zip(t.odometry(&drift)) {
+        // Odometry in full precision; readings to six decimals.
+        assert_eq!(recorded.odometry_m, odometry);
+        assert_eq!(
+            recorded.case.place.as_deref(),
+            Some(env.places()[stop.place].name.as_str())
+        );
+        assert!(recorded.case.first_position.distance(stop.position()) < 1e-6);
+        let grid = settings
+            .build_grid(recorded.case.first_position, &recorded.case.readings)
+            .unwrap();
+        let diff = grid
+            .log_odds()
+            .iter()
+            .zip(stop.grid.log_odds())
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0f32, f32::max);
+        assert!(diff < 1e-4, "stop grid differs by {diff}");
+    }
+}

@@ -4,6 +4,7 @@
 //! prints the evaluation against the true places when they are known.
 
 use crate::commands::train::recorded_grid;
+use crate::place_lookup::place_indices;
 use crate::sim_args::SimArgs;
 use anyhow::{Result, bail};
 use clap::Args;
@@ -14,7 +15,7 @@ use placelearn_harness::{
     figures::map_layout,
     files::{load_environment, map_json, read_recorded_tour, write_atomic},
     protocol::{adjusted_rand_index, purity},
-    simulate::{simulate_tour, tour_csv},
+    simulate::{recorded_tour_text, simulate_tour},
     study::{LEARNING_TOUR, TEST_TOUR, learn_stops, learn_tour, second_tour_accuracy},
 };
 use placelearn_learner::{PlaceLibrary, StopOutcome, UnsupervisedLearner};
@@ -33,6 +34,10 @@ pub struct LearnArgs {
     /// Stops of each simulated tour, 1 to 100000
     #[arg(long, default_value_t = 24)]
     pub stops: usize,
+    /// Places the simulated tours visit, comma-separated [default: every place of the
+    /// environment]
+    #[arg(long, value_name = "NAMES", value_delimiter = ',')]
+    pub places: Vec<String>,
     /// A stop whose best match has a normalised score below this starts a new place, −2 to 2
     #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
     pub threshold: f64,
@@ -52,8 +57,8 @@ pub struct LearnArgs {
     /// Write the learned map here as networkx node-link JSON
     #[arg(long, value_name = "FILE")]
     pub map: Option<PathBuf>,
-    /// Write the simulated learning tour here as CSV (stop, true place and pose, path length,
-    /// odometry)
+    /// Write the simulated learning tour here as a recorded tour (the file `placelearn tour -o`
+    /// writes and `placelearn learn` reads; docs/recorded-tour.md)
     #[arg(long, value_name = "FILE")]
     pub tour: Option<PathBuf>,
     /// Draw the learned map over the floor plan here (PNG or SVG by extension; simulated tours):
@@ -92,6 +97,9 @@ pub fn run(a: &LearnArgs) -> Result<()> {
 fn learn_simulated(a: &LearnArgs) -> Result<()> {
     let env = load_environment(&a.input)?;
     let mut raw = a.sim.raw_settings(None)?;
+    // The protocol table (labelled datasets) is unused here; its places are every place so
+    // that it checks. The tours visit `places`.
+    let places = place_indices(&env, &a.input, &a.places)?;
     raw.protocol.places = env.places().iter().map(|p| p.name.clone()).collect();
     raw.tour.stops = a.stops;
     raw.tour.drift_translation = a.drift_translation;
@@ -101,7 +109,6 @@ fn learn_simulated(a: &LearnArgs) -> Result<()> {
         path: a.sim.settings.clone(),
         error: Box::new(error),
     })?;
-    let places: Vec<usize> = (0..env.places().len()).collect();
     let tour = |index| simulate_tour(&env, &settings, settings.tour(), &places, a.sim.seed, index);
     let (learning, test) = (tour(LEARNING_TOUR)?, tour(TEST_TOUR)?);
     let start = Instant::now();
@@ -142,7 +149,8 @@ fn learn_simulated(a: &LearnArgs) -> Result<()> {
         )?;
     }
     if let Some(path) = &a.tour {
-        write_atomic(path, tour_csv(&env, &learning, settings.tour()).as_bytes())?;
+        let text = recorded_tour_text(&env, &settings, &learning, settings.tour());
+        write_atomic(path, text.as_bytes())?;
     }
     let truth = learning.true_places();
     print_evaluation(&learned, Some(&truth));
@@ -163,6 +171,12 @@ fn learn_recorded(a: &LearnArgs) -> Result<()> {
                 a.input.display()
             );
         }
+    }
+    if !a.places.is_empty() {
+        bail!(
+            "--places chooses the places of a simulated tour (an environment file); the recorded tour {} visits the places it recorded",
+            a.input.display()
+        );
     }
     let mut raw = a.sim.raw_settings(None)?;
     raw.unsupervised.threshold = a.threshold;

@@ -1,6 +1,6 @@
 //! `placelearn train`: build a place library from simulated labelled grids or recorded readings.
 
-use crate::place_lookup::place_index;
+use crate::place_lookup::place_indices;
 use crate::sim_args::{SimArgs, StrategyArg};
 use anyhow::{Context, Result, bail};
 use clap::Args;
@@ -78,14 +78,7 @@ fn simulated_cases(
         bail!("invalid --cases-per-place {per_place}: allowed range is 1 to 10000");
     }
     let env = load_environment(env_path)?;
-    let places: Vec<usize> = if names.is_empty() {
-        (0..env.places().len()).collect()
-    } else {
-        names
-            .iter()
-            .map(|n| place_index(&env, env_path, n))
-            .collect::<Result<_>>()?
-    };
+    let places = place_indices(&env, env_path, names)?;
     if places.is_empty() {
         bail!(
             "{}: the environment has no places to train on",

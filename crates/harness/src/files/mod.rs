@@ -22,5 +22,7 @@ pub use map_environment::{
 pub use map_json::{map_json, read_map_json};
 pub use occupancy_map::{MapYaml, load_occupancy_map, parse_map_yaml};
 pub use raster::{read_label_image, read_map_image};
-pub use recorded_tour::{ODOMETRY_COLUMNS, RecordedStop, parse_recorded_tour, read_recorded_tour};
+pub use recorded_tour::{
+    ODOMETRY_COLUMNS, RecordedStop, parse_recorded_tour, read_recorded_tour, recorded_tour_csv,
+};
 pub use toml_file::{load_toml, parse_toml};

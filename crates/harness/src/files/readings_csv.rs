@@ -74,25 +74,31 @@ pub fn readings_csv(rows: &[ReadingRow]) -> String {
     let mut out = COLUMNS.join(",");
     out.push('\n');
     for r in rows {
-        let place = r.place.as_deref().unwrap_or("");
-        let place = if place.contains([',', '"', '\n', '\r']) {
-            format!("\"{}\"", place.replace('"', "\"\""))
-        } else {
-            place.to_string()
-        };
-        out.push_str(&format!(
-            "{},{},{},{},{},{},{},{}\n",
-            r.case_id,
-            r.scan_id,
-            micro(r.pose.position.x),
-            micro(r.pose.position.y),
-            micro(r.pose.heading_rad.to_degrees()),
-            r.sensor,
-            micro(r.range_m),
-            place
-        ));
+        out.push_str(&reading_fields(r));
+        out.push('\n');
     }
     out
+}
+
+/// The fields of one row of [`readings_csv`], comma-separated, without the line's end.
+pub(crate) fn reading_fields(r: &ReadingRow) -> String {
+    let place = r.place.as_deref().unwrap_or("");
+    let place = if place.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", place.replace('"', "\"\""))
+    } else {
+        place.to_string()
+    };
+    format!(
+        "{},{},{},{},{},{},{},{}",
+        r.case_id,
+        r.scan_id,
+        micro(r.pose.position.x),
+        micro(r.pose.position.y),
+        micro(r.pose.heading_rad.to_degrees()),
+        r.sensor,
+        micro(r.range_m),
+        place
+    )
 }
 
 /// `v` rounded to six decimals (micrometres, micro-degrees), without trailing zeros.

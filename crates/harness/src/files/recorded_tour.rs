@@ -10,7 +10,9 @@
 //! against; empty, the tour is learned without evaluation.
 
 use crate::error::{HarnessError, Result};
-use crate::files::readings_csv::{RecordedCase, csv_error, parse_readings};
+use crate::files::readings_csv::{
+    COLUMNS, ReadingRow, RecordedCase, csv_error, parse_readings, reading_fields,
+};
 use placelearn_sim::{RobotSpec, SonarParams};
 use std::collections::HashMap;
 use std::path::Path;
@@ -25,6 +27,25 @@ pub struct RecordedStop {
     pub case: RecordedCase,
     /// The odometry from the previous stop, metres (east, north).
     pub odometry_m: (f64, f64),
+}
+
+/// The columns of a tour's per-stop truth table (`placelearn tour --truth`, and what
+/// `placelearn tour -o` wrote before it wrote recorded tours): recognised so that `learn` can say
+/// what such a file is.
+const TRUTH_TABLE_COLUMNS: [&str; 3] = ["stop", "path_m", "odometry_dx_m"];
+
+/// The CSV text of a recorded tour: the readings `rows` as
+/// [`readings_csv`](crate::files::readings_csv::readings_csv) writes them, each
+/// followed by the odometry of its stop, `odometry[case_id]` (so the case ids of `rows` are
+/// `0..odometry.len()`), written in full precision (the shortest text that reads back the same
+/// number).
+pub fn recorded_tour_csv(rows: &[ReadingRow], odometry: &[(f64, f64)]) -> String {
+    let mut out = format!("{},{}\n", COLUMNS.join(","), ODOMETRY_COLUMNS.join(","));
+    for row in rows {
+        let (dx, dy) = odometry[row.case_id as usize];
+        out.push_str(&format!("{},{dx},{dy}\n", reading_fields(row)));
+    }
+    out
 }
 
 /// Reads a recorded tour (see the module's columns); errors name the file, line and column.
@@ -46,6 +67,7 @@ pub fn parse_recorded_tour(
     robot: &RobotSpec,
     sonar: &SonarParams,
 ) -> Result<Vec<RecordedStop>> {
+    refuse_truth_table(path, bytes)?;
     let cases = parse_readings(path, bytes, robot, sonar)?;
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
@@ -125,6 +147,29 @@ pub fn parse_recorded_tour(
             case,
         })
         .collect())
+}
+
+/// An error when `bytes` are a tour's truth table rather than a recorded tour: a header with the
+/// truth table's columns and no `case_id`.
+fn refuse_truth_table(path: &Path, bytes: &[u8]) -> Result<()> {
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_reader(bytes);
+    let Ok(headers) = reader.headers() else {
+        return Ok(());
+    };
+    if !headers.iter().any(|h| h == "case_id")
+        && TRUTH_TABLE_COLUMNS
+            .iter()
+            .all(|name| headers.iter().any(|h| h == *name))
+    {
+        return Err(csv_error(
+            path,
+            1,
+            "this is a tour's truth table (one row per stop: stop,place,x_m,y_m,heading_deg,path_m,odometry_…, written by `placelearn tour --truth` or by earlier versions of `placelearn tour -o`), not a recorded tour: it holds no readings. Write a recorded tour with `placelearn tour ENV -o tour.csv` and learn on that, or learn on the environment itself with `placelearn learn ENV`",
+        ));
+    }
+    Ok(())
 }
 
 #[cfg(test)]

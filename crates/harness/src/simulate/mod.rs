@@ -18,4 +18,4 @@ pub use sensed_dataset::{
 };
 pub use simulation_cache::SimulationCache;
 pub use tour::{Tour, TourStop, simulate_tour};
-pub use tour_csv::tour_csv;
+pub use tour_csv::{recorded_tour_text, tour_csv, tour_reading_rows};

@@ -26,7 +26,7 @@ use crate::seeds::{STREAM_TOUR, STREAM_TOUR_NOISE, STREAM_TOUR_ODOMETRY, rng_for
 use crate::settings::checked::SimulationSettings;
 use crate::settings::tour::TourSettings;
 use crate::simulate::scan_plan::ScanPlan;
-use placelearn_grid::{EvidenceGrid, Point2};
+use placelearn_grid::{EvidenceGrid, Point2, SonarReading};
 use placelearn_sim::{Environment, FreeSpace, sample_position, standard_normal};
 use rand::RngExt;
 use rayon::prelude::*;
@@ -65,6 +65,14 @@ pub struct Tour {
     /// Per stop, the standard normal deviates of its odometry error: heading, x, y (the first
     /// stop's are unused).
     deviates: Vec<[f64; 3]>,
+    /// The seed and tour index it was simulated under (the readings' noise streams).
+    seed: u64,
+    tour_index: u64,
+}
+
+/// The noise generator of stop `i` of tour `tour_index` under `seed`.
+fn stop_noise(seed: u64, tour_index: u64, i: usize) -> rand_chacha::ChaCha8Rng {
+    rng_for(seed, &[STREAM_TOUR_NOISE, tour_index, i as u64])
 }
 
 impl Tour {
@@ -93,6 +101,24 @@ impl Tour {
     /// The true places of the stops, in order.
     pub fn true_places(&self) -> Vec<usize> {
         self.stops.iter().map(|s| s.place).collect()
+    }
+
+    /// The readings of each stop, in scan order: drawn again from the stops' noise streams, so
+    /// they are the readings its grids were built from, bit for bit (`env` and `settings` must
+    /// be those the tour was simulated with).
+    pub fn readings(
+        &self,
+        env: &Environment,
+        settings: &SimulationSettings,
+    ) -> Vec<Vec<SonarReading>> {
+        self.stops
+            .par_iter()
+            .enumerate()
+            .map(|(i, stop)| {
+                let mut noise = stop_noise(self.seed, self.tour_index, i);
+                stop.plan.readings(env, settings, &mut noise)
+            })
+            .collect()
     }
 }
 
@@ -193,7 +219,7 @@ pub fn simulate_tour(
         .into_par_iter()
         .enumerate()
         .map(|(i, (place, plan, path_m))| {
-            let mut noise = rng_for(seed, &[STREAM_TOUR_NOISE, tour_index, i as u64]);
+            let mut noise = stop_noise(seed, tour_index, i);
             let readings = plan.readings(env, settings, &mut noise);
             let grid = plan.grid(settings, &readings)?;
             Ok(TourStop {
@@ -204,5 +230,10 @@ pub fn simulate_tour(
             })
         })
         .collect::<Result<Vec<_>>>()?;
-    Ok(Tour { stops, deviates })
+    Ok(Tour {
+        stops,
+        deviates,
+        seed,
+        tour_index,
+    })
 }
