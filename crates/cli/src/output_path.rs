@@ -49,3 +49,13 @@ pub fn as_named_flag(e: SimError, flag: &str) -> anyhow::Error {
         other => other.into(),
     }
 }
+
+/// The folder a run of `scale` writes into: `output` for a full-scale run, its `quick/`
+/// subfolder for `--quick`, so a quick run never overwrites a full-scale CSV or figure.
+pub fn scale_folder(output: &Path, quick: bool) -> std::path::PathBuf {
+    if quick {
+        output.join("quick")
+    } else {
+        output.to_path_buf()
+    }
+}

@@ -255,6 +255,36 @@ fn run_a_tiny_experiment_then_plot_it() {
         plot
     ));
     assert!(png_size(&plot).0 > 100);
+    // Every measure the CSV has can be drawn; one it lacks is named with those it has.
+    ok(args!(
+        "plot {} -o {} --measure accuracy_area",
+        csv_path,
+        plot
+    ));
+    let e = fails(args!("plot {} -o {} --measure ari", csv_path, plot));
+    assert!(
+        e.contains("no rows of measure \"ari\"") && e.contains("accuracy_area"),
+        "{e}"
+    );
+    let e = fails(args!("plot {} -o {} --measure runs", csv_path, plot));
+    assert!(e.contains("invalid --measure \"runs\""), "{e}");
+    // --quick writes into quick/, beside and not over the full-scale CSV.
+    let full = std::fs::read_to_string(&csv_path).unwrap();
+    let out = ok(args!("run {} -o {} --quick", exp, results));
+    assert!(out.contains("quick"), "{out}");
+    assert!(std::fs::read_to_string(dir.file("results/quick/tiny.csv")).is_ok());
+    assert_eq!(std::fs::read_to_string(&csv_path).unwrap(), full);
+}
+
+#[test]
+fn places_on_the_image_asks_for_the_yaml() {
+    let dir = TempDir::new("places-pgm");
+    let map = workspace().join("configs/maps/willow-full-0.10.pgm");
+    let e = fails(args!("places {} -o {}", map.display(), dir.file("p.toml")));
+    assert!(
+        e.contains("pass the map_server .yaml") && e.contains("willow-full-0.10.yaml"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -276,8 +306,9 @@ fn shards_run_separately_merge_into_the_unsharded_csv() {
         let out = ok(args!("run {} --shard {} -o {}", exp, shard, parts));
         assert!(out.contains(&format!("tiny.part-{i}-of-2.csv")), "{out}");
     }
+    // Quick parts live in quick/: none were run there.
     let e = fails(args!("merge {} -o {} --quick", exp, parts));
-    assert!(e.contains("fingerprint"), "{e}");
+    assert!(e.contains("quick"), "{e}");
     let out = ok(args!("merge {} -o {}", exp, parts));
     assert!(out.contains("merged 2 part(s)"), "{out}");
     assert_eq!(

@@ -61,6 +61,17 @@ pub struct PlacesArgs {
 
 /// Runs `places`.
 pub fn run(args: &PlacesArgs) -> Result<()> {
+    if args.map.extension().is_some_and(|e| {
+        ["pgm", "png"]
+            .iter()
+            .any(|image| e.eq_ignore_ascii_case(image))
+    }) {
+        bail!(
+            "{} is the map's image: pass the map_server .yaml beside it (it names the image and gives the resolution and origin), e.g. {}",
+            args.map.display(),
+            args.map.with_extension("yaml").display()
+        );
+    }
     check_extension(&args.output, "--output", &["toml"])?;
     let overlay = args
         .overlay

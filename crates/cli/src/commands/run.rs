@@ -1,5 +1,6 @@
 //! `placelearn run`: run one experiment file with a progress bar, writing its CSV and figures.
 
+use crate::output_path::scale_folder;
 use anyhow::Result;
 use clap::Args;
 use placelearn_harness::progress::TerminalProgress;
@@ -15,7 +16,8 @@ use std::path::PathBuf;
 pub struct RunArgs {
     /// Experiment file (TOML), e.g. experiments/fig3.toml
     pub experiment: PathBuf,
-    /// Output folder for `<name>.csv` and the figures
+    /// Output folder for `<name>.csv` and the figures (with --quick, its `quick/` subfolder, so a
+    /// quick run never overwrites a full-scale result)
     #[arg(short, long, value_name = "DIR", default_value = "results")]
     pub output: PathBuf,
     /// Run the small, fast version (the file's `[quick]` overrides)
@@ -44,8 +46,9 @@ pub fn run(args: &RunArgs) -> Result<()> {
         stop_after: None,
     };
     let progress = TerminalProgress::default();
+    let output = scale_folder(&args.output, args.quick);
     if let Some(shard) = args.shard {
-        if let Some(o) = runner.run_shard(&exp, shard, &args.output, options, &progress)? {
+        if let Some(o) = runner.run_shard(&exp, shard, &output, options, &progress)? {
             println!(
                 "{} shard {shard}: {} unit(s) in {:.1} s ({} resumed); wrote {} and {}",
                 exp.name(),
@@ -58,7 +61,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
         }
         return Ok(());
     }
-    if let Some(o) = run_experiment(&mut runner, &exp, &args.output, options, &progress)? {
+    if let Some(o) = run_experiment(&mut runner, &exp, &output, options, &progress)? {
         let mut files = vec![format!("{}.csv", exp.name())];
         files.extend(
             exp.file
@@ -73,7 +76,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
             o.elapsed.as_secs_f64(),
             o.resumed,
             files.join(", "),
-            args.output.display()
+            output.display()
         );
     }
     Ok(())
