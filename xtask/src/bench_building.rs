@@ -35,7 +35,7 @@ pub fn run(smoke: bool) -> anyhow::Result<()> {
         },
     };
     let env = source.load(2024, 0)?;
-    let mut settings = crate::bench::simulation_only(Settings::default());
+    let mut settings = crate::bench_settings::simulation_only(Settings::default());
     settings.sonar.error = 0.15;
     settings.protocol.places = env.places().iter().map(|p| p.name.clone()).collect();
     settings.protocol.grids_per_place = grids_per_place;

@@ -24,7 +24,7 @@ pub fn run(env: &Environment, settings: &Settings, reps: usize, smoke: bool) -> 
         true => (SMOKE_SOURCES_PER_PLACE, &SMOKE_SIZES),
         false => (SOURCES_PER_PLACE, &SIZES),
     };
-    let mut s = crate::bench::simulation_only(settings.clone());
+    let mut s = crate::bench_settings::simulation_only(settings.clone());
     s.protocol.grids_per_place = sources_per_place;
     let sources = build_dataset(env, &s.check_in(env)?, 1995, &Silent)?;
     s.protocol.grids_per_place = 2;

@@ -64,7 +64,7 @@ pub fn run(env: &Environment, settings: &Settings, smoke: bool) -> anyhow::Resul
     );
     let mut by_count = Vec::new();
     for &per_place in per_place_sweep {
-        let mut s = crate::bench::simulation_only(settings.clone());
+        let mut s = crate::bench_settings::simulation_only(settings.clone());
         s.protocol.grids_per_place = per_place;
         let dataset = build_dataset(env, &s.check_in(env)?, 1995, &Silent)?;
         let window = RegistrationWindow::half_grid(&s.grid.geometry());
@@ -105,7 +105,7 @@ pub fn run(env: &Environment, settings: &Settings, smoke: bool) -> anyhow::Resul
     );
     let (mut reg_points, mut sim_points) = (Vec::new(), Vec::new());
     for &side in sides {
-        let mut s = crate::bench::simulation_only(settings.clone());
+        let mut s = crate::bench_settings::simulation_only(settings.clone());
         s.protocol.grids_per_place = grids_per_side;
         s.grid.rows = side;
         s.grid.cols = side;

@@ -295,7 +295,7 @@ mod tests {
 
     #[test]
     fn the_committed_budget_file_loads() {
-        let root = crate::reproduce_figures::project_root();
+        let root = crate::project::project_root();
         let f = BudgetFile::load(&root.join("budget.toml")).expect("budget.toml");
         assert!(!f.quick.is_empty() && !f.full.is_empty());
     }

@@ -6,9 +6,11 @@ mod bench_building;
 mod bench_library;
 mod bench_pairs;
 mod bench_scaling;
+mod bench_settings;
 mod bench_tour;
 mod budget;
 mod export_grids;
+mod project;
 mod reproduce_figures;
 mod study_process;
 
@@ -35,7 +37,7 @@ enum Command {
 fn main() -> anyhow::Result<()> {
     match Cli::parse().command {
         Command::ReproduceFigures(args) => reproduce_figures::run(args),
-        Command::Bench(args) => bench::run(args, &reproduce_figures::project_root()),
+        Command::Bench(args) => bench::run(args, &project::project_root()),
         Command::RunStudy(args) => study_process::run(args),
     }
 }

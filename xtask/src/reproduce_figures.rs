@@ -12,7 +12,7 @@ use placelearn_harness::{
     ops::{load_all, reproduce, write_overview},
     study::{RunOptions, StudyOutcome, StudyResults, StudyRunner, study_csv},
 };
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
 
 /// Options of `reproduce-figures`.
@@ -34,16 +34,8 @@ pub struct Args {
     budget: bool,
 }
 
-/// The workspace root (the parent of the xtask crate).
-pub fn project_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .expect("xtask lives in the workspace")
-        .to_path_buf()
-}
-
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let root = project_root();
+    let root = crate::project::project_root();
     let experiments = root.join("experiments");
     let progress = TerminalProgress::default();
     let options = RunOptions {
