@@ -5,7 +5,11 @@
 use anyhow::{Context, bail};
 use placelearn_harness::progress::TerminalProgress;
 
-use placelearn_harness::{experiment::Scale, ops::reproduce, study::RunOptions};
+use placelearn_harness::{
+    experiment::Scale,
+    ops::{report_from_csvs, reproduce},
+    study::RunOptions,
+};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -15,12 +19,16 @@ pub struct Args {
     /// Run the reduced version (fewer runs, smaller pools) into results/quick/.
     #[arg(long)]
     quick: bool,
-    /// Rerun the quick version and compare its CSVs and REPORT.md with the committed results/quick/.
+    /// Rerun the quick version and compare its CSVs, REPORT.md and STUDIES.md with the committed results/quick/.
     #[arg(long, conflicts_with = "quick")]
     check: bool,
     /// Recompute conditions that an interrupted earlier run already finished.
     #[arg(long)]
     force: bool,
+    /// Run nothing: rewrite REPORT.md and STUDIES.md from the study CSVs already in the output
+    /// folder (results/, or results/quick/ with --quick).
+    #[arg(long, conflicts_with_all = ["check", "force"])]
+    report_only: bool,
 }
 
 /// The workspace root (the parent of the xtask crate).
@@ -61,7 +69,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             // times, which are not, live in timings.csv).
             let name = path.file_name().map(|n| n.to_string_lossy().into_owned());
             let compared = path.extension().is_some_and(|e| e == "csv")
-                || name.as_deref() == Some("REPORT.md");
+                || matches!(name.as_deref(), Some("REPORT.md" | "STUDIES.md"));
             if compared && name.as_deref() != Some("timings.csv") {
                 let name = path.file_name().expect("file name");
                 let fresh = std::fs::read(&path)?;
@@ -91,6 +99,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     } else {
         (Scale::Full, root.join("results"))
     };
+    if args.report_only {
+        report_from_csvs(&experiments, &out, scale, &out)?;
+        eprintln!("wrote {} from its CSVs", out.join("REPORT.md").display());
+        return Ok(());
+    }
     let outcomes = reproduce(&experiments, &out, scale, options, &progress)?;
     eprintln!("\nstudy            time");
     for (exp, o) in &outcomes {

@@ -310,7 +310,7 @@ fn the_report_table_names_every_method_in_words() {
         ]
     );
     write_report(&[(exp, outcome)], Scale::Full, &dir).unwrap();
-    let report = std::fs::read_to_string(dir.join("REPORT.md")).unwrap();
+    let report = std::fs::read_to_string(dir.join("STUDIES.md")).unwrap();
     assert!(
         report.contains("| Scan Context (10 rings × 36 sectors"),
         "{report}"

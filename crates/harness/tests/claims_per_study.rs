@@ -53,11 +53,12 @@ fn a_claim_of_two_studies_gets_two_verdicts() {
         .filter(|c| c.claim != Claim::AccuracyRises)
         .collect();
     assert_eq!(others.len(), Claim::ALL.len() - 1);
-    assert!(
-        others
-            .iter()
-            .all(|c| c.judgement.verdict == Verdict::NotRun)
-    );
+    // Claims the simulator cannot test say so; the others were not run.
+    assert!(others.iter().all(|c| c.judgement.verdict
+        == match c.claim.untestable() {
+            Some(_) => Verdict::Untestable,
+            None => Verdict::NotRun,
+        }));
     let _ = std::fs::remove_dir_all(dir);
 }
 
@@ -91,8 +92,8 @@ b = { "sonar.error" = 0.3 }
         .unwrap()
         .unwrap();
     placelearn_harness::report::write_report(&[(exp, o)], Scale::Full, &dir).unwrap();
-    let report = std::fs::read_to_string(dir.join("REPORT.md")).unwrap();
-    let section = &report[report.find("### noisy").expect("the study's section")..];
+    let studies = std::fs::read_to_string(dir.join("STUDIES.md")).unwrap();
+    let section = &studies[studies.find("## ").expect("the study's section")..];
     assert!(
         section.contains("Paired comparisons") && section.contains("- quiet against noisy: "),
         "{section}"

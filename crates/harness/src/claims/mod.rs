@@ -6,4 +6,4 @@
 pub(crate) mod names;
 pub mod rules;
 
-pub use names::{Claim, ClaimCheck, Judgement, Verdict};
+pub use names::{Claim, ClaimCheck, Judgement, PaperSection, Verdict};

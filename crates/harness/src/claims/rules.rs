@@ -16,24 +16,45 @@ pub(crate) fn pct_ci(e: &Estimate) -> String {
     format!("{} ± {}", pct(e.mean), pct(e.ci95))
 }
 
+/// How the datasets of a paired difference split: `higher in 18 of 20`, or with ties
+/// `higher in 15, lower in 4 of 20`.
+fn split(d: &PairedDifference, higher: &str, lower: &str) -> String {
+    if d.positive + d.negative == d.estimate.n {
+        format!("{higher} in {} of {}", d.positive, d.estimate.n)
+    } else {
+        format!(
+            "{higher} in {}, {lower} in {} of {}",
+            d.positive, d.negative, d.estimate.n
+        )
+    }
+}
+
 /// A paired difference of fractions in percentage points, with how the datasets split:
-/// `+3.1 ± 1.2 points (higher in 15, lower in 4 of 20 datasets)`.
+/// `+3.1 ± 1.2 points, higher in 15 of 20`.
 pub(crate) fn points(d: &PairedDifference) -> String {
     format!(
-        "{:+.1} ± {:.1} points (higher in {}, lower in {} of {} datasets)",
+        "{} points, {}",
+        points_short(d),
+        split(d, "higher", "lower")
+    )
+}
+
+/// A paired difference of fractions in percentage points alone: `+3.1 ± 1.2`.
+pub(crate) fn points_short(d: &PairedDifference) -> String {
+    format!(
+        "{:+.1} ± {:.1}",
         100.0 * d.estimate.mean,
-        100.0 * d.estimate.ci95,
-        d.positive,
-        d.negative,
-        d.estimate.n
+        100.0 * d.estimate.ci95
     )
 }
 
 /// A paired difference in metres.
 fn metres(d: &PairedDifference) -> String {
     format!(
-        "{:+.2} ± {:.2} m (larger in {}, smaller in {} of {} datasets)",
-        d.estimate.mean, d.estimate.ci95, d.positive, d.negative, d.estimate.n
+        "{:+.2} ± {:.2} m, {}",
+        d.estimate.mean,
+        d.estimate.ci95,
+        split(d, "larger", "smaller")
     )
 }
 
@@ -70,6 +91,13 @@ pub fn accuracy_rises(
     };
     Judgement {
         verdict,
+        ours: format!(
+            "{} → {} ({} cases); 70% at {}",
+            pct(Estimate::of(first).mean),
+            pct_ci(&Estimate::of(last)),
+            pooled.last().map_or(0, |p| p.n_train),
+            fmt_cases(to70)
+        ),
         evidence: format!(
             "accuracy {} after 1 case, {} after {}: {}; 70% first reached after {} cases ({places} places). Rule: the paired gain is clearly positive, and 70% is reached but only after more cases than places.",
             pct_ci(&Estimate::of(first)),
@@ -81,25 +109,39 @@ pub fn accuracy_rises(
     }
 }
 
-/// Claim 2: after the last stored case the mean accuracy over datasets is at least 90% and its
-/// 95% CI stays below 100% (errors remain); partly for 75% to 90%.
+/// The accuracy claim 2's words set: the paper says the simulated robot "generally assigns the
+/// correct place name to the test cases" although "a few errors still occur". "A few errors"
+/// out of the test cases is read as at most one in ten, so "generally correct" is an accuracy of
+/// at least 90%. The threshold comes from the words, fixed before the numbers were looked at.
+pub const GENERALLY_CORRECT: f64 = 0.9;
+
+/// Claim 2, from the paper's words (see [`GENERALLY_CORRECT`]): reproduced when the mean
+/// accuracy over datasets after the last stored case reaches the threshold and its 95% CI stays
+/// below 100% (errors remain); not reproduced when the mean is below the threshold (or no error
+/// remains). There is no "partly": the words give one number. The evidence says whether the CI
+/// still reaches the threshold.
 pub fn errors_remain(last: &[f64], n_train: usize) -> Judgement {
     let e = Estimate::of(last);
-    let verdict = if e.mean >= 0.9 && e.high() < 1.0 {
+    let verdict = if e.mean >= GENERALLY_CORRECT && e.high() < 1.0 {
         Verdict::Reproduced
-    } else if (0.75..0.9).contains(&e.mean) {
-        Verdict::Partly
     } else {
         Verdict::NotReproduced
     };
+    let reach = if e.mean < GENERALLY_CORRECT && e.high() >= GENERALLY_CORRECT {
+        format!(" (the CI reaches {})", pct(e.high()))
+    } else {
+        String::new()
+    };
     Judgement {
         verdict,
+        ours: format!("{} after {n_train} cases", pct_ci(&e)),
         evidence: format!(
-            "accuracy after {n_train} cases: {} over {} datasets (from {} to {}). Rule: reproduced when the mean is at least 90% and its CI stays below 100%, partly for 75–90%.",
+            "accuracy after {n_train} cases {} over {} datasets (from {} to {}){reach}. Rule: \"generally assigns the correct place\" with \"a few errors\" is read as at least {} correct; reproduced when the mean reaches it and the CI stays below 100%.",
             pct_ci(&e),
             e.n,
             pct(last.iter().copied().fold(f64::INFINITY, f64::min)),
-            pct(last.iter().copied().fold(f64::NEG_INFINITY, f64::max))
+            pct(last.iter().copied().fold(f64::NEG_INFINITY, f64::max)),
+            pct(GENERALLY_CORRECT)
         ),
     }
 }
@@ -126,6 +168,12 @@ pub fn position_error_falls(
         .collect();
     Judgement {
         verdict,
+        ours: format!(
+            "{:.2} → {:.2} ± {:.2} m",
+            Estimate::of(first).mean,
+            Estimate::of(last).mean,
+            Estimate::of(last).ci95
+        ),
         evidence: format!(
             "position error {} after 1 case, {} after {n_train} (fall {}); after {n_train} cases: {}. Rule: the paired fall is clearly positive.",
             m(&Estimate::of(first)),
@@ -147,11 +195,18 @@ pub fn two_position_faster(levels: &[NoiseLevel]) -> Judgement {
         return Judgement::not_run("no noise level has both strategies");
     }
     let mut faster = 0;
+    let mut smallest: Option<PairedDifference> = None;
     let lines: Vec<String> = levels
         .iter()
         .map(|(error, one, two)| {
             let d = PairedDifference::of(two, one);
             faster += usize::from(d.clearly_positive());
+            if smallest
+                .as_ref()
+                .is_none_or(|s| d.estimate.mean < s.estimate.mean)
+            {
+                smallest = Some(d.clone());
+            }
             format!(
                 "error {error}: {} (one) vs {} (two), {}",
                 pct_ci(&Estimate::of(one)),
@@ -163,6 +218,11 @@ pub fn two_position_faster(levels: &[NoiseLevel]) -> Judgement {
     let verdict = all_some_none(faster, levels.len());
     Judgement {
         verdict,
+        ours: format!(
+            "two − one ≥ {} points at {faster} of {} levels",
+            smallest.as_ref().map_or("—".into(), points_short),
+            levels.len()
+        ),
         evidence: format!(
             "mean accuracy over the curve, {}. Rule: the paired difference (two − one) is clearly positive at all {} noise levels (it is at {faster}).",
             lines.join("; "),
@@ -196,44 +256,118 @@ fn contrast_line((positions, lo, hi, at_lo, at_hi): &NoiseContrast) -> (PairedDi
     )
 }
 
+/// One strategy's per-dataset values at each noise level, `error` increasing: `(positions,
+/// [(error, values)])`.
+pub type NoiseSeries<'a> = (usize, Vec<(f64, &'a [f64])>);
+
 /// Claim 4b: for both strategies the mean accuracy over the curve is clearly lower at the
 /// highest noise than at the lowest (paired by dataset: noise levels share poses). Partly: for
-/// one strategy.
-pub fn noise_slows_learning(strategies: &[NoiseContrast]) -> Judgement {
-    if strategies.is_empty() {
+/// one strategy. The evidence also names a noise level between them that clearly beats the
+/// lowest (noise that helps: a non-monotonic effect).
+pub fn noise_slows_learning(strategies: &[NoiseSeries]) -> Judgement {
+    let usable: Vec<&NoiseSeries> = strategies.iter().filter(|(_, s)| s.len() >= 2).collect();
+    if usable.is_empty() {
         return Judgement::not_run("no strategy has two noise levels");
     }
-    let (slowed, lines): (Vec<bool>, Vec<String>) = strategies
+    let mut slowed = 0;
+    let mut ours = Vec::new();
+    let lines: Vec<String> = usable
         .iter()
-        .map(|s| {
-            let (d, line) = contrast_line(s);
-            (d.clearly_positive(), line)
+        .map(|(positions, series)| {
+            let (lo, at_lo) = series[0];
+            let (hi, at_hi) = series[series.len() - 1];
+            let (d, line) = contrast_line(&(*positions, lo, hi, at_lo, at_hi));
+            slowed += usize::from(d.clearly_positive());
+            if ours.is_empty() {
+                ours.push(format!(
+                    "{} points (error {lo} − {hi}, {positions} pos.)",
+                    points_short(&d)
+                ));
+            }
+            let helps = series[1..series.len() - 1]
+                .iter()
+                .map(|(e, v)| (*e, PairedDifference::of(v, at_lo)))
+                .filter(|(_, d)| d.clearly_positive())
+                .max_by(|a, b| a.1.estimate.mean.total_cmp(&b.1.estimate.mean));
+            match helps {
+                Some((e, better)) => format!(
+                    "{line}; non-monotonic: error {e} beats error {lo} by {}",
+                    points(&better)
+                ),
+                None => line,
+            }
         })
-        .unzip();
-    let n = slowed.iter().filter(|&&s| s).count();
-    let verdict = all_some_none(n, strategies.len());
+        .collect();
+    let verdict = all_some_none(slowed, usable.len());
     Judgement {
         verdict,
+        ours: ours.concat(),
         evidence: format!(
-            "mean accuracy over the curve: {}. Rule: the paired difference (lowest − highest noise) is clearly positive for every strategy (it is for {n} of {}).",
+            "mean accuracy over the curve: {}. Rule: the paired difference (lowest − highest noise) is clearly positive for every strategy (it is for {slowed} of {}).",
             lines.join("; "),
-            strategies.len()
+            usable.len()
         ),
     }
 }
 
-/// Claim 4c: for one-position grids the final accuracy is clearly lower at the highest noise
-/// than at the lowest (paired by dataset).
-pub fn noise_lowers_asymptote(one_position: &NoiseContrast, n_train: usize) -> Judgement {
+/// The last points of a curve over which claim 4c asks whether it is flat.
+pub const FLAT_WINDOW: usize = 5;
+
+/// The rise per case below which a curve counts as flat (at its asymptote): 0.1 points per
+/// case, a fifth of what the curves of Figure 4 still gain at 33 cases.
+pub const FLAT_TOLERANCE: f64 = 0.001;
+
+/// The slope per case of the least-squares line through a curve's last [`FLAT_WINDOW`] points.
+pub fn final_slope(curve: &[CurvePoint]) -> Option<f64> {
+    let tail = &curve[curve.len().saturating_sub(FLAT_WINDOW)..];
+    (tail.len() >= 2).then(|| {
+        let xy: Vec<(f64, f64)> = tail.iter().map(|p| (p.n_train as f64, p.mean)).collect();
+        linear_fit(&xy).1
+    })
+}
+
+/// Claim 4c: for one-position grids the asymptotic accuracy is clearly lower at the highest
+/// noise than at the lowest. The asymptote is the final accuracy only when both pooled curves
+/// are flat (the slope of their last [`FLAT_WINDOW`] points is at most [`FLAT_TOLERANCE`] per
+/// case); while either still rises the test cannot decide: inconclusive. Otherwise reproduced
+/// when the paired difference of the final accuracies (lowest − highest noise) is clearly
+/// positive.
+pub fn noise_lowers_asymptote(
+    one_position: &NoiseContrast,
+    (lo_curve, hi_curve): (&[CurvePoint], &[CurvePoint]),
+    n_train: usize,
+) -> Judgement {
     let (d, line) = contrast_line(one_position);
+    let slopes = [final_slope(lo_curve), final_slope(hi_curve)];
+    let rising = slopes.iter().any(|s| s.is_none_or(|s| s > FLAT_TOLERANCE));
+    let slope_words = |s: Option<f64>| s.map_or("—".into(), |s| format!("{:+.2}", 100.0 * s));
+    let verdict = if rising {
+        Verdict::Inconclusive
+    } else if d.clearly_positive() {
+        Verdict::Reproduced
+    } else {
+        Verdict::NotReproduced
+    };
+    let decide = if rising {
+        " The curves still rise, so the final accuracy is not an asymptote; what would decide it: run the curves until their slope is flat, or fit a saturating curve to each dataset and compare the asymptotes."
+    } else {
+        ""
+    };
     Judgement {
-        verdict: if d.clearly_positive() {
-            Verdict::Reproduced
-        } else {
-            Verdict::NotReproduced
-        },
+        verdict,
+        ours: format!(
+            "{} points; still {} and {} points per case",
+            points_short(&d),
+            slope_words(slopes[0]),
+            slope_words(slopes[1])
+        ),
         evidence: format!(
-            "accuracy after {n_train} cases, {line}. Rule: the paired difference (lowest − highest noise) is clearly positive."
+            "accuracy after {n_train} cases, {line}; the curves' slope over their last {FLAT_WINDOW} points {} (error {}) and {} (error {}) points per case.{decide} Rule: both curves flat (slope ≤ {:.1} points per case), then the paired difference (lowest − highest noise) clearly positive.",
+            slope_words(slopes[0]),
+            one_position.1,
+            slope_words(slopes[1]),
+            one_position.2,
+            100.0 * FLAT_TOLERANCE
         ),
     }
 }
@@ -251,6 +385,7 @@ pub fn more_places_slower(strategies: &[PlacesSeries]) -> Judgement {
         return Judgement::not_run("no strategy has two numbers of places");
     }
     let (mut every_step, mut overall) = (true, true);
+    let mut ours = String::new();
     let lines: Vec<String> = usable
         .iter()
         .map(|(positions, series)| {
@@ -262,6 +397,14 @@ pub fn more_places_slower(strategies: &[PlacesSeries]) -> Judgement {
             let (first, last) = (&series[0], &series[series.len() - 1]);
             let span = PairedDifference::of(first.1, last.1);
             overall &= span.clearly_positive();
+            if ours.is_empty() {
+                ours = format!(
+                    "{} → {} places: −{} points",
+                    first.0,
+                    last.0,
+                    points_short(&span).trim_start_matches('+')
+                );
+            }
             format!(
                 "{positions}-position, k = {}: {}; {} to {} places {}; clear at {steps} of {} steps",
                 series
@@ -290,6 +433,7 @@ pub fn more_places_slower(strategies: &[PlacesSeries]) -> Judgement {
     };
     Judgement {
         verdict,
+        ours,
         evidence: format!(
             "mean accuracy over the curve, {}. Rule: the paired difference between k and k + 1 places is clearly positive at every step for every strategy (partly: only from the fewest to the most places).",
             lines.join("; ")
@@ -327,6 +471,7 @@ pub fn crossovers_linear(strategies: &[Crossovers]) -> Judgement {
         return Judgement::not_run("no crossovers");
     }
     let mut linear = 0;
+    let mut ours = Vec::new();
     let lines: Vec<String> = strategies
         .iter()
         .map(|(positions, cross)| {
@@ -343,8 +488,26 @@ pub fn crossovers_linear(strategies: &[Crossovers]) -> Judgement {
             {
                 linear += 1;
             }
+            if let Some((a, b, r2)) = fit {
+                ours.push(format!("{positions} pos.: {b:.1}·k {a:+.1}, R² {r2:.3}"));
+            }
+            // Cases per place at the fewest and the most places reached: a negative intercept
+            // makes them grow with k, which is claim 5c's question inside the paper's range.
+            let per_place = match (reached.first(), reached.last()) {
+                (Some(&(k0, c0)), Some(&(k1, c1))) if k1 > k0 => format!(
+                    "; cases per place {:.1} at k={k0} and {:.1} at k={k1}{}",
+                    c0 / k0,
+                    c1 / k1,
+                    if c1 / k1 > c0 / k0 {
+                        " (they grow with k: the question of claim 5c, already within 2–6 places)"
+                    } else {
+                        ""
+                    }
+                ),
+                _ => String::new(),
+            };
             format!(
-                "{positions}-position cases to 90%: {}{}",
+                "{positions}-position cases to 90%: {}{}{per_place}",
                 cross
                     .iter()
                     .map(|(k, c)| format!("k={k}: {}", fmt_cases(*c)))
@@ -359,6 +522,7 @@ pub fn crossovers_linear(strategies: &[Crossovers]) -> Judgement {
     let verdict = all_some_none(linear, strategies.len());
     Judgement {
         verdict,
+        ours: ours.last().cloned().unwrap_or_else(|| "no line".into()),
         evidence: format!(
             "{}. Rule: every k reaches 90% on the curve pooled over datasets, and a line through the crossovers has positive slope and R² ≥ 0.9 (for {linear} of {} strategies).",
             lines.join("; "),
@@ -382,6 +546,7 @@ pub fn cases_per_place_constant(strategies: &[ScalingSeries], level: f64) -> Jud
         return Judgement::not_run("fewer than three numbers of places");
     }
     let mut verdicts = Vec::new();
+    let mut ours = Vec::new();
     let lines: Vec<String> = strategies
         .iter()
         .filter(|(_, s)| s.len() >= 3)
@@ -435,6 +600,14 @@ pub fn cases_per_place_constant(strategies: &[ScalingSeries], level: f64) -> Jud
                     )
                 })
                 .collect();
+            ours.push(if slope.n == 0 {
+                format!("{positions} pos.: 90% not reached at 3 k")
+            } else {
+                format!(
+                    "{positions} pos.: {:+.2} ± {:.2} per doubling",
+                    slope.mean, slope.ci95
+                )
+            });
             let fit = if slope.n == 0 {
                 "no slope: no dataset reaches the level at three or more k".to_string()
             } else {
@@ -459,6 +632,7 @@ pub fn cases_per_place_constant(strategies: &[ScalingSeries], level: f64) -> Jud
     };
     Judgement {
         verdict,
+        ours: ours.last().cloned().unwrap_or_default(),
         evidence: format!(
             "{}. Rule: every dataset reaches {} at every k, and the slope of cases per place against log₂ k has a 95% CI within ±25% of the mean cases per place (partly: the CI includes 0 but is wider).",
             lines.join("; "),
@@ -467,31 +641,79 @@ pub fn cases_per_place_constant(strategies: &[ScalingSeries], level: f64) -> Jud
     }
 }
 
-/// Claim 6: F's mean accuracy over the curve and its final accuracy are both clearly above
-/// Moravec/Blackwell's (paired by dataset: same grids, same partitions). Partly: the first only.
+/// One setting of claim 6's test: the setting in words (`log-odds clamp ±4, log base 2`) and
+/// each dataset's mean accuracy over the curve with F and with Moravec/Blackwell.
+pub type MetricCell<'a> = (String, &'a [f64], &'a [f64]);
+
+/// Claim 6: F against Moravec/Blackwell on the same grids and partitions (paired by dataset),
+/// at the study's main setting (`main`, whose final accuracies are `finals`) and at every other
+/// setting the studies ran (`others`: the clamp, the log base of M/B, …). Reproduced when F's
+/// mean accuracy over the curve is clearly above M/B's at every setting and its final accuracy
+/// is too at the main one (partly: the curve only); depends on settings when F is clearly
+/// better at some settings and not at others, naming both sides; not reproduced when it is
+/// clearly better at none.
 pub fn ternary_beats_mb(
-    (f_area, mb_area): (&[f64], &[f64]),
+    main: &MetricCell,
     (f_final, mb_final): (&[f64], &[f64]),
+    others: &[MetricCell],
     n_train: usize,
 ) -> Judgement {
-    let area = PairedDifference::of(f_area, mb_area);
+    let area = PairedDifference::of(main.1, main.2);
     let last = PairedDifference::of(f_final, mb_final);
-    let verdict = match (area.clearly_positive(), last.clearly_positive()) {
-        (true, true) => Verdict::Reproduced,
-        (true, false) => Verdict::Partly,
-        _ => Verdict::NotReproduced,
+    let cells: Vec<(&str, PairedDifference)> = std::iter::once(main)
+        .chain(others)
+        .map(|(setting, f, mb)| (setting.as_str(), PairedDifference::of(f, mb)))
+        .collect();
+    let side = |keep: &dyn Fn(&PairedDifference) -> bool| -> Vec<String> {
+        cells
+            .iter()
+            .filter(|(_, d)| keep(d))
+            .map(|(setting, d)| format!("{setting} ({})", points_short(d)))
+            .collect()
     };
-    let who = if area.clearly_negative() {
-        " — M/B is clearly better"
+    let f_wins = side(&|d| d.clearly_positive());
+    let mb_wins = side(&|d| d.clearly_negative());
+    let neither = side(&|d| !d.clearly_positive() && !d.clearly_negative());
+    let verdict = match (f_wins.len(), f_wins.len() == cells.len()) {
+        (0, _) => Verdict::NotReproduced,
+        (_, true) if last.clearly_positive() => Verdict::Reproduced,
+        (_, true) => Verdict::Partly,
+        _ => Verdict::DependsOnSettings,
+    };
+    let list = |v: &[String]| {
+        if v.is_empty() {
+            "none".into()
+        } else {
+            v.join("; ")
+        }
+    };
+    let sides = if cells.len() > 1 {
+        format!(
+            " F − M/B by setting: F clearly better at {}; M/B clearly better at {}; no clear difference at {}.",
+            list(&f_wins),
+            list(&mb_wins),
+            list(&neither)
+        )
     } else {
-        ""
+        String::new()
     };
     Judgement {
         verdict,
+        ours: format!(
+            "F − M/B {} points ({}){}",
+            points_short(&area),
+            main.0,
+            if cells.len() > 1 {
+                format!("; F better at {} of {} settings", f_wins.len(), cells.len())
+            } else {
+                String::new()
+            }
+        ),
         evidence: format!(
-            "mean accuracy over the curve {} (F) vs {} (M/B): {}{who}; accuracy after {n_train} cases {} vs {}: {}. Rule: both paired differences (F − M/B) are clearly positive (partly: the first only).",
-            pct_ci(&Estimate::of(f_area)),
-            pct_ci(&Estimate::of(mb_area)),
+            "at {}: mean accuracy over the curve {} (F) vs {} (M/B), {}; after {n_train} cases {} vs {}, {}.{sides} Rule: F − M/B clearly positive at every setting (and after the last case at the main one); depends on settings when it is at some and not at others.",
+            main.0,
+            pct_ci(&Estimate::of(main.1)),
+            pct_ci(&Estimate::of(main.2)),
             points(&area),
             pct_ci(&Estimate::of(f_final)),
             pct_ci(&Estimate::of(mb_final)),
@@ -542,7 +764,17 @@ mod tests {
             errors_remain(&worlds(0.95), 33).verdict,
             Verdict::Reproduced
         );
-        assert_eq!(errors_remain(&worlds(0.85), 33).verdict, Verdict::Partly);
+        // Below the threshold the words give: not reproduced, even when the CI reaches it.
+        let j = errors_remain(&worlds(0.88), 33);
+        assert_eq!(j.verdict, Verdict::NotReproduced);
+        let wide: Vec<f64> = (0..4).map(|d| 0.78 + 0.06 * d as f64).collect();
+        let j = errors_remain(&wide, 33);
+        assert_eq!(j.verdict, Verdict::NotReproduced);
+        assert!(j.evidence.contains("the CI reaches"), "{}", j.evidence);
+        assert_eq!(
+            errors_remain(&worlds(GENERALLY_CORRECT + 0.001), 33).verdict,
+            Verdict::Reproduced
+        );
         assert_eq!(
             errors_remain(&[1.0; 20], 33).verdict,
             Verdict::NotReproduced
@@ -586,7 +818,7 @@ mod tests {
             .enumerate()
             .map(|(d, v)| v + if d % 2 == 0 { -0.04 } else { 0.04 })
             .collect();
-        let strategies = [(1, 0.0, 0.45, &low[..], &high[..])];
+        let strategies = [(1, vec![(0.0, &low[..]), (0.45, &high[..])])];
         let paired = noise_slows_learning(&strategies);
         assert_eq!(
             paired.verdict,
@@ -596,10 +828,10 @@ mod tests {
         );
         // Dataset 0 alone: lower with noise by 4 points, far beyond its runs' own CI.
         assert!(low[0] - high[0] > 0.03);
-        assert!(paired.evidence.contains("higher in 10, lower in 10"));
+        assert!(paired.evidence.contains("higher in 10 of 20"));
         // With a consistent 2-point loss in every world the paired test finds it.
         let consistent: Vec<f64> = low.iter().map(|v| v - 0.02).collect();
-        let strategies = [(1, 0.0, 0.45, &low[..], &consistent[..])];
+        let strategies = [(1, vec![(0.0, &low[..]), (0.45, &consistent[..])])];
         assert_eq!(
             noise_slows_learning(&strategies).verdict,
             Verdict::Reproduced
@@ -607,29 +839,72 @@ mod tests {
     }
 
     #[test]
-    fn claim_4b_and_4c_outcomes() {
+    fn claim_4b_outcomes() {
         let (lo, hi) = (worlds(0.7), worlds(0.6));
         let both = [
-            (1, 0.0, 0.45, &lo[..], &hi[..]),
-            (2, 0.0, 0.45, &lo[..], &hi[..]),
+            (1, vec![(0.0, &lo[..]), (0.45, &hi[..])]),
+            (2, vec![(0.0, &lo[..]), (0.45, &hi[..])]),
         ];
         assert_eq!(noise_slows_learning(&both).verdict, Verdict::Reproduced);
         let one = [
-            (1, 0.0, 0.45, &lo[..], &hi[..]),
-            (2, 0.0, 0.45, &hi[..], &lo[..]),
+            (1, vec![(0.0, &lo[..]), (0.45, &hi[..])]),
+            (2, vec![(0.0, &hi[..]), (0.45, &lo[..])]),
         ];
         let j = noise_slows_learning(&one);
         assert_eq!(j.verdict, Verdict::Partly);
         assert!(j.evidence.contains("HIGHER with noise"), "{}", j.evidence);
         assert_eq!(noise_slows_learning(&[]).verdict, Verdict::NotRun);
-        assert_eq!(
-            noise_lowers_asymptote(&(1, 0.0, 0.45, &lo[..], &hi[..]), 33).verdict,
-            Verdict::Reproduced
+    }
+
+    /// Moderate noise that clearly beats no noise is named, whatever the ends say.
+    #[test]
+    fn claim_4b_names_a_non_monotonic_effect() {
+        let (zero, best, high) = (worlds(0.64), worlds(0.67), worlds(0.64));
+        let series = [(
+            1,
+            vec![(0.0, &zero[..]), (0.15, &best[..]), (0.45, &high[..])],
+        )];
+        let j = noise_slows_learning(&series);
+        assert_eq!(j.verdict, Verdict::NotReproduced);
+        assert!(
+            j.evidence.contains(
+                "non-monotonic: error 0.15 beats error 0 by +3.0 ± 0.0 points, higher in 20 of 20"
+            ),
+            "{}",
+            j.evidence
         );
-        assert_eq!(
-            noise_lowers_asymptote(&(1, 0.0, 0.45, &lo[..], &lo[..]), 33).verdict,
-            Verdict::NotReproduced
+        let flat = [(
+            1,
+            vec![(0.0, &zero[..]), (0.15, &high[..]), (0.45, &high[..])],
+        )];
+        assert!(
+            !noise_slows_learning(&flat)
+                .evidence
+                .contains("non-monotonic")
         );
+    }
+
+    #[test]
+    fn claim_4c_is_inconclusive_while_the_curves_rise() {
+        let (lo, hi) = (worlds(0.7), worlds(0.6));
+        let flat = curve(&[0.5, 0.6, 0.7, 0.7, 0.7, 0.7, 0.7]);
+        // 0.5 points per case over the last five: still rising.
+        let rising = curve(&[0.5, 0.6, 0.68, 0.685, 0.69, 0.695, 0.70]);
+        let j = noise_lowers_asymptote(&(1, 0.0, 0.45, &lo[..], &hi[..]), (&flat, &rising), 33);
+        assert_eq!(j.verdict, Verdict::Inconclusive, "{}", j.evidence);
+        assert!(
+            j.evidence
+                .contains("run the curves until their slope is flat")
+        );
+        assert!(j.ours.contains("+0.50"), "{}", j.ours);
+        let j = noise_lowers_asymptote(&(1, 0.0, 0.45, &lo[..], &hi[..]), (&flat, &flat), 33);
+        assert_eq!(j.verdict, Verdict::Reproduced);
+        let j = noise_lowers_asymptote(&(1, 0.0, 0.45, &lo[..], &lo[..]), (&flat, &flat), 33);
+        assert_eq!(j.verdict, Verdict::NotReproduced);
+        // Just above the tolerance is rising; at it, flat.
+        let tol = curve(&[0.7, 0.7 + FLAT_TOLERANCE, 0.7 + 2.0 * FLAT_TOLERANCE]);
+        assert!(final_slope(&tol).unwrap() <= FLAT_TOLERANCE + 1e-12);
+        assert_eq!(final_slope(&curve(&[0.7])), None);
     }
 
     #[test]
@@ -704,18 +979,63 @@ mod tests {
     }
 
     #[test]
+    fn claim_5b_connects_cases_per_place_to_5c() {
+        // Crossovers 5.1 at k=2 and 30.8 at k=6: 2.6 and 5.1 cases per place.
+        let cross: Vec<(usize, Option<f64>)> =
+            [(2, 5.1), (3, 10.5), (4, 16.7), (5, 23.3), (6, 30.8)]
+                .into_iter()
+                .map(|(k, c)| (k, Some(c)))
+                .collect();
+        let j = crossovers_linear(&[(2, cross)]);
+        assert_eq!(j.verdict, Verdict::Reproduced);
+        assert!(
+            j.evidence
+                .contains("cases per place 2.5 at k=2 and 5.1 at k=6 (they grow with k"),
+            "{}",
+            j.evidence
+        );
+    }
+
+    #[test]
     fn claim_6_outcomes() {
         let (f, mb) = (worlds(0.7), worlds(0.6));
-        assert_eq!(
-            ternary_beats_mb((&f, &mb), (&f, &mb), 33).verdict,
-            Verdict::Reproduced
-        );
-        assert_eq!(
-            ternary_beats_mb((&f, &mb), (&f, &f), 33).verdict,
-            Verdict::Partly
-        );
-        let j = ternary_beats_mb((&mb, &f), (&mb, &f), 33);
+        let main =
+            |a: &[f64], b: &[f64]| ("clamp ±4, log base 2".to_string(), a.to_vec(), b.to_vec());
+        let cell = |(s, a, b): &(String, Vec<f64>, Vec<f64>)| -> (String, Vec<f64>, Vec<f64>) {
+            (s.clone(), a.clone(), b.clone())
+        };
+        let judge = |m: &(String, Vec<f64>, Vec<f64>),
+                     finals: (&[f64], &[f64]),
+                     others: &[(String, Vec<f64>, Vec<f64>)]| {
+            let others: Vec<MetricCell> = others
+                .iter()
+                .map(|(s, a, b)| (s.clone(), &a[..], &b[..]))
+                .collect();
+            ternary_beats_mb(&(m.0.clone(), &m.1, &m.2), finals, &others, 33)
+        };
+        let wins = main(&f, &mb);
+        assert_eq!(judge(&wins, (&f, &mb), &[]).verdict, Verdict::Reproduced);
+        assert_eq!(judge(&wins, (&f, &f), &[]).verdict, Verdict::Partly);
+        let loses = main(&mb, &f);
+        let j = judge(&loses, (&mb, &f), &[]);
         assert_eq!(j.verdict, Verdict::NotReproduced);
-        assert!(j.evidence.contains("M/B is clearly better"));
+        // F loses at the main setting and wins at another: depends on settings, naming both.
+        let elsewhere = ("clamp ±20, log base 2".to_string(), f.clone(), mb.clone());
+        let j = judge(&loses, (&mb, &f), &[cell(&elsewhere)]);
+        assert_eq!(j.verdict, Verdict::DependsOnSettings, "{}", j.evidence);
+        assert!(
+            j.evidence
+                .contains("F clearly better at clamp ±20, log base 2 (+10.0 ± 0.0)")
+                && j.evidence
+                    .contains("M/B clearly better at clamp ±4, log base 2 (-10.0 ± 0.0)"),
+            "{}",
+            j.evidence
+        );
+        // Winning everywhere but tying somewhere is settings-dependent too.
+        let tie = ("clamp ±9, log base 2".to_string(), f.clone(), f.clone());
+        assert_eq!(
+            judge(&wins, (&f, &mb), &[tie]).verdict,
+            Verdict::DependsOnSettings
+        );
     }
 }

@@ -8,4 +8,7 @@ pub(crate) mod reproduce;
 
 pub use find_places::{FoundPlaces, find_places, write_automatic_places};
 pub use generate_building::{building_toml, write_generated_building};
-pub use reproduce::{experiment_files, load_all, merge_experiment, reproduce, run_experiment};
+pub use reproduce::{
+    experiment_files, load_all, merge_experiment, report_from_csvs, reproduce, results_from_csv,
+    run_experiment,
+};

@@ -94,3 +94,62 @@ pub fn reproduce(
     crate::report::markdown::write_timings(&outcomes, out_dir)?;
     Ok(outcomes)
 }
+
+/// A study's results read back from the CSV a run wrote into `csv_dir`: each CSV condition is
+/// paired with the experiment's condition of the same index, and refused when their number or
+/// their sweep values differ (the CSV is then from another version of the file).
+pub fn results_from_csv(exp: &Experiment, csv_dir: &Path) -> Result<StudyOutcome> {
+    let path = crate::study::runner::study_csv(csv_dir, exp.name());
+    let table = crate::protocol::rows::StudyTable::read(&path)?;
+    let stale = |message: String| HarnessError::Config {
+        path: path.clone(),
+        message,
+    };
+    if table.conditions.len() != exp.conditions.len() {
+        return Err(stale(format!(
+            "{} conditions, but the experiment file has {}: rerun the study",
+            table.conditions.len(),
+            exp.conditions.len()
+        )));
+    }
+    let conditions = exp
+        .conditions
+        .iter()
+        .zip(table.conditions)
+        .map(|(c, rows)| {
+            let want: Vec<&str> = c.values.iter().map(|(_, v)| v.as_str()).collect();
+            if rows.values != want {
+                return Err(stale(format!(
+                    "condition [{}] is [{}] in the CSV: rerun the study",
+                    want.join(", "),
+                    rows.values.join(", ")
+                )));
+            }
+            Ok((c.clone(), rows.rows))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(StudyOutcome {
+        results: crate::study::results::StudyResults {
+            name: exp.name().to_string(),
+            keys: exp.sweep_keys(),
+            seed: exp.file.seed,
+            conditions,
+        },
+        elapsed: std::time::Duration::ZERO,
+        resumed: 0,
+    })
+}
+
+/// Writes `REPORT.md` and `STUDIES.md` into `out_dir` from the study CSVs already in `csv_dir`,
+/// without running anything: the report a run of the same files and code writes, since the
+/// report reads only the results.
+pub fn report_from_csvs(dir: &Path, csv_dir: &Path, scale: Scale, out_dir: &Path) -> Result<()> {
+    let outcomes = load_all(dir, scale)?
+        .into_iter()
+        .map(|exp| {
+            let o = results_from_csv(&exp, csv_dir)?;
+            Ok((exp, o))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    crate::report::markdown::write_report(&outcomes, scale, out_dir)
+}

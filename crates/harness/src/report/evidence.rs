@@ -83,8 +83,12 @@ fn error(s: &CheckedSettings) -> f64 {
     s.sonar().error
 }
 
-/// The judgement of `claim` on `results`.
-pub fn judge(claim: Claim, results: &StudyResults) -> Judgement {
+/// The judgement of `claim` on `results`. `supporting` are the results of the studies that
+/// explain the claim: claim 6 adds their settings of the clamp and the log base to its test.
+pub fn judge(claim: Claim, results: &StudyResults, supporting: &[&StudyResults]) -> Judgement {
+    if let Some(why) = claim.untestable() {
+        return untestable(why);
+    }
     let entries = entries(results);
     match claim {
         Claim::AccuracyRises | Claim::ErrorsRemain | Claim::PositionErrorFalls => {
@@ -95,8 +99,21 @@ pub fn judge(claim: Claim, results: &StudyResults) -> Judgement {
         }
         Claim::MorePlacesSlower | Claim::CrossoverLinear => places(claim, &entries),
         Claim::CasesPerPlaceConstant => scaling(&entries),
-        Claim::TernaryBeatsMoravecBlackwell => metric(&entries),
+        Claim::TernaryBeatsMoravecBlackwell => {
+            let others: Vec<Vec<Entry>> = supporting.iter().map(|r| self::entries(r)).collect();
+            metric(&entries, &others)
+        }
+        Claim::PhysicalRobotCurves | Claim::SimulatorLearnsFaster => {
+            unreachable!("claims without a simulator test return above")
+        }
     }
+}
+
+/// The judgement of a claim no study here can test: the project has no physical robot.
+pub fn untestable(what_would: &str) -> Judgement {
+    Judgement::untestable(format!(
+        "The paper's physical Nomad 200 and its Stanford office are not available, and the simulator cannot stand in for the robot it is compared with; {what_would}."
+    ))
 }
 
 /// Claims 1–3, on the study's one condition.
@@ -156,6 +173,23 @@ fn noise_and_strategy(claim: Claim, entries: &[Entry]) -> Judgement {
                 .collect();
             rules::two_position_faster(&levels)
         }
+        Claim::NoiseSlowsLearning => {
+            let owned: Vec<(usize, Vec<(f64, Vec<f64>)>)> = distinct(entries, positions)
+                .into_iter()
+                .map(|p| {
+                    let levels = errors
+                        .iter()
+                        .filter_map(|&e| Some((e, area(&at(p, e)?))))
+                        .collect();
+                    (p, levels)
+                })
+                .collect();
+            let series: Vec<rules::NoiseSeries> = owned
+                .iter()
+                .map(|(p, levels)| (*p, levels.iter().map(|(e, v)| (*e, &v[..])).collect()))
+                .collect();
+            rules::noise_slows_learning(&series)
+        }
         _ => {
             let (Some(&lo), Some(&hi)) = (errors.first(), errors.last()) else {
                 return Judgement::not_run("no noise levels");
@@ -163,28 +197,18 @@ fn noise_and_strategy(claim: Claim, entries: &[Entry]) -> Judgement {
             if lo == hi {
                 return Judgement::not_run("one noise level only");
             }
-            let value = if claim == Claim::NoiseSlowsLearning {
-                area
-            } else {
-                final_accuracy
+            let (Some(at_lo), Some(at_hi)) = (at(1, lo), at(1, hi)) else {
+                return Judgement::not_run("no one-position conditions");
             };
-            let strategies: Vec<(usize, Vec<f64>, Vec<f64>)> = distinct(entries, positions)
-                .into_iter()
-                .filter(|&p| claim == Claim::NoiseSlowsLearning || p == 1)
-                .filter_map(|p| Some((p, value(&at(p, lo)?), value(&at(p, hi)?))))
-                .collect();
-            let contrasts: Vec<rules::NoiseContrast> = strategies
-                .iter()
-                .map(|(p, a, b)| (*p, lo, hi, &a[..], &b[..]))
-                .collect();
-            match (claim, contrasts.first()) {
-                (Claim::NoiseSlowsLearning, _) => rules::noise_slows_learning(&contrasts),
-                (_, Some(one)) => rules::noise_lowers_asymptote(
-                    one,
-                    at(1, lo).map_or(0, |e| last_count(&e.0.settings)),
+            let (a, b) = (final_accuracy(&at_lo), final_accuracy(&at_hi));
+            rules::noise_lowers_asymptote(
+                &(1, lo, hi, &a, &b),
+                (
+                    &curve(at_lo.1, Measure::Accuracy),
+                    &curve(at_hi.1, Measure::Accuracy),
                 ),
-                (_, None) => Judgement::not_run("no one-position conditions"),
-            }
+                last_count(&at_lo.0.settings),
+            )
         }
     }
 }
@@ -302,43 +326,66 @@ fn scaling(entries: &[Entry]) -> Judgement {
     judgement
 }
 
-/// Claim 6: F against Moravec/Blackwell at the default clamp; other clamps are reported beside.
-fn metric(entries: &[Entry]) -> Judgement {
-    let at = |kind: MetricKind, clamp: f32| {
-        find(entries, |s| {
-            s.learner().metric == kind && s.clamp_log_odds() == clamp
+/// Claim 6's setting of a condition in words: the clamp and, for Moravec/Blackwell, the log
+/// base (`clamp ±4, log base 2`).
+fn metric_setting(s: &CheckedSettings) -> String {
+    format!(
+        "clamp ±{}, log base {}",
+        s.clamp_log_odds(),
+        s.learner().mb_log_base.label()
+    )
+}
+
+/// Every (clamp, log base) of `entries` with both an F and an M/B condition: the setting in
+/// words and the two conditions. F does not depend on the base, so F is taken at the clamp.
+fn metric_cells<'a>(entries: &[Entry<'a>]) -> Vec<(String, Entry<'a>, Entry<'a>)> {
+    entries
+        .iter()
+        .filter(|(c, _)| c.settings.learner().metric == MetricKind::MoravecBlackwell)
+        .filter_map(|mb| {
+            let clamp = mb.0.settings.clamp_log_odds();
+            let f = find(entries, |s| {
+                s.learner().metric == MetricKind::Ternary && s.clamp_log_odds() == clamp
+            })?;
+            Some((metric_setting(&mb.0.settings), f, *mb))
         })
-    };
-    let (Some(f), Some(mb)) = (
-        at(MetricKind::Ternary, DEFAULT_CLAMP_LOG_ODDS),
-        at(MetricKind::MoravecBlackwell, DEFAULT_CLAMP_LOG_ODDS),
-    ) else {
+        .collect()
+}
+
+/// Claim 6: F against Moravec/Blackwell at the default clamp and log base 2 of the judged
+/// study, and at every other clamp and log base of it and of the supporting studies (each
+/// setting once, where first found).
+fn metric(entries: &[Entry], supporting: &[Vec<Entry>]) -> Judgement {
+    let cells = metric_cells(entries);
+    let main_setting = format!("clamp ±{DEFAULT_CLAMP_LOG_ODDS}, log base 2");
+    let Some((_, f, mb)) = cells.iter().find(|(s, _, _)| *s == main_setting) else {
         return Judgement::not_run(format!(
-            "the study has no F and M/B conditions at the default clamp ±{DEFAULT_CLAMP_LOG_ODDS}"
+            "the study has no F and M/B conditions at the default {main_setting}"
         ));
     };
-    let n = last_count(&f.0.settings);
-    let mut j = rules::ternary_beats_mb(
-        (&area(&f), &area(&mb)),
-        (&final_accuracy(&f), &final_accuracy(&mb)),
-        n,
-    );
-    for clamp in distinct(entries, |s| s.clamp_log_odds()) {
-        if clamp == DEFAULT_CLAMP_LOG_ODDS {
-            continue;
-        }
-        if let (Some(f), Some(mb)) = (
-            at(MetricKind::Ternary, clamp),
-            at(MetricKind::MoravecBlackwell, clamp),
-        ) {
-            let d = crate::protocol::statistics::PairedDifference::of(&area(&f), &area(&mb));
-            j.evidence.push_str(&format!(
-                " With clamp ±{clamp}: mean accuracy over the curve {} (F) vs {} (M/B), {}.",
-                rules::pct_ci(&Estimate::of(&area(&f))),
-                rules::pct_ci(&Estimate::of(&area(&mb))),
-                rules::points(&d)
-            ));
+    let mut seen = vec![main_setting.clone()];
+    let mut others = Vec::new();
+    for (setting, f, mb) in cells.iter().chain(
+        supporting
+            .iter()
+            .flat_map(|e| metric_cells(e))
+            .collect::<Vec<_>>()
+            .iter(),
+    ) {
+        if !seen.contains(setting) {
+            seen.push(setting.clone());
+            others.push((setting.clone(), area(f), area(mb)));
         }
     }
-    j
+    let other_cells: Vec<rules::MetricCell> = others
+        .iter()
+        .map(|(s, f, mb)| (s.clone(), &f[..], &mb[..]))
+        .collect();
+    let (f_area, mb_area) = (area(f), area(mb));
+    rules::ternary_beats_mb(
+        &(main_setting, &f_area, &mb_area),
+        (&final_accuracy(f), &final_accuracy(mb)),
+        &other_cells,
+        last_count(&f.0.settings),
+    )
 }

@@ -1,12 +1,18 @@
 //! The generated report: per-condition summaries, each claim's evidence gathered from the
-//! studies and judged by `claims`, and REPORT.md itself. May import: `study` and below (not
-//! `figures`).
+//! studies and judged by `claims`, REPORT.md (`markdown`, with its fixed text in `setup` and its
+//! short tables in `section_table`) and STUDIES.md (`studies`); the page's shape is checked by `shape`. May import: `study` and below
+//! (not `figures`).
 
 pub mod evidence;
 pub(crate) mod markdown;
+pub(crate) mod section_table;
+pub(crate) mod setup;
+pub mod shape;
+pub(crate) mod studies;
 pub(crate) mod summary;
 pub(crate) mod unsupervised_table;
 
-pub use markdown::{check_claims, write_report, write_timings};
+pub use markdown::{check_claims, report_text, write_report, write_timings};
+pub use studies::studies_text;
 pub use summary::{ConditionSummary, summarise};
 pub use unsupervised_table::unsupervised_table;

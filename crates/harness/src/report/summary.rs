@@ -3,7 +3,7 @@
 //! paired difference from the study's baseline condition; and a one-line summary of the largest
 //! effect, which the report cites under the claims the study explains.
 
-use crate::claims::rules::{fmt_cases, pct_ci, points};
+use crate::claims::rules::{pct_ci, points};
 use crate::experiment::file::{Condition, Experiment};
 use crate::experiment::words::condition_words;
 use crate::protocol::measure::{Measure, NEAREST_BINS};
@@ -11,7 +11,6 @@ use crate::protocol::rows::cases_to;
 use crate::protocol::rows::{CurveRow, curve, dataset_values};
 use crate::protocol::statistics::{Estimate, PairedDifference};
 use crate::study::results::StudyResults;
-use std::fmt::Write as _;
 
 /// One condition's numbers.
 #[derive(Debug, Clone)]
@@ -84,38 +83,6 @@ pub fn summarise(exp: &Experiment, results: &StudyResults) -> Vec<ConditionSumma
             }
         })
         .collect()
-}
-
-/// The study's table in Markdown.
-pub fn table(exp: &Experiment, results: &StudyResults) -> String {
-    let rows = summarise(exp, results);
-    let base = baseline_index(exp, results);
-    let mut md = String::from(
-        "| condition | accuracy after the last case | mean accuracy over the curve | cases to 90% | final, paired vs baseline | curve, paired vs baseline |\n|---|---|---|---|---|---|\n",
-    );
-    for (i, r) in rows.iter().enumerate() {
-        let vs = |d: &Option<PairedDifference>| {
-            d.as_ref().map_or(
-                if i == base {
-                    "baseline".into()
-                } else {
-                    "—".into()
-                },
-                points,
-            )
-        };
-        let _ = writeln!(
-            md,
-            "| {} | {} | {} | {} | {} | {} |",
-            r.label,
-            pct_ci(&r.final_accuracy),
-            pct_ci(&r.area),
-            fmt_cases(r.cases_to_90),
-            vs(&r.final_vs_baseline),
-            vs(&r.area_vs_baseline)
-        );
-    }
-    md
 }
 
 /// Accuracy by distance to the nearest same-place stored case of the baseline condition, if
