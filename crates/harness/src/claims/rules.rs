@@ -205,7 +205,7 @@ pub fn two_position_faster(levels: &[NoiseLevel]) -> Judgement {
                 .as_ref()
                 .is_none_or(|s| d.estimate.mean < s.estimate.mean)
             {
-                smallest = Some(d.clone());
+                smallest = Some(d);
             }
             format!(
                 "error {error}: {} (one) vs {} (two), {}",

@@ -16,6 +16,9 @@ use placelearn_learner::MetricKind;
 /// A condition with its rows.
 type Entry<'a> = (&'a Condition, &'a [CurveRow]);
 
+/// A strategy's per-dataset values at each noise level.
+type OwnedNoiseSeries = (usize, Vec<(f64, Vec<f64>)>);
+
 /// A strategy's per-dataset values for each number of places.
 type OwnedSeries = (usize, Vec<(usize, Vec<f64>)>);
 
@@ -174,7 +177,7 @@ fn noise_and_strategy(claim: Claim, entries: &[Entry]) -> Judgement {
             rules::two_position_faster(&levels)
         }
         Claim::NoiseSlowsLearning => {
-            let owned: Vec<(usize, Vec<(f64, Vec<f64>)>)> = distinct(entries, positions)
+            let owned: Vec<OwnedNoiseSeries> = distinct(entries, positions)
                 .into_iter()
                 .map(|p| {
                     let levels = errors

@@ -55,8 +55,11 @@ fn label(c: &Condition, skip: Option<&str>) -> String {
     words.join(", ")
 }
 
+/// A row of a section's table: its label and its four cells.
+pub type TableRow = (String, [String; 4]);
+
 /// The table rows of one study: `(label, cells)`, at most [`MAX_ROWS`] when the strategy folds.
-pub fn study_rows(results: &StudyResults) -> (Option<Vec<String>>, Vec<(String, [String; 4])>) {
+pub fn study_rows(results: &StudyResults) -> (Option<Vec<String>>, Vec<TableRow>) {
     let fold = results.conditions.len() > MAX_ROWS
         && results
             .conditions
