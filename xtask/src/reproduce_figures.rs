@@ -9,7 +9,7 @@ use placelearn_harness::progress::TerminalProgress;
 
 use placelearn_harness::{
     experiment::{Experiment, Scale},
-    ops::{load_all, reproduce, write_overview},
+    ops::{load_all, report_from_csvs, reproduce, write_overview},
     study::{RunOptions, StudyOutcome, StudyResults, StudyRunner, study_csv},
 };
 use std::path::Path;
@@ -21,7 +21,7 @@ pub struct Args {
     /// Run the reduced version (fewer runs, smaller pools) into results/quick/.
     #[arg(long)]
     quick: bool,
-    /// Rerun the quick version and compare its CSVs and REPORT.md with the committed results/quick/.
+    /// Rerun the quick version and compare its CSVs, REPORT.md and STUDIES.md with the committed results/quick/.
     #[arg(long, conflicts_with = "quick")]
     check: bool,
     /// Recompute conditions that an interrupted earlier run already finished.
@@ -32,6 +32,10 @@ pub struct Args {
     /// file's tolerance. Results are the same bytes as without it.
     #[arg(long)]
     budget: bool,
+    /// Run nothing: rewrite REPORT.md and STUDIES.md from the study CSVs already in the output
+    /// folder (results/, or results/quick/ with --quick).
+    #[arg(long, conflicts_with_all = ["check", "force", "budget"])]
+    report_only: bool,
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
@@ -69,7 +73,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             // times, which are not, live in timings.csv).
             let name = path.file_name().map(|n| n.to_string_lossy().into_owned());
             let compared = path.extension().is_some_and(|e| e == "csv")
-                || name.as_deref() == Some("REPORT.md");
+                || matches!(name.as_deref(), Some("REPORT.md" | "STUDIES.md"));
             if compared && name.as_deref() != Some("timings.csv") {
                 let name = path.file_name().expect("file name");
                 let fresh = std::fs::read(&path)?;
@@ -102,6 +106,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     } else {
         (Scale::Full, root.join("results"))
     };
+    if args.report_only {
+        report_from_csvs(&experiments, &out, scale, &out)?;
+        eprintln!("wrote {} from its CSVs", out.join("REPORT.md").display());
+        return Ok(());
+    }
     if args.budget {
         let measured = measured_reproduction(&root, &out, scale)?;
         return check_budget(&root, scale, &measured);

@@ -105,3 +105,26 @@ pub fn write_overview(
     crate::report::markdown::write_report(outcomes, scale, out_dir)?;
     crate::report::markdown::write_timings(outcomes, out_dir)
 }
+
+/// Writes `REPORT.md` and `STUDIES.md` into `out_dir` from the study CSVs already in `csv_dir`,
+/// without running anything: the report a run of the same files and code writes, since the
+/// report reads only the results ([`StudyResults::read`] refuses a CSV of another version of a
+/// study's file).
+///
+/// [`StudyResults::read`]: crate::study::StudyResults::read
+pub fn report_from_csvs(dir: &Path, csv_dir: &Path, scale: Scale, out_dir: &Path) -> Result<()> {
+    let outcomes = load_all(dir, scale)?
+        .into_iter()
+        .map(|exp| {
+            let path = crate::study::runner::study_csv(csv_dir, exp.name());
+            let results = crate::study::results::StudyResults::read(&exp, &path)?;
+            let outcome = StudyOutcome {
+                results,
+                elapsed: std::time::Duration::ZERO,
+                resumed: 0,
+            };
+            Ok((exp, outcome))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    crate::report::markdown::write_report(&outcomes, scale, out_dir)
+}
