@@ -43,6 +43,11 @@ pub struct Args {
     /// and against grid side (64, 128, 256 cells), with fitted exponents.
     #[arg(long)]
     scaling: bool,
+    /// Instead of the table: only the second table of --scaling (per-pair registration and
+    /// per-grid simulation against grid side, 9.6 m square), for these sides, e.g.
+    /// `--scaling-side 16,32,64,96,192` (the cell sizes of experiments/resolution.toml).
+    #[arg(long, value_delimiter = ',', value_name = "SIDES")]
+    scaling_side: Vec<usize>,
     /// Instead of the table: simulate and score a 64-room generated building with 18 grids per
     /// place (1152 grids), against the 60 s target, with bytes per pair and peak memory.
     #[arg(long)]
@@ -95,6 +100,16 @@ pub fn run(args: Args, root: &Path) -> anyhow::Result<()> {
     }
     if args.baselines {
         return crate::bench_baselines::run(root, args.reps);
+    }
+    if let Some(&bad) = args
+        .scaling_side
+        .iter()
+        .find(|&&s| !(2..=1024).contains(&s))
+    {
+        anyhow::bail!("--scaling-side {bad}: allowed range is 2 to 1024 cells");
+    }
+    if !args.scaling_side.is_empty() {
+        return crate::bench_scaling::run_sides(&env, &one, &args.scaling_side);
     }
     if args.scaling {
         return crate::bench_scaling::run(&env, &one);

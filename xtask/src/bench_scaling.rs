@@ -84,7 +84,17 @@ pub fn run(env: &Environment, settings: &Settings) -> anyhow::Result<()> {
         "  fitted exponent of matrix time in grids: {:.2} (2 = constant time per pair)",
         fitted_exponent(&by_count)
     );
+    run_sides(env, settings, &DEFAULT_SIDES)
+}
 
+/// The grid sides of `--scaling`'s second table.
+pub const DEFAULT_SIDES: [usize; 3] = [64, 128, 256];
+
+/// The second table of `--scaling` alone, for grid sides `sides` (`--scaling-side`): per-pair
+/// registration and per-grid simulation over the same 9.6 m square, the cell side 9.6 m / side,
+/// the window half the grid (the same ±4.8 m at every side, as `experiments/resolution.toml`).
+pub fn run_sides(env: &Environment, settings: &Settings, sides: &[usize]) -> anyhow::Result<()> {
+    let metric = Metric::default();
     println!(
         "against grid side (9.6 m square, window half the grid, 36 grids; registration on one thread):"
     );
@@ -93,7 +103,7 @@ pub fn run(env: &Environment, settings: &Settings) -> anyhow::Result<()> {
         "side", "window", "µs/ordered pair", "ms/grid simulated", "prepared KB"
     );
     let (mut reg_points, mut sim_points) = (Vec::new(), Vec::new());
-    for side in [64usize, 128, 256] {
+    for &side in sides {
         let mut s = settings.clone();
         s.protocol.grids_per_place = 6;
         s.grid.rows = side;
@@ -125,11 +135,13 @@ pub fn run(env: &Environment, settings: &Settings) -> anyhow::Result<()> {
         reg_points.push((side as f64, per_pair));
         sim_points.push((side as f64, sim_ms));
     }
-    println!(
-        "  fitted exponents in side: registration {:.2} (shifts × cells / 64 would be 4), simulation {:.2}",
-        fitted_exponent(&reg_points),
-        fitted_exponent(&sim_points)
-    );
+    if sides.len() > 1 {
+        println!(
+            "  fitted exponents in side: registration {:.2} (shifts × cells / 64 would be 4), simulation {:.2}",
+            fitted_exponent(&reg_points),
+            fitted_exponent(&sim_points)
+        );
+    }
     println!(
         "  (simulation: wall time × threads / grids, i.e. one thread's time per grid; the peak resident set of the whole run is {:.0} MB)",
         peak_rss_mb().unwrap_or(f64::NAN)

@@ -39,6 +39,7 @@ mod grid_geometry;
 mod grid_rotation;
 mod reading;
 mod sensor_model;
+mod smoothing;
 mod strategy;
 
 pub use believed_frame::readings_in_believed_frame;
@@ -51,4 +52,5 @@ pub use geometry::{Point2, Pose};
 pub use grid_geometry::{GridGeometry, MAX_CELLS};
 pub use reading::{SonarReading, check_reading};
 pub use sensor_model::{NoEchoPolicy, SensorModel};
+pub use smoothing::{MAX_SMOOTH_SIGMA_CELLS, check_smooth_sigma, gaussian_kernel, smooth_log_odds};
 pub use strategy::{SensingStrategy, build_grid};

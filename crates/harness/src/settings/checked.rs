@@ -20,6 +20,8 @@ pub struct SimulationSettings {
     strategy: SensingStrategy,
     geometry: GridGeometry,
     clamp_log_odds: f32,
+    #[serde(skip_serializing_if = "crate::settings::raw::is_zero")]
+    smooth_sigma_cells: f64,
     sensor_model: SensorModel,
     learner: LearnerSettings,
 }
@@ -45,6 +47,22 @@ impl SimulationSettings {
     pub fn clamp_log_odds(&self) -> f32 {
         self.clamp_log_odds
     }
+    /// σ of the blur of every grid's log-odds before matching, cells (0: none).
+    pub fn smooth_sigma_cells(&self) -> f64 {
+        self.smooth_sigma_cells
+    }
+    /// The grid of fused `evidence`: clamped, then smoothed by `grid.smooth_sigma_cells` (the
+    /// one step from evidence to a grid, shared by [`build_grid`](Self::build_grid) and the
+    /// simulation cache).
+    pub fn grid_of(
+        &self,
+        evidence: &placelearn_grid::Evidence,
+    ) -> Result<placelearn_grid::EvidenceGrid, placelearn_grid::GridError> {
+        placelearn_grid::smooth_log_odds(
+            evidence.to_grid(self.clamp_log_odds)?,
+            self.smooth_sigma_cells,
+        )
+    }
     /// The sensor model.
     pub fn sensor_model(&self) -> &SensorModel {
         &self.sensor_model
@@ -68,12 +86,15 @@ impl SimulationSettings {
         centre: placelearn_grid::Point2,
         readings: &[placelearn_grid::SonarReading],
     ) -> Result<placelearn_grid::EvidenceGrid, placelearn_grid::GridError> {
-        placelearn_grid::build_grid(
-            self.geometry,
-            self.clamp_log_odds,
-            &self.sensor_model,
-            centre,
-            readings,
+        placelearn_grid::smooth_log_odds(
+            placelearn_grid::build_grid(
+                self.geometry,
+                self.clamp_log_odds,
+                &self.sensor_model,
+                centre,
+                readings,
+            )?,
+            self.smooth_sigma_cells,
         )
     }
 
@@ -177,6 +198,8 @@ impl Settings {
                 format!("0 < clamp_log_odds ≤ {MAX_CLAMP_LOG_ODDS}"),
             ));
         }
+        placelearn_grid::check_smooth_sigma(self.grid.smooth_sigma_cells)
+            .map_err(|e| e.in_table("grid"))?;
         self.sensor_model
             .validate()
             .map_err(|e| e.in_table("sensor_model"))?;
@@ -189,6 +212,7 @@ impl Settings {
             strategy: self.strategy,
             geometry,
             clamp_log_odds: clamp,
+            smooth_sigma_cells: self.grid.smooth_sigma_cells,
             sensor_model: self.sensor_model,
             learner: self.learner,
         };
@@ -329,6 +353,29 @@ mod tests {
                 .to_string()
                 .starts_with("invalid learner.tau = 1.5")
         );
+    }
+
+    #[test]
+    fn a_bad_smoothing_sigma_names_its_key_and_range() {
+        let mut s = Settings::default();
+        s.grid.smooth_sigma_cells = -1.0;
+        assert_eq!(
+            s.check_simulation().unwrap_err().to_string(),
+            "invalid grid.smooth_sigma_cells = -1: allowed range is 0 ≤ smooth_sigma_cells ≤ 16 \
+             (0: no smoothing)"
+        );
+        s.grid.smooth_sigma_cells = 1.5;
+        assert_eq!(s.check_simulation().unwrap().smooth_sigma_cells(), 1.5);
+    }
+
+    #[test]
+    fn without_smoothing_the_canonical_text_has_no_smoothing_key() {
+        let plain = toml::to_string(&Settings::default().check_simulation().unwrap()).unwrap();
+        assert!(!plain.contains("smooth"));
+        let mut s = Settings::default();
+        s.grid.smooth_sigma_cells = 0.5;
+        let smoothed = toml::to_string(&s.check_simulation().unwrap()).unwrap();
+        assert!(smoothed.contains("smooth_sigma_cells = 0.5"));
     }
 
     #[test]

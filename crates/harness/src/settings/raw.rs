@@ -19,6 +19,16 @@ pub struct GridSettings {
     pub cell_m: f64,
     /// Largest magnitude of a cell's log-odds.
     pub clamp_log_odds: f32,
+    /// σ of the Gaussian blur of the log-odds after fusion and before matching, cells
+    /// (`placelearn_grid::smooth_log_odds`: truncated at 3σ, 0 outside the grid); 0, the default,
+    /// smooths nothing. Left out of the canonical text when 0, so no study without it changes.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub smooth_sigma_cells: f64,
+}
+
+/// Whether a σ is 0 (serde's test for leaving it out).
+pub(crate) fn is_zero(value: &f64) -> bool {
+    *value == 0.0
 }
 
 impl Default for GridSettings {
@@ -29,6 +39,7 @@ impl Default for GridSettings {
             cols: g.cols,
             cell_m: g.cell_m,
             clamp_log_odds: DEFAULT_CLAMP_LOG_ODDS,
+            smooth_sigma_cells: 0.0,
         }
     }
 }

@@ -170,7 +170,7 @@ impl SimulationCache {
         let evidence = self.first_evidence(settings, plan, &believed[..first])?;
         let mut evidence = (*evidence).clone();
         evidence.add(settings.sensor_model(), &believed[first..])?;
-        let grid = evidence.to_grid(settings.clamp_log_odds())?;
+        let grid = settings.grid_of(&evidence)?;
         Ok((readings, grid))
     }
 
@@ -279,6 +279,56 @@ mod tests {
         }
         // Ray casts were shared between noise levels and strategies.
         assert!(cache.ranges.lock().unwrap().len() < 2 * 2 * 3 * 3);
+    }
+
+    /// Without smoothing (absent, or σ = 0 written out) a grid is bit for bit the fused,
+    /// clamped evidence of the grid crate's `build_grid`, the path every grid took before
+    /// smoothing existed; with σ > 0 the cached and the direct paths give the same smoothed
+    /// grid, and it differs from the unsmoothed one.
+    #[test]
+    fn smoothing_is_off_by_default_and_the_same_on_both_paths() {
+        let env = office();
+        let cache = SimulationCache::new();
+        for positions in [1, 2] {
+            let mut raw = Settings::default();
+            raw.strategy.positions = positions;
+            raw.strategy.scans_per_position = 9;
+            raw.sonar.error = 0.15;
+            let plain = raw.check_simulation().unwrap();
+            let mut zero = raw.clone();
+            zero.grid.smooth_sigma_cells = 0.0;
+            let zero = zero.check_simulation().unwrap();
+            let mut blurred = raw.clone();
+            blurred.grid.smooth_sigma_cells = 1.0;
+            let blurred = blurred.check_simulation().unwrap();
+            let plan = ScanPlan::for_grid(&env, &plain, 5, 2, 1).unwrap();
+            let readings = plan.readings(&env, &plain, &mut ScanPlan::noise_for_grid(5, 2, 1));
+            let today = placelearn_grid::build_grid(
+                plain.geometry(),
+                plain.clamp_log_odds(),
+                plain.sensor_model(),
+                plan.positions[0],
+                &readings,
+            )
+            .unwrap();
+            for s in [&plain, &zero] {
+                let mut noise = ScanPlan::noise_for_grid(5, 2, 1);
+                let (_, cached) = cache.simulate((1, &env), s, &plan, &mut noise).unwrap();
+                assert_eq!(cached, today);
+                assert_eq!(plan.grid(s, &readings).unwrap(), today);
+            }
+            let mut noise = ScanPlan::noise_for_grid(5, 2, 1);
+            let (_, cached) = cache
+                .simulate((1, &env), &blurred, &plan, &mut noise)
+                .unwrap();
+            let direct = plan.grid(&blurred, &readings).unwrap();
+            assert_eq!(cached, direct);
+            assert_eq!(
+                direct,
+                placelearn_grid::smooth_log_odds(today.clone(), 1.0).unwrap()
+            );
+            assert_ne!(direct, today);
+        }
     }
 
     /// A sweep over the critical angle casts its rays once: the ranges and grids are those of

@@ -15,6 +15,8 @@ struct GridMaking<'a> {
     strategy: &'a placelearn_grid::SensingStrategy,
     geometry: placelearn_grid::GridGeometry,
     clamp_log_odds: f32,
+    #[serde(skip_serializing_if = "crate::settings::raw::is_zero")]
+    smooth_sigma_cells: f64,
     sensor_model: &'a placelearn_grid::SensorModel,
 }
 
@@ -54,6 +56,7 @@ impl DatasetKey {
                 strategy: s.strategy(),
                 geometry: s.geometry(),
                 clamp_log_odds: s.clamp_log_odds(),
+                smooth_sigma_cells: s.smooth_sigma_cells(),
                 sensor_model: s.sensor_model(),
             }),
             places: crate::simulate::dataset::dataset_places(settings.protocol(), seed),
