@@ -95,6 +95,21 @@ pub fn run(env: &Environment, settings: &Settings, smoke: bool) -> anyhow::Resul
         fitted_exponent(&by_count)
     );
 
+    run_sides(env, settings, sides, grids_per_side)
+}
+
+/// The second table of `--scaling` alone, for grid sides `sides` with `grids_per_place` grids
+/// per place (`--scaling-side`): per-pair registration and per-grid simulation over the same
+/// 9.6 m square, the cell side 9.6 m / side, the window half the grid (the same ±4.8 m at every
+/// side, as `experiments/resolution.toml`).
+pub fn run_sides(
+    env: &Environment,
+    settings: &Settings,
+    sides: &[usize],
+    grids_per_side: usize,
+) -> anyhow::Result<()> {
+    let metric = Metric::default();
+    let places = settings.protocol.places.len();
     println!(
         "against grid side (9.6 m square, window half the grid, {} grids; registration on one thread):",
         places * grids_per_side
