@@ -49,7 +49,14 @@ fn every_method_runs_through_the_trait_and_recognises_distinct_rooms() {
             assert_eq!(guess.place, format!("room-{place}"), "{kind}");
             match (kind, guess.estimated_position) {
                 ("elden", None) => {}
-                ("evidence-grid" | "fft-correlation", Some(at)) => {
+                ("scan-context-translation", Some(at)) => {
+                    // The centre search moves the stored case's position by its best centre
+                    // (steps of 2 cells, 0.3 m, of a coarse 20 × 60 polar descriptor): within
+                    // 0.75 m here (0.62 m at worst on these rooms).
+                    let error = at.distance(case.position());
+                    assert!(error < 0.75, "{kind}: position error {error} m");
+                }
+                ("evidence-grid" | "fft-correlation" | "log-odds-correlation", Some(at)) => {
                     // Registration corrects the stored case's position to within a cell or two.
                     let error = at.distance(case.position());
                     assert!(error < 0.35, "{kind}: position error {error} m");
