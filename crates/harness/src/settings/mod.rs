@@ -3,8 +3,8 @@
 //! unsupervised tables (`tour`), the error that names the key and its allowed range (`error`),
 //! and the line of a key in a TOML text (`key_lines`). Pure data and rules: nothing here reads a
 //! file. The check is `Settings::check` (and `check_simulation`), written beside the types it
-//! makes in `checked.rs`: raw → checked in one place, as ripgrep's `lowargs` → `hiargs`. May
-//! import: nothing else of the crate.
+//! makes in `checked.rs`: raw → checked in one place, as ripgrep's `lowargs` → `hiargs`.
+//! May import: nothing else of the crate.
 
 pub(crate) mod checked;
 pub(crate) mod error;
