@@ -50,6 +50,7 @@ mod elden_nearest;
 mod evidence_grid_recognizer;
 pub(crate) mod fft_correlation;
 mod fft_library;
+mod fft_plans;
 mod log_odds_correlation;
 mod log_odds_library;
 mod recognizer;

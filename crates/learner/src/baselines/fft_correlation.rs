@@ -18,14 +18,14 @@
 //! `rustfft` is the well-kept pure-Rust FFT (SIMD kernels, any length, plans reusable across
 //! threads); nothing here depends on how it factorises a length.
 
+use crate::baselines::fft_plans::FftPlans;
 use crate::error::LearnerError;
 use crate::registration::{Registration, RegistrationWindow, check_same_geometry, overlap_cells};
 use crate::ternary::{classify_with_threshold, log_odds_threshold, validate_tau};
 use placelearn_grid::{EvidenceGrid, GridGeometry};
+use rustfft::Fft;
 use rustfft::num_complex::Complex;
-use rustfft::{Fft, FftPlanner};
 use std::ops::RangeInclusive;
-use std::sync::Arc;
 
 /// The largest rounding error accepted before a score is rounded.
 const MAX_ROUNDING_ERROR: f64 = 0.25;
@@ -101,11 +101,7 @@ pub struct TernaryCorrelator {
     tau: f32,
     threshold: f32,
     window: RegistrationWindow,
-    padded: (usize, usize),
-    forward_rows: Arc<dyn Fft<f64>>,
-    forward_cols: Arc<dyn Fft<f64>>,
-    inverse_rows: Arc<dyn Fft<f64>>,
-    inverse_cols: Arc<dyn Fft<f64>>,
+    plans: FftPlans,
 }
 
 impl std::fmt::Debug for TernaryCorrelator {
@@ -114,7 +110,7 @@ impl std::fmt::Debug for TernaryCorrelator {
             .field("geometry", &self.geometry)
             .field("tau", &self.tau)
             .field("window", &self.window)
-            .field("padded", &self.padded)
+            .field("padded", &self.plans.padded)
             .finish_non_exhaustive()
     }
 }
@@ -128,24 +124,18 @@ impl TernaryCorrelator {
     ) -> Result<Self, LearnerError> {
         validate_tau(tau)?;
         geometry.validate()?;
-        let padded = padded_for(&geometry, window);
-        let mut planner = FftPlanner::new();
         Ok(Self {
             geometry,
             tau,
             threshold: log_odds_threshold(tau),
             window,
-            padded,
-            forward_rows: planner.plan_fft_forward(padded.1),
-            forward_cols: planner.plan_fft_forward(padded.0),
-            inverse_rows: planner.plan_fft_inverse(padded.1),
-            inverse_cols: planner.plan_fft_inverse(padded.0),
+            plans: FftPlans::new(&geometry, window),
         })
     }
 
     /// The padded transform size `(P_r, P_c)`.
     pub fn padded_size(&self) -> (usize, usize) {
-        self.padded
+        self.plans.padded
     }
 
     /// The threshold τ.
@@ -166,24 +156,13 @@ impl TernaryCorrelator {
     /// The spectrum of a grid's ternary class plane. Errors when its geometry differs.
     pub fn spectrum(&self, grid: &EvidenceGrid) -> Result<TernarySpectrum, LearnerError> {
         check_same_geometry(grid.geometry(), &self.geometry)?;
-        let (pr, pc) = self.padded;
-        let cols = self.geometry.cols;
-        // Row transforms of the class plane, row-major; rows past the grid stay zero.
-        let mut rows = vec![Complex::new(0.0, 0.0); pr * pc];
-        for (r, row) in grid.log_odds().chunks_exact(cols).enumerate() {
-            for (c, &l) in row.iter().enumerate() {
-                rows[r * pc + c].re = f64::from(classify_with_threshold(l, self.threshold));
-            }
-        }
-        let used = self.geometry.rows * pc;
-        process(&*self.forward_rows, &mut rows[..used]);
-        // Column transforms on the transpose.
-        let mut data = transpose(&rows, pr, pc);
-        process(&*self.forward_cols, &mut data);
+        let data = self.plans.spectrum(grid, |l| {
+            f64::from(classify_with_threshold(l, self.threshold))
+        });
         Ok(TernarySpectrum {
             geometry: self.geometry,
             tau_bits: self.tau.to_bits(),
-            padded: self.padded,
+            padded: self.plans.padded,
             data,
         })
     }
@@ -200,49 +179,24 @@ impl TernaryCorrelator {
     ) -> Result<ScoreSurface, LearnerError> {
         self.check(short)?;
         self.check(stored)?;
-        let (pr, pc) = self.padded;
-        let mut product: Vec<Complex<f64>> = short
-            .data
-            .iter()
-            .zip(&stored.data)
-            .map(|(s, l)| s.conj() * l)
-            .collect();
-        process(&*self.inverse_cols, &mut product);
-        let mut rows = transpose(&product, pc, pr);
-        let row_shifts = self.window.row_shifts(&self.geometry);
-        let col_shifts = self.window.col_shifts(&self.geometry);
-        let wrap = |d: i32, p: usize| {
-            if d < 0 {
-                p - d.unsigned_abs() as usize
-            } else {
-                d as usize
+        let values = self
+            .plans
+            .correlation(&self.geometry, self.window, &short.data, &stored.data);
+        let mut scores = Vec::with_capacity(values.len());
+        for (d_row, d_col, value) in values {
+            let rounded = value.round();
+            if (value - rounded).abs() >= MAX_ROUNDING_ERROR {
+                return Err(LearnerError::Numerical(format!(
+                    "FFT score {value} at shift ({d_row}, {d_col}) is not within \
+                     {MAX_ROUNDING_ERROR} of an integer"
+                )));
             }
-        };
-        for d_row in row_shifts.clone() {
-            let at = wrap(d_row, pr) * pc;
-            process(&*self.inverse_rows, &mut rows[at..at + pc]);
-        }
-        let scale = 1.0 / (pr * pc) as f64;
-        let mut scores =
-            Vec::with_capacity(row_shifts.clone().count() * col_shifts.clone().count());
-        for d_row in row_shifts.clone() {
-            let at = wrap(d_row, pr) * pc;
-            for d_col in col_shifts.clone() {
-                let value = rows[at + wrap(d_col, pc)].re * scale;
-                let rounded = value.round();
-                if (value - rounded).abs() >= MAX_ROUNDING_ERROR {
-                    return Err(LearnerError::Numerical(format!(
-                        "FFT score {value} at shift ({d_row}, {d_col}) is not within \
-                         {MAX_ROUNDING_ERROR} of an integer"
-                    )));
-                }
-                scores.push(rounded as i64);
-            }
+            scores.push(rounded as i64);
         }
         Ok(ScoreSurface {
             geometry: self.geometry,
-            row_shifts,
-            col_shifts,
+            row_shifts: self.window.row_shifts(&self.geometry),
+            col_shifts: self.window.col_shifts(&self.geometry),
             scores,
         })
     }
@@ -268,29 +222,17 @@ impl TernaryCorrelator {
 
     fn check(&self, spectrum: &TernarySpectrum) -> Result<(), LearnerError> {
         check_same_geometry(&spectrum.geometry, &self.geometry)?;
-        if spectrum.tau_bits != self.tau.to_bits() || spectrum.padded != self.padded {
+        if spectrum.tau_bits != self.tau.to_bits() || spectrum.padded != self.plans.padded {
             return Err(LearnerError::MetricMismatch(format!(
                 "spectrum of tau={} padded to {:?} used with tau={} padded to {:?}",
                 f32::from_bits(spectrum.tau_bits),
                 spectrum.padded,
                 self.tau,
-                self.padded
+                self.plans.padded
             )));
         }
         Ok(())
     }
-}
-
-/// The padded transform size `(P_r, P_c)` for grids of `geometry` and shifts of `window`: the
-/// smallest 5-smooth sizes with `P ≥ len + m` (`m` the window's largest shift, clipped to the
-/// grid), enough for the circular correlation to equal the linear one at every shift.
-pub(crate) fn padded_for(geometry: &GridGeometry, window: RegistrationWindow) -> (usize, usize) {
-    let m_r = *window.row_shifts(geometry).end() as usize;
-    let m_c = *window.col_shifts(geometry).end() as usize;
-    (
-        smooth_size(geometry.rows + m_r),
-        smooth_size(geometry.cols + m_c),
-    )
 }
 
 /// Runs `fft` on every consecutive chunk of its length in `buffer`.

@@ -24,7 +24,7 @@
 //! about `10⁻¹⁴ ‖s‖‖l‖` for the padded 96 × 96 transform, five orders of magnitude inside the
 //! tolerance.
 
-use crate::baselines::fft_correlation::{padded_for, process, transpose};
+use crate::baselines::fft_plans::FftPlans;
 use crate::cell_match::CellMatch;
 use crate::error::LearnerError;
 use crate::registration::{
@@ -32,8 +32,6 @@ use crate::registration::{
 };
 use placelearn_grid::{EvidenceGrid, GridGeometry};
 use rustfft::num_complex::Complex;
-use rustfft::{Fft, FftPlanner};
-use std::sync::Arc;
 
 /// The FFT's error bound at a shift, relative to `‖s‖₂ · ‖l‖₂` (see the module docs).
 pub const FFT_RELATIVE_TOLERANCE: f64 = 1e-9;
@@ -93,11 +91,7 @@ impl LogOddsSpectrum {
 pub struct LogOddsCorrelator {
     geometry: GridGeometry,
     window: RegistrationWindow,
-    padded: (usize, usize),
-    forward_rows: Arc<dyn Fft<f64>>,
-    forward_cols: Arc<dyn Fft<f64>>,
-    inverse_rows: Arc<dyn Fft<f64>>,
-    inverse_cols: Arc<dyn Fft<f64>>,
+    plans: FftPlans,
 }
 
 impl std::fmt::Debug for LogOddsCorrelator {
@@ -105,7 +99,7 @@ impl std::fmt::Debug for LogOddsCorrelator {
         f.debug_struct("LogOddsCorrelator")
             .field("geometry", &self.geometry)
             .field("window", &self.window)
-            .field("padded", &self.padded)
+            .field("padded", &self.plans.padded)
             .finish_non_exhaustive()
     }
 }
@@ -114,16 +108,10 @@ impl LogOddsCorrelator {
     /// Plans the transforms for grids of `geometry` and the shifts of `window`.
     pub fn new(geometry: GridGeometry, window: RegistrationWindow) -> Result<Self, LearnerError> {
         geometry.validate()?;
-        let padded = padded_for(&geometry, window);
-        let mut planner = FftPlanner::new();
         Ok(Self {
             geometry,
             window,
-            padded,
-            forward_rows: planner.plan_fft_forward(padded.1),
-            forward_cols: planner.plan_fft_forward(padded.0),
-            inverse_rows: planner.plan_fft_inverse(padded.1),
-            inverse_cols: planner.plan_fft_inverse(padded.0),
+            plans: FftPlans::new(&geometry, window),
         })
     }
 
@@ -140,23 +128,15 @@ impl LogOddsCorrelator {
     /// A grid's padded spectrum. Errors when its geometry differs.
     pub fn spectrum(&self, grid: &EvidenceGrid) -> Result<LogOddsSpectrum, LearnerError> {
         check_same_geometry(grid.geometry(), &self.geometry)?;
-        let (pr, pc) = self.padded;
-        let cols = self.geometry.cols;
-        let mut rows = vec![Complex::new(0.0, 0.0); pr * pc];
-        let mut norm_sq = 0.0;
-        for (r, row) in grid.log_odds().chunks_exact(cols).enumerate() {
-            for (c, &l) in row.iter().enumerate() {
-                let l = f64::from(l);
-                rows[r * pc + c].re = l;
-                norm_sq += l * l;
-            }
-        }
-        process(&*self.forward_rows, &mut rows[..self.geometry.rows * pc]);
-        let mut data = transpose(&rows, pr, pc);
-        process(&*self.forward_cols, &mut data);
+        let norm_sq: f64 = grid
+            .log_odds()
+            .iter()
+            .map(|&l| f64::from(l) * f64::from(l))
+            .sum();
+        let data = self.plans.spectrum(grid, f64::from);
         Ok(LogOddsSpectrum {
             grid: grid.clone(),
-            padded: self.padded,
+            padded: self.plans.padded,
             norm: norm_sq.sqrt(),
             data,
         })
@@ -173,34 +153,9 @@ impl LogOddsCorrelator {
     ) -> Result<Vec<(i32, i32, f64)>, LearnerError> {
         self.check(short)?;
         self.check(stored)?;
-        let (pr, pc) = self.padded;
-        let mut product: Vec<Complex<f64>> = short
-            .data
-            .iter()
-            .zip(&stored.data)
-            .map(|(s, l)| s.conj() * l)
-            .collect();
-        process(&*self.inverse_cols, &mut product);
-        let mut rows = transpose(&product, pc, pr);
-        let row_shifts = self.window.row_shifts(&self.geometry);
-        let col_shifts = self.window.col_shifts(&self.geometry);
-        let wrap = |d: i32, p: usize| {
-            if d < 0 {
-                p - d.unsigned_abs() as usize
-            } else {
-                d as usize
-            }
-        };
-        let scale = 1.0 / (pr * pc) as f64;
-        let mut scores =
-            Vec::with_capacity(row_shifts.clone().count() * col_shifts.clone().count());
-        for d_row in row_shifts {
-            let at = wrap(d_row, pr) * pc;
-            process(&*self.inverse_rows, &mut rows[at..at + pc]);
-            for d_col in col_shifts.clone() {
-                scores.push((d_row, d_col, rows[at + wrap(d_col, pc)].re * scale));
-            }
-        }
+        let scores = self
+            .plans
+            .correlation(&self.geometry, self.window, &short.data, &stored.data);
         Ok(scores)
     }
 
@@ -238,10 +193,10 @@ impl LogOddsCorrelator {
 
     fn check(&self, spectrum: &LogOddsSpectrum) -> Result<(), LearnerError> {
         check_same_geometry(spectrum.grid.geometry(), &self.geometry)?;
-        if spectrum.padded != self.padded {
+        if spectrum.padded != self.plans.padded {
             return Err(LearnerError::MetricMismatch(format!(
                 "log-odds spectrum padded to {:?} used with a correlator padded to {:?}",
-                spectrum.padded, self.padded
+                spectrum.padded, self.plans.padded
             )));
         }
         Ok(())
