@@ -49,6 +49,7 @@ mod elden;
 mod elden_nearest;
 mod evidence_grid_recognizer;
 pub(crate) mod fft_correlation;
+pub(crate) mod fft_kernels;
 mod fft_library;
 mod fft_plans;
 mod log_odds_correlation;

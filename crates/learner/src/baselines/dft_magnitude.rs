@@ -18,7 +18,7 @@
 //! magnitudes, `‖m_q − m_s‖² = 2 − 2 · cos`. Ties go to the case stored first; the position
 //! estimate is the retrieved case's position (a magnitude has no phase, so no shift).
 
-use crate::baselines::fft_correlation::{process, transpose};
+use crate::baselines::fft_kernels::{process, transpose};
 use crate::baselines::recognizer::{
     PairScore, PlaceGuess, PlaceRecognizer, SensedCase, best_pair_guess, check_place,
 };

@@ -3,7 +3,7 @@
 //! a grid's padded spectrum, and the inverse transform of a pair's cross spectrum read at every
 //! shift of the window.
 
-use crate::baselines::fft_correlation::{process, smooth_size, transpose};
+use crate::baselines::fft_kernels::{process, smooth_size, transpose};
 use crate::registration::RegistrationWindow;
 use placelearn_grid::{EvidenceGrid, GridGeometry};
 use rustfft::num_complex::Complex;

@@ -24,7 +24,7 @@
 use super::components::{COMPONENTS, Split};
 use super::quantized::Quantized;
 use super::upper_poly::UpperPoly;
-use crate::baselines::fft_correlation::{process, smooth_size};
+use crate::baselines::fft_kernels::{process, smooth_size};
 use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
 use rustfft::num_complex::Complex;
 use rustfft::{Fft, FftPlanner};
