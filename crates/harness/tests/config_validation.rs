@@ -45,6 +45,18 @@ fn negative_error_gives_allowed_range() {
 }
 
 #[test]
+fn place_radius_out_of_range_or_with_a_place_scale_is_rejected() {
+    expect(
+        "[settings.protocol]\nplace_radius_m = -1.0\n",
+        &["protocol.place_radius_m", "0 < place_radius_m ≤ 50"],
+    );
+    expect(
+        "[settings.protocol]\nplace_radius_m = 1.0\nplace_scale = 0.5\n",
+        &["protocol.place_radius_m", "place_scale"],
+    );
+}
+
+#[test]
 fn halfcone_of_90_degrees_is_rejected() {
     expect(
         "[settings.sonar]\nhalfcone_deg = 90.0\n",

@@ -150,6 +150,39 @@ impl Environment {
         }
     }
 
+    /// The same environment with every place region cut to the part within `radius_m` of its
+    /// [`Polygon::interior_centre`] (a 32-gon): places of one fixed extent whatever the room's
+    /// size. Fails, naming the place, when a region has no such centre.
+    pub fn with_places_within(&self, radius_m: f64) -> Result<Environment, SimError> {
+        let places = self
+            .places
+            .iter()
+            .map(|p| {
+                let centre = p
+                    .region
+                    .interior_centre()
+                    .ok_or_else(|| SimError::Environment {
+                        item: format!("place {:?}", p.name),
+                        problem: "its region has no interior point to centre a disc on".into(),
+                    })?;
+                Ok(Place {
+                    name: p.name.clone(),
+                    region: p
+                        .region
+                        .clipped_to_convex(&Polygon::regular(centre, radius_m, 32, 0.0)),
+                })
+            })
+            .collect::<Result<Vec<_>, SimError>>()?;
+        Ok(Environment {
+            name: self.name.clone(),
+            walls: self.walls.clone(),
+            obstacles: self.obstacles.clone(),
+            places,
+            compound: self.compound.clone(),
+            map: self.map.clone(),
+        })
+    }
+
     /// The place called `name`, or an error listing the known names.
     pub fn place(&self, name: &str) -> Result<&Place, SimError> {
         Ok(&self.places[self.place_index(name)?])

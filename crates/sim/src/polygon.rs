@@ -157,6 +157,55 @@ impl Polygon {
         )
     }
 
+    /// A point inside the polygon near its middle: the centroid when the polygon contains it,
+    /// else the midpoint of the longest inside stretch of the horizontal line through the
+    /// centroid (an L-shaped or ring-shaped room's centroid can lie outside it). `None` when
+    /// that line misses the polygon.
+    pub fn interior_centre(&self) -> Option<Point2> {
+        let c = self.centroid();
+        if self.contains(c) {
+            return Some(c);
+        }
+        let n = self.vertices.len();
+        let mut xs: Vec<f64> = (0..n)
+            .filter_map(|i| {
+                let (a, b) = (self.vertices[i], self.vertices[(i + 1) % n]);
+                ((a.y > c.y) != (b.y > c.y)).then(|| a.x + (c.y - a.y) * (b.x - a.x) / (b.y - a.y))
+            })
+            .collect();
+        xs.sort_by(f64::total_cmp);
+        xs.chunks_exact(2)
+            .max_by(|p, q| (p[1] - p[0]).total_cmp(&(q[1] - q[0])))
+            .map(|p| Point2::new(0.5 * (p[0] + p[1]), c.y))
+    }
+
+    /// The part of this polygon inside the convex polygon `clip` (Sutherland–Hodgman). Exact
+    /// for a convex `self`; for a concave one the result may hold zero-width bridges along
+    /// `clip`'s boundary, which change neither its area nor which points it contains away from
+    /// that boundary. An empty polygon when they do not overlap.
+    pub fn clipped_to_convex(&self, clip: &Polygon) -> Polygon {
+        let clip = clip.counter_clockwise();
+        let mut out = self.vertices.clone();
+        for i in 0..clip.len() {
+            let (a, b) = (clip[i], clip[(i + 1) % clip.len()]);
+            // > 0: left of a→b, inside a counter-clockwise clip polygon.
+            let side = |p: Point2| (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x);
+            let input = std::mem::take(&mut out);
+            for j in 0..input.len() {
+                let (p, q) = (input[j], input[(j + 1) % input.len()]);
+                let (sp, sq) = (side(p), side(q));
+                if sp >= 0.0 {
+                    out.push(p);
+                }
+                if (sp >= 0.0) != (sq >= 0.0) {
+                    let t = sp / (sp - sq);
+                    out.push(Point2::new(p.x + t * (q.x - p.x), p.y + t * (q.y - p.y)));
+                }
+            }
+        }
+        Polygon::new(out)
+    }
+
     /// Vertices in counter-clockwise order.
     pub fn counter_clockwise(&self) -> Vec<Point2> {
         let mut v = self.vertices.clone();
@@ -180,6 +229,52 @@ mod tests {
         assert_eq!(half.centroid(), Point2::new(3.0, 3.0));
         assert!(half.contains(Point2::new(3.9, 3.4)) && !half.contains(Point2::new(4.1, 3.0)));
         assert_eq!(r.scaled_about_centroid(1.0), r);
+    }
+
+    #[test]
+    fn clipping_to_a_convex_polygon_keeps_the_overlap() {
+        let r = Polygon::rectangle(Point2::new(0.0, 0.0), Point2::new(4.0, 2.0));
+        let c = Polygon::rectangle(Point2::new(3.0, -1.0), Point2::new(6.0, 1.0));
+        let both = r.clipped_to_convex(&c);
+        assert!((both.signed_area().abs() - 1.0).abs() < 1e-12);
+        assert!(both.contains(Point2::new(3.5, 0.5)) && !both.contains(Point2::new(2.5, 0.5)));
+        // A disc well inside keeps the disc; one far away leaves nothing.
+        let disc = Polygon::regular(Point2::new(2.0, 1.0), 0.5, 32, 0.0);
+        let inside = r.clipped_to_convex(&disc);
+        assert!((inside.signed_area().abs() - disc.signed_area().abs()).abs() < 1e-9);
+        let far = Polygon::regular(Point2::new(20.0, 1.0), 0.5, 32, 0.0);
+        assert!(r.clipped_to_convex(&far).vertices().is_empty());
+        // A concave L: clipping keeps the area of the overlap.
+        let l = Polygon::new(vec![
+            Point2::new(0.0, 0.0),
+            Point2::new(2.0, 0.0),
+            Point2::new(2.0, 1.0),
+            Point2::new(1.0, 1.0),
+            Point2::new(1.0, 2.0),
+            Point2::new(0.0, 2.0),
+        ]);
+        let square = Polygon::rectangle(Point2::new(0.5, 0.5), Point2::new(1.5, 1.5));
+        assert!((l.clipped_to_convex(&square).signed_area().abs() - 0.75).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_interior_centre_lies_inside() {
+        let r = Polygon::rectangle(Point2::new(0.0, 0.0), Point2::new(4.0, 2.0));
+        assert_eq!(r.interior_centre(), Some(Point2::new(2.0, 1.0)));
+        // A U whose centroid falls in its notch.
+        let u = Polygon::new(vec![
+            Point2::new(0.0, 0.0),
+            Point2::new(3.0, 0.0),
+            Point2::new(3.0, 3.0),
+            Point2::new(2.0, 3.0),
+            Point2::new(2.0, 0.5),
+            Point2::new(1.0, 0.5),
+            Point2::new(1.0, 3.0),
+            Point2::new(0.0, 3.0),
+        ]);
+        assert!(!u.contains(u.centroid()));
+        let c = u.interior_centre().expect("a centre");
+        assert!(u.contains(c), "{c:?}");
     }
 
     #[test]

@@ -44,6 +44,9 @@ pub enum FigureKind {
     /// Accuracy after the last stored case against the distance from the test grid to the
     /// nearest stored case of its own place, one line per series.
     ByDistance,
+    /// Accuracy (or `measure`) against the coverage density, training cases per place per m²
+    /// of place, one line per series (studies with `protocol.coverage`).
+    ByDensity,
     /// An unsupervised study's learned map of dataset 0 (without expectations) over the floor
     /// plan, for the one condition its `filter` picks.
     LearnedMap,
@@ -57,6 +60,7 @@ impl FigureKind {
             FigureKind::Crossover => "crossover",
             FigureKind::Sweep => "sweep",
             FigureKind::ByDistance => "by-distance",
+            FigureKind::ByDensity => "by-density",
             FigureKind::LearnedMap => "learned-map",
         }
     }

@@ -43,6 +43,7 @@ pub(crate) fn describe(key: &str, value: &str, scans_per_position: Option<usize>
         ("sonar.rays_per_cone", Some(n)) => format!("{n} rays per cone"),
         ("grid.clamp_log_odds", _) => format!("log-odds clamp ±{value}"),
         ("protocol.place_scale", _) => format!("place regions × {value}"),
+        ("protocol.place_radius_m", _) => format!("places of radius {value} m"),
         ("sonar.noise_scope", _) => match value {
             "reading" => "noise per reading".into(),
             "scan" => "noise per ring scan".into(),
@@ -162,6 +163,7 @@ pub(crate) fn axis_title(key: &str) -> String {
         "strategy.positions" => "Scan positions per grid".into(),
         "strategy.scans_per_position" => "Ring scans per position".into(),
         "protocol.place_scale" => "Scale of the place regions (1 = the environment file's)".into(),
+        "protocol.place_radius_m" => "Radius of every place (metres)".into(),
         "sonar.critical_grazing_deg" => "Critical grazing angle (degrees)".into(),
         "learner.tau" => "Confidence threshold τ".into(),
         "unsupervised.threshold" => "Threshold on the normalised score (new place below it)".into(),

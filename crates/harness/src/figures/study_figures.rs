@@ -66,11 +66,11 @@ pub fn draw_study_figures(exp: &Experiment, results: &StudyResults, out_dir: &Pa
                 write_figure(&plot, &png)?;
                 write_figure(&plot, &svg)?;
             }
-            FigureKind::Sweep | FigureKind::ByDistance => {
-                let plot = if spec.kind == FigureKind::Sweep {
-                    super::sweep::sweep_plot(spec, results)
-                } else {
-                    super::sweep::by_distance_plot(spec, results)
+            FigureKind::Sweep | FigureKind::ByDistance | FigureKind::ByDensity => {
+                let plot = match spec.kind {
+                    FigureKind::Sweep => super::sweep::sweep_plot(spec, results),
+                    FigureKind::ByDistance => super::sweep::by_distance_plot(spec, results),
+                    _ => super::sweep::by_density_plot(spec, results),
                 };
                 write_figure(&plot, &png)?;
                 write_figure(&plot, &svg)?;

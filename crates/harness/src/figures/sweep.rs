@@ -1,13 +1,15 @@
 //! Figures against a sweep key or a distance rather than the number of training cases: a
 //! measure after the last stored case against a swept setting (`kind = "sweep"`), and accuracy
 //! against the distance to the nearest stored case of the test grid's place
-//! (`kind = "by-distance"`). Both are [`CurvePlot`]s with another x axis.
+//! (`kind = "by-distance"`), and a measure against the coverage density, training cases per
+//! place per m² of place (`kind = "by-density"`). All are [`CurvePlot`]s with another x axis.
 
 use super::curves::{CurvePlot, Line, PlotPoint};
 use super::select::{chance, selected};
 use crate::experiment::file::FigureSpec;
 use crate::experiment::words::axis_title;
 use crate::experiment::words::values_in_words;
+use crate::protocol::coverage::cases_per_m2;
 use crate::protocol::measure::{Measure, NEAREST_BINS, nearest_bin};
 use crate::protocol::rows::CurveRow;
 use crate::study::results::StudyResults;
@@ -103,6 +105,42 @@ pub(crate) fn by_distance_plot(spec: &FigureSpec, results: &StudyResults) -> Cur
         title: spec.title.clone(),
         x_title: "Distance to the nearest stored case of the same place (m; last bin ≥ 2 m)".into(),
         measure: Measure::Accuracy,
+        lines,
+        error_bars: spec.error_bars,
+    }
+}
+
+/// `spec.measure` after each number of stored cases against the coverage density it gives
+/// ([`cases_per_m2`]), one line per series: whether accuracy follows the cases per unit area,
+/// whatever the number of places.
+pub(crate) fn by_density_plot(spec: &FigureSpec, results: &StudyResults) -> CurvePlot {
+    let excluded: Vec<&str> = spec.filter.keys().map(String::as_str).collect();
+    let lines = selected(&results.conditions, &spec.filter, &excluded)
+        .into_iter()
+        .map(|(identity, c, rows)| {
+            let k = c.settings.protocol().places_per_run();
+            let points = rows
+                .iter()
+                .filter(|r| r.dataset.is_none() && r.measure == spec.measure)
+                .filter_map(|r| {
+                    Some(PlotPoint {
+                        x: cases_per_m2(rows, r.n_train as f64, k)?,
+                        mean: r.mean,
+                        ci95: r.ci95,
+                    })
+                })
+                .collect();
+            Line {
+                label: values_in_words(c, &identity),
+                points,
+                chance: chance(c),
+            }
+        })
+        .collect();
+    CurvePlot {
+        title: spec.title.clone(),
+        x_title: "Training cases per place per m² of place".into(),
+        measure: spec.measure,
         lines,
         error_bars: spec.error_bars,
     }

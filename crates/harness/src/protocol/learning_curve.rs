@@ -132,6 +132,11 @@ pub struct TestAnswers {
     /// `k + 1` stored cases when it is correct and the learner estimates a heading; empty when
     /// the method estimates none.
     pub heading_error: Vec<Option<f64>>,
+    /// `margin[k]`: after `k + 1` stored cases, the score of the best stored case of the test
+    /// grid's own place minus that of the best case of any other place ([`Measure::Margin`]);
+    /// `None` until both are stored. Empty unless the protocol records coverage and the method
+    /// scores its cases.
+    pub margin: Vec<Option<f64>>,
 }
 
 /// The answers of one run: `answers(test, train)` gives, for each test grid in `test` order,
@@ -151,6 +156,9 @@ struct RunSums {
     true_place_error: Vec<(f64, usize)>,
     /// (sum, count) of the heading error over correctly recognised test grids.
     heading_error: Vec<(f64, usize)>,
+    /// (sum, count) of the distance to the nearest stored same-place case, and of the margin.
+    coverage: Vec<(f64, usize)>,
+    margin: Vec<(f64, usize)>,
 }
 
 impl RunSums {
@@ -162,6 +170,8 @@ impl RunSums {
             wrong_error: vec![(0.0, 0); n],
             true_place_error: vec![(0.0, 0); n],
             heading_error: vec![(0.0, 0); n],
+            coverage: vec![(0.0, 0); n],
+            margin: vec![(0.0, 0); n],
         }
     }
 }
@@ -197,6 +207,24 @@ pub fn heading_error_deg(
 
 /// A registration's heading correction, degrees: `heading(test, stored)`.
 pub type HeadingLookup<'a> = &'a (dyn Fn(usize, usize) -> f64 + Sync);
+
+/// The margin after each offer ([`TestAnswers::margin`]): the best score among the offers of the
+/// own place so far (`own(case)`) minus the best among the others so far; `None` until both
+/// exist.
+pub fn margins(offers: &[(usize, Registration)], own: impl Fn(usize) -> bool) -> Vec<Option<f64>> {
+    let (mut best_own, mut best_other) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+    offers
+        .iter()
+        .map(|&(case, reg)| {
+            let best = match own(case) {
+                true => &mut best_own,
+                false => &mut best_other,
+            };
+            *best = best.max(reg.score);
+            (best_own.is_finite() && best_other.is_finite()).then_some(best_own - best_other)
+        })
+        .collect()
+}
 
 /// Runs the protocol with no heading to estimate (a perfect compass, translation-only
 /// registration): [`run_protocol_with_heading`] without heading errors.
@@ -255,6 +283,10 @@ pub fn run_protocol_with_heading(
                     })
                     .collect();
                 let trace = recognition_trace(&offers);
+                let margin = match protocol.coverage {
+                    true => margins(&offers, |j| dataset.grids[j].place == truth),
+                    false => Vec::new(),
+                };
                 let heading_error = match heading {
                     Some(h) => trace
                         .iter()
@@ -274,6 +306,7 @@ pub fn run_protocol_with_heading(
                     answers: trace.iter().map(|(w, r)| answer(*w, r)).collect(),
                     true_place,
                     heading_error,
+                    margin,
                 }
             })
             .collect();
@@ -350,6 +383,23 @@ pub fn run_protocol_answers<E: Send>(
                         add(&mut sums.heading_error[k], *e);
                     }
                 }
+                for (k, m) in test_answers.margin.iter().enumerate() {
+                    if let Some(m) = m {
+                        add(&mut sums.margin[k], *m);
+                    }
+                }
+                if protocol.coverage {
+                    let mut nearest = f64::INFINITY;
+                    for (k, &j) in train.iter().enumerate() {
+                        if dataset.grids[j].place == truth.place {
+                            nearest =
+                                nearest.min(dataset.grids[j].position.distance(truth.position));
+                        }
+                        if nearest.is_finite() {
+                            add(&mut sums.coverage[k], nearest);
+                        }
+                    }
+                }
                 let nearest = train
                     .iter()
                     .filter(|&&j| dataset.grids[j].place == truth.place)
@@ -362,13 +412,24 @@ pub fn run_protocol_answers<E: Send>(
             }
             let n_test = test.len() as f64;
             for (k, point) in points.iter_mut().enumerate() {
-                let [acc, err, err_right, err_wrong, err_true, heading] = &mut point.measures;
+                let [
+                    acc,
+                    err,
+                    err_right,
+                    err_wrong,
+                    err_true,
+                    heading,
+                    coverage,
+                    margin,
+                ] = &mut point.measures;
                 acc.push(sums.correct[k] as f64 / n_test);
                 push_mean(err, sums.error[k]);
                 push_mean(err_right, sums.correct_error[k]);
                 push_mean(err_wrong, sums.wrong_error[k]);
                 push_mean(err_true, sums.true_place_error[k]);
                 push_mean(heading, sums.heading_error[k]);
+                push_mean(coverage, sums.coverage[k]);
+                push_mean(margin, sums.margin[k]);
             }
             let total: usize = sums.correct.iter().sum();
             accuracy_area.push(total as f64 / (n_test * n_train as f64));
@@ -400,6 +461,23 @@ mod tests {
         );
         assert_eq!(subsets(6, 3).len(), 20);
         assert_eq!(subsets(6, 6).len(), 1);
+    }
+
+    #[test]
+    fn margins_follow_the_best_own_and_other_scores() {
+        let reg = |score| Registration {
+            score,
+            shift_rows: 0,
+            shift_cols: 0,
+            overlap_cells: 1,
+        };
+        // Cases 0 and 2 are of the own place.
+        let offers = [(1, reg(5.0)), (0, reg(3.0)), (3, reg(4.0)), (2, reg(9.0))];
+        assert_eq!(
+            margins(&offers, |c| c % 2 == 0),
+            vec![None, Some(-2.0), Some(-2.0), Some(4.0)]
+        );
+        assert!(margins(&[], |_| true).is_empty());
     }
 
     #[test]

@@ -31,12 +31,24 @@ pub enum Measure {
     /// with. Recorded only in studies where some condition has a heading to estimate (compass
     /// error or a rotation search); elsewhere it is exactly 0 and the CSV has no rows of it.
     HeadingErrorDeg,
+    /// Coverage (studies with `protocol.coverage`): the distance from a test grid's position to
+    /// the nearest stored case of its own place, metres, averaged over the test grids whose
+    /// place has a stored case.
+    CoverageM,
+    /// Confusers (studies with `protocol.coverage`): the registration score of the best stored
+    /// case of the test grid's own place minus that of the best case of any other place (the
+    /// match score M; positive: recognised), averaged over the test grids with both.
+    Margin,
     /// Per-run accuracy averaged over the whole curve (1 … n_train stored cases): the normalised
     /// area under the learning curve. One row per condition, at the largest n_train.
     AccuracyArea,
     /// Accuracy after the last stored case of the test grids whose nearest stored case of their
     /// own place lies in distance bin `b` (see [`NEAREST_BIN_EDGES_M`]).
     AccuracyNearest(u8),
+    /// Mean area of the places of a dataset's runs, square metres (studies with
+    /// `protocol.coverage`): with the cases per place, the coverage density. One row per
+    /// condition and dataset, at the largest n_train; `n` is the number of places.
+    PlaceAreaM2,
     /// Unsupervised learning: number of places learned on the first tour.
     PlacesFound,
     /// Unsupervised learning: number of true places the first tour visited.
@@ -62,13 +74,15 @@ pub enum Measure {
 
 impl Measure {
     /// The measures of every training count of a learning curve, in CSV order.
-    pub const CURVE: [Measure; 6] = [
+    pub const CURVE: [Measure; 8] = [
         Measure::Accuracy,
         Measure::PositionErrorM,
         Measure::PositionErrorCorrectM,
         Measure::PositionErrorWrongM,
         Measure::PositionErrorTruePlaceM,
         Measure::HeadingErrorDeg,
+        Measure::CoverageM,
+        Measure::Margin,
     ];
 
     /// The measures of a study of `kind = "unsupervised"`, in CSV order.
@@ -92,6 +106,7 @@ impl Measure {
             .chain([Measure::AccuracyArea])
             .chain((0..NEAREST_BINS as u8).map(Measure::AccuracyNearest))
             .chain(Self::UNSUPERVISED)
+            .chain([Measure::PlaceAreaM2])
     }
 
     /// The name used in CSV and experiment files.
@@ -104,6 +119,9 @@ impl Measure {
             Measure::PositionErrorTruePlaceM => "position_error_true_place_m".into(),
             Measure::HeadingErrorDeg => "heading_error_deg".into(),
             Measure::AccuracyArea => "accuracy_area".into(),
+            Measure::CoverageM => "coverage_m".into(),
+            Measure::Margin => "margin".into(),
+            Measure::PlaceAreaM2 => "place_area_m2".into(),
             Measure::AccuracyNearest(b) => {
                 let (lo, hi) = nearest_bin(b as usize);
                 match hi {
@@ -165,6 +183,9 @@ impl Measure {
             Measure::PositionErrorTruePlaceM => "registered against the true place only".into(),
             Measure::HeadingErrorDeg => "heading error of correct recognitions".into(),
             Measure::AccuracyArea => "mean accuracy over the curve".into(),
+            Measure::CoverageM => "distance to the nearest same-place case".into(),
+            Measure::Margin => "score margin of the true place over the best other".into(),
+            Measure::PlaceAreaM2 => "mean area of a place".into(),
             Measure::AccuracyNearest(b) => match nearest_bin(b as usize) {
                 (lo, Some(hi)) => format!("nearest same-place case {lo}–{hi} m away"),
                 (lo, None) => format!("nearest same-place case ≥ {lo} m away"),

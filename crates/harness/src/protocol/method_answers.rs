@@ -177,6 +177,7 @@ impl MethodAnswers {
             answers,
             true_place,
             heading_error: Vec::new(),
+            margin: Vec::new(),
         }
     }
 

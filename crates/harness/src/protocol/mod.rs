@@ -3,6 +3,7 @@
 //! tidy rows of a study's CSV, statistics over datasets, and partition scores (purity, ARI).
 //! May import: `settings`, the base files, `files` and `simulate`.
 
+pub(crate) mod coverage;
 pub(crate) mod learning_curve;
 pub(crate) mod measure;
 pub(crate) mod method_answers;
@@ -11,6 +12,7 @@ pub(crate) mod rows;
 pub(crate) mod score_matrix;
 pub(crate) mod statistics;
 
+pub use coverage::{cases_per_m2, place_area_m2};
 pub use learning_curve::{
     Answer, HeadingLookup, LearningCurve, PointStats, RunAnswers, TestAnswers,
     angle_difference_deg, heading_error_deg, partition, recognition_trace, run_protocol,

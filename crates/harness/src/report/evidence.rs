@@ -282,6 +282,12 @@ fn dataset_crossovers(rows: &[CurveRow], n_train: usize, level: f64) -> Vec<Opti
         .collect()
 }
 
+/// Claim 5c's rule on any study that sweeps the number of places (places of fixed extent, say):
+/// the judgement [`rules::cases_per_place_constant`] gives its results.
+pub(crate) fn cases_per_place_judgement(results: &StudyResults) -> Judgement {
+    scaling(&entries(results))
+}
+
 /// Claim 5c: conditions by strategy positions and number of places per run; crossovers at 90%
 /// on each dataset's curve.
 fn scaling(entries: &[Entry]) -> Judgement {

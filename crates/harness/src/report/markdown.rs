@@ -374,6 +374,7 @@ pub fn report_text(outcomes: &[(Experiment, StudyOutcome)], scale: Scale) -> Str
         section(&mut md, sec, &checks, outcomes);
     }
     why_differ(&mut md, &checks, outcomes);
+    super::cases_needed::cases_needed_section(&mut md, outcomes);
     beyond(&mut md, outcomes);
     let _ = writeln!(md, "## Limitations\n");
     for l in LIMITATIONS {

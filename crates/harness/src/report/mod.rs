@@ -3,6 +3,7 @@
 //! short tables in `section_table`) and STUDIES.md (`studies`); the page's shape is checked by `shape`. May import: `study` and below
 //! (not `figures`).
 
+pub(crate) mod cases_needed;
 pub mod evidence;
 pub(crate) mod markdown;
 pub(crate) mod section_table;

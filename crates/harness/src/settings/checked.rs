@@ -289,6 +289,22 @@ impl Settings {
                 "0 < place_scale ≤ 1",
             ));
         }
+        if let Some(r) = p.place_radius_m {
+            if !(r.is_finite() && r > 0.0 && r <= 50.0) {
+                return Err(SettingsError::invalid(
+                    "protocol.place_radius_m",
+                    r,
+                    "0 < place_radius_m ≤ 50",
+                ));
+            }
+            if p.place_scale != 1.0 {
+                return Err(SettingsError::invalid(
+                    "protocol.place_radius_m",
+                    r,
+                    "unset when protocol.place_scale is not 1 (one way of shrinking places at a time)",
+                ));
+            }
+        }
         let per_dataset = p.place_count.unwrap_or(p.places.len());
         let places_in_pool = match p.subset_size {
             Some(k) => {

@@ -122,6 +122,28 @@ pub struct ProtocolSettings {
     /// Every place region scaled by this factor about its centroid before positions are drawn
     /// (1: the regions of the environment file; smaller: places of smaller extent).
     pub place_scale: f64,
+    /// When set, every place region is cut to the part within this radius (metres) of its
+    /// centre before positions are drawn: places of one fixed extent, whatever the size of the
+    /// room (the fixed-extent scaling studies). Not combined with `place_scale`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub place_radius_m: Option<f64>,
+    /// Record coverage and margin: per training count, the distance from each test grid to the
+    /// nearest stored case of its own place (`coverage_m`) and the score margin of its own place
+    /// over the best other (`margin`), and once per condition the mean area of the places
+    /// (`place_area_m2`). Off by default: those rows are only in the studies that ask.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub coverage: bool,
+}
+
+impl ProtocolSettings {
+    /// What shapes the place regions, exactly: `[place_scale, place_radius_m]` as `f64` bits
+    /// (the radius 0 when unset). Datasets and environments are cached by it.
+    pub fn place_shape_bits(&self) -> [u64; 2] {
+        [
+            self.place_scale.to_bits(),
+            self.place_radius_m.unwrap_or(0.0).to_bits(),
+        ]
+    }
 }
 
 impl Default for ProtocolSettings {
@@ -146,6 +168,8 @@ impl Default for ProtocolSettings {
             n_test: 3,
             subset_size: None,
             place_scale: 1.0,
+            place_radius_m: None,
+            coverage: false,
         }
     }
 }

@@ -37,8 +37,8 @@ pub struct DatasetKey {
     pub places: Vec<String>,
     /// Grids per place.
     pub grids_per_place: usize,
-    /// The scale of the place regions (`f64` bits).
-    pub place_scale_bits: u64,
+    /// What shapes the place regions (`ProtocolSettings::place_shape_bits`).
+    pub place_shape_bits: [u64; 2],
     /// The dataset's seed.
     pub seed: u64,
 }
@@ -61,7 +61,7 @@ impl DatasetKey {
             }),
             places: crate::simulate::dataset::dataset_places(settings.protocol(), seed),
             grids_per_place: settings.protocol().grids_per_place,
-            place_scale_bits: settings.protocol().place_scale.to_bits(),
+            place_shape_bits: settings.protocol().place_shape_bits(),
             seed,
         }
     }

@@ -9,10 +9,13 @@ use crate::files::atomic::write_atomic;
 use crate::progress::Progress;
 use crate::progress::Silent;
 use crate::protocol::learning_curve::{run_protocol_answers, run_protocol_with_heading};
+use crate::protocol::measure::Measure;
 use crate::protocol::method_answers::MethodAnswers;
 use crate::protocol::rows::{CurveRow, StudyTable, curve_rows, pooled_rows};
 use crate::protocol::score_matrix::ScoreMatrix;
+use crate::protocol::statistics::RunningStats;
 use crate::seeds::dataset_seed;
+use crate::settings::raw::ProtocolSettings;
 use crate::simulate::dataset::{Dataset, build_dataset_sharing};
 use crate::simulate::sensed_dataset::{SensedDataset, build_sensed_dataset_sharing};
 use crate::simulate::simulation_cache::SimulationCache;
@@ -40,8 +43,9 @@ pub struct RunOptions {
 /// conditions and studies that need the same ones share them.
 #[derive(Default)]
 pub struct StudyRunner {
-    /// Environments by identity (`EnvironmentSource::identity`) and place scale (`f64` bits).
-    environments: HashMap<(String, u64), Arc<Environment>>,
+    /// Environments by identity (`EnvironmentSource::identity`) and place shape
+    /// (`ProtocolSettings::place_shape_bits`).
+    environments: HashMap<(String, [u64; 2]), Arc<Environment>>,
     datasets: HashMap<DatasetKey, Arc<Dataset>>,
     /// The same datasets with each case's readings, for the baselines' methods.
     sensed: HashMap<DatasetKey, Arc<SensedDataset>>,
@@ -145,48 +149,53 @@ impl StudyRunner {
 
     /// Dataset `d`'s environment of a study, loaded (or generated) once.
     pub fn environment(&mut self, exp: &Experiment, d: usize) -> Result<Arc<Environment>> {
-        self.scaled_environment(exp, d, 1.0)
+        self.shaped_environment(exp, d, &ProtocolSettings::default())
     }
 
-    /// Dataset `d`'s environment with its place regions scaled by `place_scale`, built once.
-    fn scaled_environment(
+    /// Dataset `d`'s environment with its place regions shaped by the protocol (scaled by
+    /// `place_scale`, or cut to `place_radius_m` about their centres), built once.
+    fn shaped_environment(
         &mut self,
         exp: &Experiment,
         d: usize,
-        place_scale: f64,
+        protocol: &ProtocolSettings,
     ) -> Result<Arc<Environment>> {
-        let key = (
-            exp.environment.identity(exp.file.seed, d),
-            place_scale.to_bits(),
-        );
+        let shape = protocol.place_shape_bits();
+        let key = (exp.environment.identity(exp.file.seed, d), shape);
         if let Some(e) = self.environments.get(&key) {
             return Ok(e.clone());
         }
-        let env = if place_scale == 1.0 {
+        let env = if shape == ProtocolSettings::default().place_shape_bits() {
             Arc::new(exp.environment.load(exp.file.seed, d)?)
         } else {
-            Arc::new(self.environment(exp, d)?.with_places_scaled(place_scale))
+            let file = self.environment(exp, d)?;
+            Arc::new(match protocol.place_radius_m {
+                Some(r) => file
+                    .with_places_within(r)
+                    .map_err(|e| HarnessError::config(&exp.path, e.to_string()))?,
+                None => file.with_places_scaled(protocol.place_scale),
+            })
         };
         self.environments.insert(key, env.clone());
         Ok(env)
     }
 
     /// The environment dataset `d` of a condition is drawn in: the experiment's (dataset `d`'s
-    /// building, when generated), with the condition's place scale.
+    /// building, when generated), with the condition's place shape.
     pub fn condition_environment(
         &mut self,
         exp: &Experiment,
         c: &Condition,
         d: usize,
     ) -> Result<Arc<Environment>> {
-        self.scaled_environment(exp, d, c.settings.protocol().place_scale)
+        self.shaped_environment(exp, d, c.settings.protocol())
     }
 
     /// Checks, before any work, that the robot fits somewhere in every place of every condition
     /// (a place filled by furniture, or too narrow for the robot's disc, would otherwise be found
     /// only when its first grid is simulated).
     pub fn check_places(&mut self, exp: &Experiment) -> Result<()> {
-        let mut checked: Vec<(String, String, u64, u64)> = Vec::new();
+        let mut checked: Vec<(String, String, u64, [u64; 2])> = Vec::new();
         // A shared environment is checked once; generated buildings, each dataset's.
         let datasets = |c: &Condition| match exp.environment.is_shared() {
             true => 1,
@@ -199,13 +208,17 @@ impl StudyRunner {
         {
             let env = self.condition_environment(exp, c, d)?;
             let robot = *c.settings.robot();
-            let scale = c.settings.protocol().place_scale;
-            for name in &c.settings.protocol().places {
+            let protocol = c.settings.protocol();
+            let (shape_key, shape_value) = match protocol.place_radius_m {
+                Some(r) => ("protocol.place_radius_m", r),
+                None => ("protocol.place_scale", protocol.place_scale),
+            };
+            for name in &protocol.places {
                 let key = (
                     exp.environment.identity(exp.file.seed, d),
                     name.clone(),
                     robot.radius_m.to_bits(),
-                    scale.to_bits(),
+                    protocol.place_shape_bits(),
                 );
                 if checked.contains(&key) {
                     continue;
@@ -217,7 +230,7 @@ impl StudyRunner {
                     HarnessError::config(
                         &exp.path,
                         format!(
-                            "{e} (robot radius {} m, protocol.place_scale = {scale}); enlarge the place, raise protocol.place_scale or move the furniture",
+                            "{e} (robot radius {} m, {shape_key} = {shape_value}); enlarge the place, raise {shape_key} or move the furniture",
                             robot.radius_m
                         ),
                     )
@@ -481,7 +494,12 @@ impl StudyRunner {
             exp.records_heading()
                 .then_some(&heading as &(dyn Fn(usize, usize) -> f64 + Sync)),
         );
-        Ok(curve_rows(&curve, d))
+        let mut rows = curve_rows(&curve, d);
+        if c.settings.protocol().coverage {
+            let env = self.condition_environment(exp, c, d)?;
+            rows.push(place_area_row(&env, &dataset, d, curve.points.len())?);
+        }
+        Ok(rows)
     }
 
     /// Runs every condition of a study. Finished conditions are written to
@@ -555,4 +573,26 @@ impl StudyRunner {
             resumed,
         }))
     }
+}
+
+/// The [`Measure::PlaceAreaM2`] row of dataset `d`: the mean area of its places' regions (as the
+/// protocol shapes them), `n` the number of places.
+fn place_area_row(
+    env: &Environment,
+    dataset: &Dataset,
+    d: usize,
+    n_train: usize,
+) -> Result<CurveRow> {
+    let mut areas = RunningStats::default();
+    for name in &dataset.places {
+        areas.push(env.place(name)?.region.signed_area().abs());
+    }
+    Ok(CurveRow {
+        dataset: Some(d),
+        n_train,
+        measure: Measure::PlaceAreaM2,
+        n: areas.count(),
+        mean: areas.mean(),
+        ci95: areas.ci95(),
+    })
 }

@@ -1,0 +1,163 @@
+//! The report's section "What sets the cases a place needs": for every study that records
+//! coverage (`protocol.coverage`), per number of places the area of a place, the cases per place
+//! and per m² to 90%, how close the nearest same-place case lies, how accurate the test grids
+//! with a close case are, and the score margin; then what the numbers decide — area or
+//! look-alikes — with claim 5c's rule applied to places of fixed extent.
+
+use crate::claims::rules::pct;
+use crate::experiment::file::{Condition, Experiment};
+use crate::protocol::measure::Measure;
+use crate::protocol::rows::{CurveRow, cases_to, curve, dataset_values};
+use crate::protocol::{PairedDifference, cases_per_m2, place_area_m2};
+use crate::report::evidence::cases_per_place_judgement;
+use crate::study::results::{StudyOutcome, StudyResults};
+use std::fmt::Write;
+
+/// The level the section's crossovers are taken at.
+const LEVEL: f64 = 0.9;
+
+/// A study's conditions that record coverage, one-position grids where the study has them, by
+/// increasing number of places.
+fn coverage_conditions(results: &StudyResults) -> Vec<(&Condition, &[CurveRow])> {
+    let recorded: Vec<(&Condition, &[CurveRow])> = results
+        .conditions
+        .iter()
+        .filter(|(_, rows)| place_area_m2(rows).is_some())
+        .map(|(c, rows)| (c, rows.as_slice()))
+        .collect();
+    let one = recorded
+        .iter()
+        .any(|(c, _)| c.settings.strategy().positions == 1);
+    let mut chosen: Vec<(&Condition, &[CurveRow])> = recorded
+        .into_iter()
+        .filter(|(c, _)| !one || c.settings.strategy().positions == 1)
+        .collect();
+    chosen.sort_by_key(|(c, _)| c.settings.protocol().places_per_run());
+    chosen
+}
+
+/// The pooled value of `measure` after the condition's last case.
+fn last(c: &Condition, rows: &[CurveRow], measure: Measure) -> Option<f64> {
+    let n = c.settings.protocol().n_train;
+    rows.iter()
+        .find(|r| r.dataset.is_none() && r.measure == measure && r.n_train == n)
+        .map(|r| r.mean)
+}
+
+/// Per-dataset accuracy of the test grids whose nearest same-place case lies within 0.5 m,
+/// after the last case.
+fn close_accuracy(c: &Condition, rows: &[CurveRow]) -> Vec<(usize, f64)> {
+    dataset_values(
+        rows,
+        Measure::AccuracyNearest(0),
+        c.settings.protocol().n_train,
+    )
+}
+
+/// `x` to `digits` decimals, or "—".
+fn number(x: Option<f64>, digits: usize) -> String {
+    x.map_or("—".into(), |x| format!("{x:.digits$}"))
+}
+
+/// One table row per number of places of one study.
+fn table_rows(exp: &Experiment, results: &StudyResults) -> Vec<String> {
+    coverage_conditions(results)
+        .into_iter()
+        .map(|(c, rows)| {
+            let k = c.settings.protocol().places_per_run();
+            let cases = cases_to(&curve(rows, Measure::Accuracy), LEVEL);
+            format!(
+                "| {} | {k} | {} | {} | {} | {} | {} | {} |",
+                exp.file.title,
+                number(place_area_m2(rows), 1),
+                cases.map_or("not reached".into(), |n| format!("{:.1}", n / k as f64)),
+                number(cases.and_then(|n| cases_per_m2(rows, n, k)), 2),
+                number(last(c, rows, Measure::CoverageM), 2),
+                last(c, rows, Measure::AccuracyNearest(0)).map_or("—".into(), pct),
+                number(last(c, rows, Measure::Margin), 0),
+            )
+        })
+        .collect()
+}
+
+/// Whether test grids with a same-place case within 0.5 m lose accuracy as places are added:
+/// the fewest against the most places, paired by dataset.
+fn close_case_line(exp: &Experiment, results: &StudyResults) -> Option<String> {
+    let conditions = coverage_conditions(results);
+    let (few, many) = (conditions.first()?, conditions.last()?);
+    let (kf, km) = (
+        few.0.settings.protocol().places_per_run(),
+        many.0.settings.protocol().places_per_run(),
+    );
+    if kf == km {
+        return None;
+    }
+    let (a, b) = (close_accuracy(few.0, few.1), close_accuracy(many.0, many.1));
+    let paired: Vec<(f64, f64)> = a
+        .iter()
+        .filter_map(|(d, x)| b.iter().find(|(e, _)| e == d).map(|(_, y)| (*x, *y)))
+        .collect();
+    let (x, y): (Vec<f64>, Vec<f64>) = paired.into_iter().unzip();
+    let diff = PairedDifference::of(&x, &y);
+    Some(format!(
+        "*{}*: with the nearest same-place case within 0.5 m, accuracy is {} at {kf} places and {} at {km}: {:+.1} ± {:.1} points ({kf} − {km}), higher in {} of {} datasets",
+        exp.file.title,
+        last(few.0, few.1, Measure::AccuracyNearest(0)).map_or("—".into(), pct),
+        last(many.0, many.1, Measure::AccuracyNearest(0)).map_or("—".into(), pct),
+        100.0 * diff.estimate.mean,
+        100.0 * diff.estimate.ci95,
+        diff.positive,
+        diff.estimate.n,
+    ))
+}
+
+/// The section, or nothing when no study records coverage.
+pub(crate) fn cases_needed_section(md: &mut String, outcomes: &[(Experiment, StudyOutcome)]) {
+    let studies: Vec<&(Experiment, StudyOutcome)> = outcomes
+        .iter()
+        .filter(|(_, o)| !coverage_conditions(&o.results).is_empty())
+        .collect();
+    if studies.is_empty() {
+        return;
+    }
+    let _ = writeln!(md, "## What sets the cases a place needs\n");
+    let _ = writeln!(
+        md,
+        "The paper predicts a fixed number of cases per place and leaves open three factors: grid resolution, the distinctiveness of places and their complexity. The table has one row per number of places, one-position grids where a study has both, after the last case (8 cases per place); cases to {} on the pooled curve; the nearest same-place case is the mean distance from a test grid to the closest stored case of its own place; the margin is the best own-place score minus the best other-place score.\n",
+        pct(LEVEL)
+    );
+    let _ = writeln!(
+        md,
+        "| world | places | area of a place (m²) | cases per place to {0} | cases per m² to {0} | nearest same-place case (m) | accuracy, same-place case within 0.5 m | margin |\n|---|---|---|---|---|---|---|---|",
+        pct(LEVEL)
+    );
+    for (exp, o) in &studies {
+        for row in table_rows(exp, &o.results) {
+            let _ = writeln!(md, "{row}");
+        }
+    }
+    md.push('\n');
+    for (exp, o) in &studies {
+        let fixed = o
+            .results
+            .conditions
+            .iter()
+            .any(|(c, _)| c.settings.protocol().place_radius_m.is_some());
+        if fixed {
+            let j = cases_per_place_judgement(&o.results);
+            let _ = writeln!(
+                md,
+                "- **Area held fixed** (*{}*): the prediction (claim 5c's rule) is {} with places of one extent: {}",
+                exp.file.title,
+                j.verdict.words(),
+                j.evidence
+            );
+        }
+    }
+    for (exp, o) in &studies {
+        if let Some(line) = close_case_line(exp, &o.results) {
+            let _ = writeln!(md, "- **Look-alikes at fixed coverage**: {line}.");
+        }
+    }
+    md.push('\n');
+}
