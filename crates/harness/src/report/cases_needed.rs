@@ -4,6 +4,7 @@
 //! with a close case are, and the score margin; then what the numbers decide — area or
 //! look-alikes — with claim 5c's rule applied to places of fixed extent.
 
+use crate::claims::Verdict;
 use crate::claims::rules::pct;
 use crate::experiment::file::{Condition, Experiment};
 use crate::protocol::measure::Measure;
@@ -34,6 +35,11 @@ fn coverage_conditions(results: &StudyResults) -> Vec<(&Condition, &[CurveRow])>
         .collect();
     chosen.sort_by_key(|(c, _)| c.settings.protocol().places_per_run());
     chosen
+}
+
+/// Whether a study records coverage, so that the section has a row of it.
+pub(crate) fn records_coverage(results: &StudyResults) -> bool {
+    !coverage_conditions(results).is_empty()
 }
 
 /// The pooled value of `measure` after the condition's last case.
@@ -82,7 +88,7 @@ fn table_rows(exp: &Experiment, results: &StudyResults) -> Vec<String> {
 
 /// Whether test grids with a same-place case within 0.5 m lose accuracy as places are added:
 /// the fewest against the most places, paired by dataset.
-fn close_case_line(exp: &Experiment, results: &StudyResults) -> Option<String> {
+fn close_case_line(exp: &Experiment, results: &StudyResults) -> Option<(String, PairedDifference)> {
     let conditions = coverage_conditions(results);
     let (few, many) = (conditions.first()?, conditions.last()?);
     let (kf, km) = (
@@ -99,7 +105,7 @@ fn close_case_line(exp: &Experiment, results: &StudyResults) -> Option<String> {
         .collect();
     let (x, y): (Vec<f64>, Vec<f64>) = paired.into_iter().unzip();
     let diff = PairedDifference::of(&x, &y);
-    Some(format!(
+    let line = format!(
         "*{}*: with the nearest same-place case within 0.5 m, accuracy is {} at {kf} places and {} at {km}: {:+.1} ± {:.1} points ({kf} − {km}), higher in {} of {} datasets",
         exp.file.title,
         last(few.0, few.1, Measure::AccuracyNearest(0)).map_or("—".into(), pct),
@@ -108,14 +114,33 @@ fn close_case_line(exp: &Experiment, results: &StudyResults) -> Option<String> {
         100.0 * diff.estimate.ci95,
         diff.positive,
         diff.estimate.n,
-    ))
+    );
+    Some((line, diff))
+}
+
+/// What the section's numbers decide between "a place needs cases in proportion to its area"
+/// and "more places bring look-alikes": the area hypothesis alone is rejected when, with the
+/// extent held fixed, claim 5c's rule still fails (`fixed`), and test grids with a same-place
+/// case within 0.5 m still lose accuracy as places are added (`close`, few − many, clearly
+/// positive in every study).
+pub(crate) fn decision(fixed: &[Verdict], close: &[PairedDifference]) -> String {
+    if fixed.is_empty() || close.is_empty() {
+        return "undecided: no study holds the extent of a place fixed and records coverage".into();
+    }
+    let fixed_fails = fixed.iter().all(|v| *v == Verdict::NotReproduced);
+    let close_falls = close.iter().all(PairedDifference::clearly_positive);
+    match (fixed_fails, close_falls) {
+        (true, true) => "area alone is rejected. With every place the same 1 m disc, and the nearest same-place case as close at every number of places, the cases a place needs still grow with the number of places, and even test grids with a same-place case within 0.5 m are recognised less often among more places. What grows with k is the number of look-alikes a test grid can be confused with, not the area to cover.".into(),
+        (false, false) => "the area hypothesis holds: with places of one extent the cases per place stay within the rule's band and close test grids keep their accuracy as places are added.".into(),
+        _ => "mixed: holding the extent fixed and holding the distance to the nearest case fixed disagree (see the lines above); neither hypothesis is decided.".into(),
+    }
 }
 
 /// The section, or nothing when no study records coverage.
 pub(crate) fn cases_needed_section(md: &mut String, outcomes: &[(Experiment, StudyOutcome)]) {
     let studies: Vec<&(Experiment, StudyOutcome)> = outcomes
         .iter()
-        .filter(|(_, o)| !coverage_conditions(&o.results).is_empty())
+        .filter(|(_, o)| records_coverage(&o.results))
         .collect();
     if studies.is_empty() {
         return;
@@ -132,11 +157,17 @@ pub(crate) fn cases_needed_section(md: &mut String, outcomes: &[(Experiment, Stu
         pct(LEVEL)
     );
     for (exp, o) in &studies {
-        for row in table_rows(exp, &o.results) {
+        for (i, row) in table_rows(exp, &o.results).into_iter().enumerate() {
+            let row = match i {
+                0 => row,
+                _ => row.replacen(&exp.file.title, "″", 1),
+            };
             let _ = writeln!(md, "{row}");
         }
     }
     md.push('\n');
+    let mut fixed_verdicts = Vec::new();
+    let mut close_differences = Vec::new();
     for (exp, o) in &studies {
         let fixed = o
             .results
@@ -145,6 +176,7 @@ pub(crate) fn cases_needed_section(md: &mut String, outcomes: &[(Experiment, Stu
             .any(|(c, _)| c.settings.protocol().place_radius_m.is_some());
         if fixed {
             let j = cases_per_place_judgement(&o.results);
+            fixed_verdicts.push(j.verdict);
             let _ = writeln!(
                 md,
                 "- **Area held fixed** (*{}*): the prediction (claim 5c's rule) is {} with places of one extent: {}",
@@ -155,9 +187,35 @@ pub(crate) fn cases_needed_section(md: &mut String, outcomes: &[(Experiment, Stu
         }
     }
     for (exp, o) in &studies {
-        if let Some(line) = close_case_line(exp, &o.results) {
+        if let Some((line, diff)) = close_case_line(exp, &o.results) {
+            close_differences.push(diff);
             let _ = writeln!(md, "- **Look-alikes at fixed coverage**: {line}.");
         }
     }
-    md.push('\n');
+    let _ = writeln!(
+        md,
+        "- **What the numbers decide**: {}\n",
+        decision(&fixed_verdicts, &close_differences)
+    );
+    let _ = writeln!(
+        md,
+        "Not yet measured here: the distinctiveness of a place from its grids alone, and a model that predicts a new world's curves; grid resolution is in *Beyond the paper*.\n"
+    );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_decision_follows_both_tests() {
+        let clear = PairedDifference::of(&[0.99, 1.0, 0.98], &[0.9, 0.92, 0.91]);
+        let none = PairedDifference::of(&[0.9, 0.95, 0.91], &[0.91, 0.93, 0.92]);
+        let not = Verdict::NotReproduced;
+        assert!(decision(&[not], &[clear]).starts_with("area alone is rejected"));
+        assert!(decision(&[Verdict::Reproduced], &[none]).starts_with("the area hypothesis holds"));
+        assert!(decision(&[not], &[none]).starts_with("mixed"));
+        assert!(decision(&[not, Verdict::Partly], &[clear]).starts_with("mixed"));
+        assert!(decision(&[], &[clear]).starts_with("undecided"));
+    }
 }

@@ -172,13 +172,22 @@ fn section(
             md.push('\n');
         }
     }
+    let cases_needed = outcomes
+        .iter()
+        .any(|(_, o)| super::cases_needed::records_coverage(&o.results));
     for c in checks
         .iter()
         .filter(|c| c.claim.section() == sec && c.claim.untestable().is_none())
     {
+        let see = match c.claim {
+            Claim::CrossoverLinear | Claim::CasesPerPlaceConstant if cases_needed => {
+                " Why the cases per place grow: *What sets the cases a place needs*."
+            }
+            _ => "",
+        };
         let _ = writeln!(
             md,
-            "- **{}** {}: {}",
+            "- **{}** {}: {}{see}",
             c.claim.id(),
             c.judgement.verdict.words(),
             c.judgement.evidence
