@@ -47,6 +47,10 @@ pub enum FigureKind {
     /// Accuracy (or `measure`) against the coverage density, training cases per place per m²
     /// of place, one line per series (studies with `protocol.coverage`).
     ByDensity,
+    /// Every grid of every dataset recognised by leave-one-out against the others, for the one
+    /// condition its `filter` picks: a confusion matrix of places with each place's accuracy and
+    /// separation (`<file>.csv` beside the figure).
+    Confusion,
     /// An unsupervised study's learned map of dataset 0 (without expectations) over the floor
     /// plan, for the one condition its `filter` picks.
     LearnedMap,
@@ -61,6 +65,7 @@ impl FigureKind {
             FigureKind::Sweep => "sweep",
             FigureKind::ByDistance => "by-distance",
             FigureKind::ByDensity => "by-density",
+            FigureKind::Confusion => "confusion",
             FigureKind::LearnedMap => "learned-map",
         }
     }

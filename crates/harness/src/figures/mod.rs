@@ -12,6 +12,7 @@
 //! May import: `study` and below.
 
 pub(crate) mod canvas;
+pub(crate) mod confusion;
 pub(crate) mod crossover;
 pub(crate) mod csv_plot;
 pub(crate) mod curves;
@@ -34,4 +35,6 @@ pub use grids::{draw_example_grids, render_grid_png};
 pub use learned_map::render_learned_map;
 pub use map_layout::{LayoutEdge, LayoutNode, MapLayout, map_layout};
 pub use room_overlay::{OverlayLabel, render_room_overlay};
-pub use study_figures::{draw_learned_maps, draw_office_and_grids, draw_study_figures};
+pub use study_figures::{
+    draw_confusions, draw_learned_maps, draw_office_and_grids, draw_study_figures,
+};

@@ -86,8 +86,9 @@ pub fn draw_study_figures(exp: &Experiment, results: &StudyResults, out_dir: &Pa
                 write_figure(&plot, &png)?;
                 write_figure(&plot, &svg)?;
             }
-            // Drawn by `draw_learned_maps`: it needs the study's tours, not only its rows.
-            FigureKind::LearnedMap => {}
+            // Drawn by `draw_learned_maps` and `draw_confusions`: they need the study's tours or
+            // score matrices, not only its rows.
+            FigureKind::LearnedMap | FigureKind::Confusion => {}
         }
     }
     Ok(())
@@ -119,6 +120,35 @@ pub fn draw_learned_maps(runner: &mut StudyRunner, exp: &Experiment, out_dir: &P
         for ext in ["png", "svg"] {
             let path = out_dir.join(format!("{}.{ext}", spec.file));
             render_learned_map(&env, &layout, &spec.title, &path)?;
+        }
+    }
+    Ok(())
+}
+
+/// Draws the confusion figures a study's file asks for into `out_dir`: for the condition the
+/// figure's filter picks, every grid of every dataset recognised by leave-one-out against the
+/// others of its dataset, pooled by place name: `<file>.png`, `<file>.svg` and `<file>.csv`
+/// (the counts and each place's leave-one-out accuracy and separation).
+pub fn draw_confusions(runner: &mut StudyRunner, exp: &Experiment, out_dir: &Path) -> Result<()> {
+    for spec in exp
+        .file
+        .figures
+        .iter()
+        .filter(|f| f.kind == FigureKind::Confusion)
+    {
+        let Some(c) = exp.conditions.iter().find(|c| c.matches(&spec.filter)) else {
+            continue;
+        };
+        let mut confusion = crate::protocol::Confusion::default();
+        for d in 0..c.settings.protocol().datasets {
+            let (dataset, matrix) = runner.matrix(exp, c, d, &Silent)?;
+            confusion.add_dataset(&dataset, &matrix);
+        }
+        let csv = out_dir.join(format!("{}.csv", spec.file));
+        write_atomic(&csv, confusion.to_csv().as_bytes())?;
+        for ext in ["png", "svg"] {
+            let path = out_dir.join(format!("{}.{ext}", spec.file));
+            super::confusion::render_confusion(&confusion, &spec.title, &path)?;
         }
     }
     Ok(())

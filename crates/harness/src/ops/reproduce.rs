@@ -39,6 +39,7 @@ pub fn run_experiment(
     if let Some(o) = &outcome {
         crate::figures::draw_study_figures(exp, &o.results, out_dir)?;
         crate::figures::draw_learned_maps(runner, exp, out_dir)?;
+        crate::figures::draw_confusions(runner, exp, out_dir)?;
     }
     Ok(outcome)
 }
@@ -58,7 +59,9 @@ pub fn merge_experiment(
         results.to_csv().as_bytes(),
     )?;
     crate::figures::draw_study_figures(exp, &results, out_dir)?;
-    crate::figures::draw_learned_maps(&mut StudyRunner::new(), exp, out_dir)?;
+    let mut runner = StudyRunner::new();
+    crate::figures::draw_learned_maps(&mut runner, exp, out_dir)?;
+    crate::figures::draw_confusions(&mut runner, exp, out_dir)?;
     Ok((results, count))
 }
 

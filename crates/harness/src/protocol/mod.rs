@@ -3,6 +3,7 @@
 //! tidy rows of a study's CSV, statistics over datasets, and partition scores (purity, ARI).
 //! May import: `settings`, the base files, `files` and `simulate`.
 
+pub(crate) mod confusion;
 pub(crate) mod coverage;
 pub(crate) mod learning_curve;
 pub(crate) mod measure;
@@ -12,6 +13,7 @@ pub(crate) mod rows;
 pub(crate) mod score_matrix;
 pub(crate) mod statistics;
 
+pub use confusion::Confusion;
 pub use coverage::{cases_per_m2, place_area_m2};
 pub use learning_curve::{
     Answer, HeadingLookup, LearningCurve, PointStats, RunAnswers, TestAnswers,

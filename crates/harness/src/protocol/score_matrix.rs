@@ -126,6 +126,22 @@ impl ScoreMatrix {
         })
     }
 
+    /// The matrix of `registration(test, stored)` for every ordered pair of `n` grids, without
+    /// rotations (unit tests of what reads a matrix).
+    #[cfg(test)]
+    pub(crate) fn from_fn(n: usize, registration: impl Fn(usize, usize) -> Registration) -> Self {
+        Self {
+            n,
+            cells: (0..n * n)
+                .map(|i| match (i / n, i % n) {
+                    (t, s) if t == s => DIAGONAL,
+                    (t, s) => registration(t, s),
+                })
+                .collect(),
+            headings: None,
+        }
+    }
+
     /// Number of grids.
     pub fn len(&self) -> usize {
         self.n
