@@ -42,6 +42,14 @@ pub(crate) fn records_coverage(results: &StudyResults) -> bool {
     !coverage_conditions(results).is_empty()
 }
 
+/// Whether a study's places have one fixed extent (`protocol.place_radius_m`).
+fn has_fixed_extent(results: &StudyResults) -> bool {
+    results
+        .conditions
+        .iter()
+        .any(|(c, _)| c.settings.protocol().place_radius_m.is_some())
+}
+
 /// The pooled value of `measure` after the condition's last case.
 fn last(c: &Condition, rows: &[CurveRow], measure: Measure) -> Option<f64> {
     let n = c.settings.protocol().n_train;
@@ -118,6 +126,50 @@ fn close_case_line(exp: &Experiment, results: &StudyResults) -> Option<(String, 
     Some((line, diff))
 }
 
+/// Whether two studies draw their datasets in the same worlds (the same file, or the same
+/// generated buildings).
+fn same_worlds(a: &Experiment, b: &Experiment) -> bool {
+    a.environment.identity(a.file.seed, 0) == b.environment.identity(b.file.seed, 0)
+}
+
+/// At the fewest places, accuracy with room-sized places against 1 m discs in the same worlds,
+/// paired by dataset: how much of the ceiling at small k the extent of a place explains.
+fn extent_line(
+    rooms: (&Experiment, &StudyResults),
+    discs: (&Experiment, &StudyResults),
+) -> Option<String> {
+    let (r, d) = (coverage_conditions(rooms.1), coverage_conditions(discs.1));
+    let (few_r, few_d) = (r.first()?, d.first()?);
+    let k = few_r.0.settings.protocol().places_per_run();
+    if few_d.0.settings.protocol().places_per_run() != k {
+        return None;
+    }
+    let at_last = |(c, rows): &(&Condition, &[CurveRow])| {
+        dataset_values(rows, Measure::Accuracy, c.settings.protocol().n_train)
+    };
+    let (a, b) = (at_last(few_d), at_last(few_r));
+    if a.len() != b.len() || a.iter().zip(&b).any(|(x, y)| x.0 != y.0) {
+        return None;
+    }
+    let x: Vec<f64> = a.iter().map(|v| v.1).collect();
+    let y: Vec<f64> = b.iter().map(|v| v.1).collect();
+    let diff = PairedDifference::of(&x, &y);
+    Some(format!(
+        "*{}* at {k} places: places of {} m² (nearest same-place case {} m away) reach {} after the last case; cut to 1 m discs ({} m², {} m) in the same worlds, {}: {:+.1} ± {:.1} points, higher in {} of {} datasets",
+        rooms.0.file.title,
+        number(place_area_m2(few_r.1), 1),
+        number(last(few_r.0, few_r.1, Measure::CoverageM), 2),
+        last(few_r.0, few_r.1, Measure::Accuracy).map_or("—".into(), pct),
+        number(place_area_m2(few_d.1), 1),
+        number(last(few_d.0, few_d.1, Measure::CoverageM), 2),
+        last(few_d.0, few_d.1, Measure::Accuracy).map_or("—".into(), pct),
+        100.0 * diff.estimate.mean,
+        100.0 * diff.estimate.ci95,
+        diff.positive,
+        diff.estimate.n,
+    ))
+}
+
 /// What the section's numbers decide between "a place needs cases in proportion to its area"
 /// and "more places bring look-alikes": the area hypothesis alone is rejected when, with the
 /// extent held fixed, claim 5c's rule still fails (`fixed`), and test grids with a same-place
@@ -169,12 +221,7 @@ pub(crate) fn cases_needed_section(md: &mut String, outcomes: &[(Experiment, Stu
     let mut fixed_verdicts = Vec::new();
     let mut close_differences = Vec::new();
     for (exp, o) in &studies {
-        let fixed = o
-            .results
-            .conditions
-            .iter()
-            .any(|(c, _)| c.settings.protocol().place_radius_m.is_some());
-        if fixed {
+        if has_fixed_extent(&o.results) {
             let j = cases_per_place_judgement(&o.results);
             fixed_verdicts.push(j.verdict);
             let _ = writeln!(
@@ -190,6 +237,16 @@ pub(crate) fn cases_needed_section(md: &mut String, outcomes: &[(Experiment, Stu
         if let Some((line, diff)) = close_case_line(exp, &o.results) {
             close_differences.push(diff);
             let _ = writeln!(md, "- **Look-alikes at fixed coverage**: {line}.");
+        }
+    }
+    for (discs, od) in studies.iter().filter(|(_, o)| has_fixed_extent(&o.results)) {
+        for (rooms, or) in studies
+            .iter()
+            .filter(|(e, o)| !has_fixed_extent(&o.results) && same_worlds(e, discs))
+        {
+            if let Some(line) = extent_line((rooms, &or.results), (discs, &od.results)) {
+                let _ = writeln!(md, "- **Area at the fewest places**: {line}.");
+            }
         }
     }
     let _ = writeln!(
