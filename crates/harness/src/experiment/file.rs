@@ -202,6 +202,10 @@ pub struct ExperimentFile {
     /// condition when empty.
     #[serde(default)]
     pub baseline: toml::Table,
+    /// A study that tests the report's model of the cases a place needs where it was not
+    /// fitted: its results never fit the model, they are only compared with its predictions.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub predicts: bool,
     /// The comparisons the report cites for this study (under the claims it explains).
     #[serde(default)]
     pub contrasts: Vec<ContrastSpec>,

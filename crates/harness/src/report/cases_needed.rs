@@ -10,32 +10,13 @@ use crate::experiment::file::{Condition, Experiment};
 use crate::protocol::measure::Measure;
 use crate::protocol::rows::{CurveRow, cases_to, curve, dataset_values};
 use crate::protocol::{PairedDifference, cases_per_m2, place_area_m2};
+use crate::report::coverage_model::{coverage_conditions, fit_on, prediction_rows};
 use crate::report::evidence::cases_per_place_judgement;
 use crate::study::results::{StudyOutcome, StudyResults};
 use std::fmt::Write;
 
 /// The level the section's crossovers are taken at.
 const LEVEL: f64 = 0.9;
-
-/// A study's conditions that record coverage, one-position grids where the study has them, by
-/// increasing number of places.
-fn coverage_conditions(results: &StudyResults) -> Vec<(&Condition, &[CurveRow])> {
-    let recorded: Vec<(&Condition, &[CurveRow])> = results
-        .conditions
-        .iter()
-        .filter(|(_, rows)| place_area_m2(rows).is_some())
-        .map(|(c, rows)| (c, rows.as_slice()))
-        .collect();
-    let one = recorded
-        .iter()
-        .any(|(c, _)| c.settings.strategy().positions == 1);
-    let mut chosen: Vec<(&Condition, &[CurveRow])> = recorded
-        .into_iter()
-        .filter(|(c, _)| !one || c.settings.strategy().positions == 1)
-        .collect();
-    chosen.sort_by_key(|(c, _)| c.settings.protocol().places_per_run());
-    chosen
-}
 
 /// Whether a study records coverage, so that the section has a row of it.
 pub(crate) fn records_coverage(results: &StudyResults) -> bool {
@@ -73,11 +54,16 @@ fn number(x: Option<f64>, digits: usize) -> String {
     x.map_or("—".into(), |x| format!("{x:.digits$}"))
 }
 
-/// One table row per number of places of one study.
+/// Table rows of one study: its fewest, middle and most places.
 fn table_rows(exp: &Experiment, results: &StudyResults) -> Vec<String> {
-    coverage_conditions(results)
+    let conditions = coverage_conditions(results);
+    // The fewest, the middle and the most places: the page stays short; STUDIES.md has all.
+    let shown = [0, conditions.len() / 2, conditions.len().saturating_sub(1)];
+    conditions
         .into_iter()
-        .map(|(c, rows)| {
+        .enumerate()
+        .filter(|(i, _)| shown.contains(i))
+        .map(|(_, (c, rows))| {
             let k = c.settings.protocol().places_per_run();
             let cases = cases_to(&curve(rows, Measure::Accuracy), LEVEL);
             format!(
@@ -192,7 +178,7 @@ pub(crate) fn decision(fixed: &[Verdict], close: &[PairedDifference]) -> String 
 pub(crate) fn cases_needed_section(md: &mut String, outcomes: &[(Experiment, StudyOutcome)]) {
     let studies: Vec<&(Experiment, StudyOutcome)> = outcomes
         .iter()
-        .filter(|(_, o)| records_coverage(&o.results))
+        .filter(|(e, o)| !e.file.predicts && records_coverage(&o.results))
         .collect();
     if studies.is_empty() {
         return;
@@ -200,7 +186,7 @@ pub(crate) fn cases_needed_section(md: &mut String, outcomes: &[(Experiment, Stu
     let _ = writeln!(md, "## What sets the cases a place needs\n");
     let _ = writeln!(
         md,
-        "The paper predicts a fixed number of cases per place and leaves open three factors: grid resolution, the distinctiveness of places and their complexity. The table has one row per number of places, one-position grids where a study has both, after the last case (8 cases per place); cases to {} on the pooled curve; the nearest same-place case is the mean distance from a test grid to the closest stored case of its own place; the margin is the best own-place score minus the best other-place score.\n",
+        "The paper predicts a fixed number of cases per place and leaves open three factors: grid resolution, the distinctiveness of places and their complexity. The table has rows for the fewest, the middle and the most places of each study, one-position grids where a study has both, after the last case (8 cases per place); cases to {} on the pooled curve; the nearest same-place case is the mean distance from a test grid to the closest stored case of its own place; the margin is the best own-place score minus the best other-place score.\n",
         pct(LEVEL)
     );
     let _ = writeln!(
@@ -254,9 +240,27 @@ pub(crate) fn cases_needed_section(md: &mut String, outcomes: &[(Experiment, Stu
         "- **What the numbers decide**: {}\n",
         decision(&fixed_verdicts, &close_differences)
     );
+    if let Some((model, n)) = fit_on(outcomes) {
+        let [b0, b1, b2] = model.0;
+        let _ = writeln!(
+            md,
+            "**A model that predicts.** Fitted on {n} points (every condition and number of cases of the studies above): accuracy = 1/k + (1 − 1/k) · σ({b0:.2} {b1:+.2} · ln(cases per m²) {b2:+.2} · log₂ k). Tested on worlds it was not fitted on, before it saw them:\n"
+        );
+        let rows = prediction_rows(&model, outcomes);
+        if !rows.is_empty() {
+            let _ = writeln!(
+                md,
+                "| world (not fitted) | places | cases per m² after the last case | measured | predicted | mean error over the curve (points) |\n|---|---|---|---|---|---|"
+            );
+            for row in rows {
+                let _ = writeln!(md, "{row}");
+            }
+            md.push('\n');
+        }
+    }
     let _ = writeln!(
         md,
-        "Not yet measured here: the distinctiveness of a place from its grids alone, and a model that predicts a new world's curves; grid resolution is in *Beyond the paper*.\n"
+        "The model leaves out how distinct places are (the confusion matrices and separations beside Figure 3 measure it, not yet per world); grid resolution is in *Beyond the paper*.\n"
     );
 }
 

@@ -4,6 +4,7 @@
 //! (not `figures`).
 
 pub(crate) mod cases_needed;
+pub(crate) mod coverage_model;
 pub mod evidence;
 pub(crate) mod markdown;
 pub(crate) mod section_table;
