@@ -10,6 +10,8 @@
 //! Furniture, all against walls away from the door or in the room's middle: a desk on the back
 //! wall (85 % of rooms), a shelf on a side wall in the back half (60 %), a table in the middle
 //! (50 %; rectangular, or a regular polygon of 5–8 sides like the paper's octagonal table).
+//! Every piece of furniture is marked `moveable` (a flag only: no draw depends on it, so a
+//! seed's geometry is what it was before the flag existed).
 //! Places: one per room (`room-1` … in band order, south row then north row, west to east), the
 //! room's interior inset by 5 cm; optionally corridor places (`corridor-B-J`), each band
 //! corridor cut into pieces of about 8 m. Coordinates are rounded to centimetres.
@@ -175,6 +177,7 @@ fn furnish(rng: &mut ChaCha8Rng, label: &str, room: &RoomBox, out: &mut Vec<Shap
         out.push(ShapeSpec {
             name: format!("{label} desk"),
             rect: Some(rect([x, ys[0]], [x + len, ys[1]])),
+            moveable: true,
             ..Default::default()
         });
     }
@@ -194,6 +197,7 @@ fn furnish(rng: &mut ChaCha8Rng, label: &str, room: &RoomBox, out: &mut Vec<Shap
         out.push(ShapeSpec {
             name: format!("{label} shelf"),
             rect: Some(rect([xs[0], ys[0]], [xs[1], ys[1]])),
+            moveable: true,
             ..Default::default()
         });
     }
@@ -207,6 +211,7 @@ fn furnish(rng: &mut ChaCha8Rng, label: &str, room: &RoomBox, out: &mut Vec<Shap
                     [centre[0] - hw, centre[1] - hd],
                     [centre[0] + hw, centre[1] + hd],
                 )),
+                moveable: true,
                 ..Default::default()
             });
         } else {
@@ -219,6 +224,7 @@ fn furnish(rng: &mut ChaCha8Rng, label: &str, room: &RoomBox, out: &mut Vec<Shap
                     sides,
                     rotation_deg: cm(rng.random_range(0.0..90.0)),
                 }),
+                moveable: true,
                 ..Default::default()
             });
         }
@@ -403,6 +409,26 @@ mod tests {
             .to_string();
             assert!(e.contains("rooms") && e.contains("2 to 500"), "{e}");
         }
+    }
+
+    #[test]
+    fn furniture_is_moveable_and_walls_are_not_obstacles() {
+        let spec = generate_building(&BuildingParams {
+            rooms: 12,
+            seed: 3,
+            corridor_places: false,
+        })
+        .unwrap();
+        assert!(!spec.obstacles.is_empty());
+        assert!(spec.obstacles.iter().all(|o| o.moveable), "{spec:?}");
+        let env = spec.build().unwrap();
+        assert!(env.obstacles().iter().all(|o| o.moveable));
+        // The flag is written out, so a saved building keeps it.
+        let text = serde_json::to_string(&spec).unwrap();
+        assert_eq!(
+            text.matches("\"moveable\":true").count(),
+            spec.obstacles.len()
+        );
     }
 
     #[test]

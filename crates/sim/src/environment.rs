@@ -15,6 +15,8 @@ pub struct Obstacle {
     pub name: String,
     /// Its outline.
     pub polygon: Polygon,
+    /// Whether the object may move between days (`moveable` in the environment file).
+    pub moveable: bool,
 }
 
 /// A named place: a region of positions the robot may stand in.

@@ -55,6 +55,16 @@ pub struct ShapeSpec {
     pub rect: Option<RectSpec>,
     /// A regular polygon (the paper's octagonal table is `sides = 8`).
     pub regular: Option<RegularSpec>,
+    /// Furniture that may be moved, turned or taken away between days when a study asks for
+    /// change in the world (docs/DECISIONS.md §13); `false` (the default, left out when
+    /// written) keeps the object where the file puts it on every day.
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub moveable: bool,
+}
+
+/// Whether a flag is off (serde's test for leaving it out of a written file).
+fn is_false(flag: &bool) -> bool {
+    !*flag
 }
 
 /// An axis-aligned rectangle by two opposite corners.
@@ -194,6 +204,7 @@ impl EnvironmentSpec {
             obstacles.push(Obstacle {
                 name: o.name.clone(),
                 polygon: poly,
+                moveable: o.moveable,
             });
         }
         if walls.is_empty() && obstacles.is_empty() {

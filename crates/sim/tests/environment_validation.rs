@@ -31,6 +31,31 @@ fn valid_base_builds() {
     assert_eq!(base().build().unwrap().places().len(), 1);
 }
 
+/// An obstacle without the flag stays put; the flag is carried into the built environment and
+/// left out when a fixed obstacle is written.
+#[test]
+fn moveable_defaults_to_false_and_is_kept() {
+    let fixed: ShapeSpec =
+        serde_json::from_str(r#"{"name": "pillar", "rect": {"min": [1, 1], "max": [1.5, 1.5]}}"#)
+            .unwrap();
+    assert!(!fixed.moveable);
+    assert!(!serde_json::to_string(&fixed).unwrap().contains("moveable"));
+    let mut s = base();
+    s.obstacles.push(fixed);
+    s.obstacles.push(ShapeSpec {
+        name: "desk".into(),
+        rect: Some(RectSpec {
+            min: [2.5, 2.5],
+            max: [3.5, 3.0],
+        }),
+        moveable: true,
+        ..Default::default()
+    });
+    let env = s.build().unwrap();
+    let flags: Vec<bool> = env.obstacles().iter().map(|o| o.moveable).collect();
+    assert_eq!(flags, [false, true]);
+}
+
 #[test]
 fn polygon_with_two_points_is_rejected() {
     let mut s = base();
