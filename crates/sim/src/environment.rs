@@ -152,6 +152,21 @@ impl Environment {
         }
     }
 
+    /// The same walls, places and map with other obstacles (a day's rearrangement of the
+    /// furniture): the geometry is built again from them.
+    pub(crate) fn with_obstacles(&self, obstacles: Vec<Obstacle>) -> Environment {
+        let env = Environment::new(
+            self.name.clone(),
+            self.walls.clone(),
+            obstacles,
+            self.places.clone(),
+        );
+        match &self.map {
+            Some((map, unknown)) => env.with_map(map.clone(), *unknown),
+            None => env,
+        }
+    }
+
     /// The place called `name`, or an error listing the known names.
     pub fn place(&self, name: &str) -> Result<&Place, SimError> {
         Ok(&self.places[self.place_index(name)?])

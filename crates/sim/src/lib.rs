@@ -6,7 +6,9 @@
 //! environment with [`map_environment`] (walls traced along the solid pixels' edges and
 //! simplified), its places come from a label raster ([`places_from_labels`]) or an automatic
 //! room segmentation ([`segment_rooms`]), and [`generate_building`] makes office floors of 2 to
-//! 500 rooms from a seed.
+//! 500 rooms from a seed. Obstacles marked `moveable` can be rearranged for a day
+//! ([`Environment::rearranged`] with [`ChangeParams`]): moved, turned, taken away, or joined by
+//! new boxes.
 //!
 //! ```
 //! use placelearn_sim::{EnvironmentSpec, RobotSpec, SonarParams, WallSpec};
@@ -31,9 +33,11 @@
 
 mod building;
 mod building_truth;
+mod change;
 mod compass;
 pub mod constriction_segmentation;
 mod contour;
+mod convex_overlap;
 mod environment;
 mod environment_spec;
 mod error;
@@ -44,6 +48,7 @@ mod occupancy_map;
 mod pixel_neighbours;
 mod place_labels;
 mod polygon;
+mod rearrangement;
 mod robot;
 mod room_segmentation;
 mod sampling;
@@ -55,6 +60,9 @@ pub use building::{
 };
 pub use building_truth::{
     BuildingRaster, WALL_HALF_THICKNESS_M, label_pgm, map_pgm, map_yaml, rasterise_building,
+};
+pub use change::{
+    ChangeParams, MAX_CHANGE_ROTATION_DEG, MAX_DISPLACEMENT_M, MAX_PLACEMENT_ATTEMPTS,
 };
 pub use compass::{Compass, MAX_COMPASS_ERROR_DEG};
 pub use environment::{Environment, Obstacle, Place, RayHit};
@@ -71,6 +79,7 @@ pub use occupancy_map::{
 };
 pub use place_labels::{LabelImage, places_from_labels};
 pub use polygon::Polygon;
+pub use rearrangement::{ChangeStream, Rearrangement};
 pub use robot::RobotSpec;
 pub use room_segmentation::{
     RoomSegmentation, SegmentationMethod, SegmentationParams, segment_rooms,
