@@ -44,6 +44,14 @@ impl SimArgs {
             Some(path) => load_toml(path)?,
             None => Settings::default(),
         };
+        if !s.change.is_none() {
+            anyhow::bail!(
+                "{}: [change] (change in the world between days) applies to the datasets of experiment files; the command-line tool simulates the environment as written",
+                self.settings
+                    .as_ref()
+                    .map_or("settings".into(), |p| p.display().to_string())
+            );
+        }
         if let Some(e) = self.error {
             s.sonar.error = e;
         }

@@ -25,6 +25,10 @@ pub const STREAM_TOUR: u64 = 8;
 pub const STREAM_TOUR_NOISE: u64 = 9;
 /// Stream tag: the odometry errors of a tour (with the tour's index).
 pub const STREAM_TOUR_ODOMETRY: u64 = 10;
+/// Stream tag: the rearrangement of the moveable objects on each day (with the day, then 0 and
+/// the object or 1 and the place of a new box; docs/DECISIONS.md §13). Its own stream, so a
+/// condition without change draws nothing from it and every other stream stays as it was.
+pub const STREAM_CHANGE: u64 = 11;
 
 /// The seed of dataset `d` of a study with seed `study_seed`: every grid of the dataset (its
 /// positions, headings and noise) and every partition of its runs derive from it.

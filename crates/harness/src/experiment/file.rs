@@ -358,6 +358,17 @@ impl Experiment {
             })
         })
         .collect::<Result<Vec<_>>>()?;
+        if file.kind == StudyKind::Unsupervised
+            && let Some(c) = conditions.iter().find(|c| !c.settings.change().is_none())
+        {
+            return Err(HarnessError::config(
+                path,
+                format!(
+                    "condition [{}]: [settings.change] is not supported by unsupervised studies (their tours are simulated in the environment as written)",
+                    c.label()
+                ),
+            ));
+        }
         let keys = condition_keys(&file);
         let is_key = |key: &str| keys.iter().any(|k| k == key);
         for (i, f) in file.figures.iter().enumerate() {

@@ -2,6 +2,7 @@
 //! check can make). Datasets, score matrices, studies and the protocol take these types, so no
 //! unchecked value reaches the work.
 
+use crate::settings::change::ChangeSettings;
 use crate::settings::error::{InTable, SettingsError};
 use crate::settings::limits::{MAX_CLAMP_LOG_ODDS, MAX_DATASET_MIB, check_shift_cells};
 use crate::settings::raw::{LearnerSettings, ProtocolSettings, Settings};
@@ -24,6 +25,8 @@ pub struct SimulationSettings {
     smooth_sigma_cells: f64,
     sensor_model: SensorModel,
     learner: LearnerSettings,
+    #[serde(skip_serializing_if = "ChangeSettings::is_none")]
+    change: ChangeSettings,
 }
 
 impl SimulationSettings {
@@ -70,6 +73,10 @@ impl SimulationSettings {
     /// The learner's settings as written.
     pub fn learner(&self) -> &LearnerSettings {
         &self.learner
+    }
+    /// Change in the world between days (none: every grid in the environment as written).
+    pub fn change(&self) -> &ChangeSettings {
+        &self.change
     }
     /// The cell match.
     pub fn metric(&self) -> Metric {
@@ -206,6 +213,7 @@ impl Settings {
         if let Some(s) = self.learner.max_shift_cells {
             check_shift_cells("learner.max_shift_cells", s)?;
         }
+        self.change.check()?;
         let simulation = SimulationSettings {
             robot: self.robot,
             sonar: self.sonar,
@@ -215,6 +223,7 @@ impl Settings {
             smooth_sigma_cells: self.grid.smooth_sigma_cells,
             sensor_model: self.sensor_model,
             learner: self.learner,
+            change: self.change,
         };
         simulation
             .metric()

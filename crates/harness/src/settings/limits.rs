@@ -1,6 +1,6 @@
 //! The limits settings are checked against, each held once: the largest clamp on a cell's
 //! log-odds, the largest registration shift (and the one check of a shift window against it),
-//! and the memory a dataset may need.
+//! the memory a dataset may need, and the most days a change study spreads encounters over.
 
 use crate::settings::error::SettingsError;
 
@@ -10,6 +10,8 @@ pub const MAX_CLAMP_LOG_ODDS: f32 = 20.0;
 pub const MAX_SHIFT_CELLS: usize = 4096;
 /// Memory a dataset and its score matrix may need, MiB.
 pub const MAX_DATASET_MIB: u128 = 8192;
+/// Most days the encounters of a place may be spread over (`change.days`).
+pub const MAX_CHANGE_DAYS: usize = 10_000;
 
 /// Refuses a shift window wider than [`MAX_SHIFT_CELLS`], naming its settings key.
 pub fn check_shift_cells(key: &str, cells: usize) -> Result<(), SettingsError> {

@@ -173,4 +173,6 @@ pub struct Settings {
     pub tour: crate::settings::tour::TourSettings,
     /// Unsupervised place learning (studies of `kind = "unsupervised"`).
     pub unsupervised: crate::settings::tour::UnsupervisedSettings,
+    /// Change in the world between the days the grids are taken on (none by default).
+    pub change: crate::settings::change::ChangeSettings,
 }

@@ -1,10 +1,12 @@
 //! Datasets: evidence grids of labelled places, simulated with a condition's robot, sonar,
-//! strategy and sensor model along the [`ScanPlan`] of each grid.
+//! strategy and sensor model along the [`ScanPlan`] of each grid, each in the world of its day
+//! ([`DayWorlds`]: the environment as written unless the condition has a `[change]` table).
 
 use crate::error::Result;
 use crate::progress::Progress;
 use crate::seeds::{STREAM_PLACE_CHOICE, rng_for};
-use crate::settings::checked::{CheckedProtocol, CheckedSettings, SimulationSettings};
+use crate::settings::checked::{CheckedProtocol, CheckedSettings};
+use crate::simulate::day_worlds::{DayWorlds, dataset_plans};
 use crate::simulate::scan_plan::ScanPlan;
 use crate::simulate::simulation_cache::SimulationCache;
 use placelearn_grid::{EvidenceGrid, Point2};
@@ -78,28 +80,6 @@ pub fn dataset_places(protocol: &CheckedProtocol, seed: u64) -> Vec<String> {
     }
 }
 
-/// Grid `index` of the environment's place `name`, labelled as place `label` of a dataset.
-fn labelled_grid(
-    env: (u64, &Environment),
-    settings: &SimulationSettings,
-    seed: u64,
-    (label, name): (usize, &str),
-    index: usize,
-    cache: &SimulationCache,
-) -> Result<LabelledGrid> {
-    let place = env.1.place_index(name)?;
-    let plan = ScanPlan::for_grid(env.1, settings, seed, place, index)?;
-    let mut noise = ScanPlan::noise_for_grid(seed, place, index);
-    let (_, grid) = cache.simulate(env, settings, &plan, &mut noise)?;
-    Ok(LabelledGrid {
-        place: label,
-        position: plan.positions[0],
-        scan_positions: plan.positions,
-        grid,
-        compass_error_deg: plan.compass_error_deg,
-    })
-}
-
 /// Simulates every grid of the dataset in parallel; the result is the same for any thread count.
 pub fn build_dataset(
     env: &Environment,
@@ -122,23 +102,31 @@ pub fn build_dataset_sharing(
 ) -> Result<Dataset> {
     let protocol = settings.protocol();
     let places = dataset_places(protocol, seed);
+    let indices = places
+        .iter()
+        .map(|name| env.place_index(name))
+        .collect::<std::result::Result<Vec<_>, _>>()?;
     let per = protocol.grids_per_place;
-    let n = places.len() * per;
-    progress.begin("simulating grids", n as u64);
-    let grids = (0..n)
+    let simulation = settings.simulation();
+    let plans = dataset_plans(env, simulation, seed, &indices, per)?;
+    let worlds = DayWorlds::new((environment_id, env), simulation, seed, &plans, per)?;
+    progress.begin("simulating grids", plans.len() as u64);
+    let grids = plans
         .into_par_iter()
-        .map(|i| {
-            let place = (i / per, places[i / per].as_str());
-            let g = labelled_grid(
-                (environment_id, env),
-                settings.simulation(),
-                seed,
-                place,
-                i % per,
-                cache,
-            );
+        .enumerate()
+        .map(|(i, plan)| {
+            let (place, index) = (indices[i / per], i % per);
+            let mut noise = ScanPlan::noise_for_grid(seed, place, index);
+            let (_, grid) =
+                cache.simulate(worlds.for_grid(index), simulation, &plan, &mut noise)?;
             progress.advance(1);
-            g
+            Ok(LabelledGrid {
+                place: i / per,
+                position: plan.positions[0],
+                grid,
+                compass_error_deg: plan.compass_error_deg,
+                scan_positions: plan.positions,
+            })
         })
         .collect::<Result<Vec<_>>>();
     progress.end();

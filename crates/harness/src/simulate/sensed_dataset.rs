@@ -9,6 +9,7 @@ use crate::files::readings_csv::RecordedCase;
 use crate::progress::Progress;
 use crate::settings::checked::{CheckedSettings, SimulationSettings};
 use crate::simulate::dataset::{Dataset, LabelledGrid, dataset_places};
+use crate::simulate::day_worlds::{DayWorlds, dataset_plans};
 use crate::simulate::scan_plan::ScanPlan;
 use crate::simulate::simulation_cache::SimulationCache;
 use placelearn_grid::Point2;
@@ -111,15 +112,18 @@ pub fn build_sensed_dataset_sharing(
         .iter()
         .map(|name| env.place_index(name))
         .collect::<std::result::Result<Vec<_>, _>>()?;
+    let simulation = settings.simulation();
+    let plans = dataset_plans(env, simulation, seed, &places, per)?;
+    let worlds = DayWorlds::new((environment_id, env), simulation, seed, &plans, per)?;
     progress.begin("simulating cases", n as u64);
-    let cases = (0..n)
+    let cases = plans
         .into_par_iter()
-        .map(|i| {
+        .enumerate()
+        .map(|(i, plan)| {
             let (label, place, index) = (i / per, places[i / per], i % per);
-            let plan = ScanPlan::for_grid(env, settings, seed, place, index)?;
             let mut noise = ScanPlan::noise_for_grid(seed, place, index);
             let (readings, grid) =
-                cache.simulate((environment_id, env), settings, &plan, &mut noise)?;
+                cache.simulate(worlds.for_grid(index), simulation, &plan, &mut noise)?;
             progress.advance(1);
             Ok(LabelledCase {
                 place: label,

@@ -18,6 +18,8 @@ struct GridMaking<'a> {
     #[serde(skip_serializing_if = "crate::settings::raw::is_zero")]
     smooth_sigma_cells: f64,
     sensor_model: &'a placelearn_grid::SensorModel,
+    #[serde(skip_serializing_if = "crate::settings::ChangeSettings::is_none")]
+    change: &'a crate::settings::ChangeSettings,
 }
 
 /// Canonical text of a serialisable value: TOML, fields in declaration order, floats in their
@@ -41,6 +43,8 @@ pub struct DatasetKey {
     pub place_scale_bits: u64,
     /// The dataset's seed.
     pub seed: u64,
+    /// Whether the world changes between days (`[change]`; its amounts are in `grid_making`).
+    pub changes_world: bool,
 }
 
 impl DatasetKey {
@@ -58,11 +62,13 @@ impl DatasetKey {
                 clamp_log_odds: s.clamp_log_odds(),
                 smooth_sigma_cells: s.smooth_sigma_cells(),
                 sensor_model: s.sensor_model(),
+                change: s.change(),
             }),
             places: crate::simulate::dataset::dataset_places(settings.protocol(), seed),
             grids_per_place: settings.protocol().grids_per_place,
             place_scale_bits: settings.protocol().place_scale.to_bits(),
             seed,
+            changes_world: !s.change().is_none(),
         }
     }
 }
@@ -70,9 +76,12 @@ impl DatasetKey {
 impl DatasetKey {
     /// Whether this dataset is the first places of `other`'s (all else equal): its grids are
     /// then the first grids of `other` (place-major), because grid `i` of a place depends only
-    /// on the place, `i` and the seed.
+    /// on the place, `i` and the seed. Never under change in the world: a day's world keeps
+    /// every scan position of the dataset's grids on that day clear, so it depends on the
+    /// dataset's places.
     pub fn is_prefix_of(&self, other: &DatasetKey) -> bool {
-        self.places.len() <= other.places.len()
+        !self.changes_world
+            && self.places.len() <= other.places.len()
             && other.places.starts_with(&self.places)
             && DatasetKey {
                 places: other.places.clone(),
@@ -244,6 +253,42 @@ mod tests {
         step.learner.rotation_step_deg = 2.5;
         assert!(!mr.same_registration(&MatrixKey::new(key(&step), &checked(&step))));
         assert!(ma.same_registration(&ma.clone()));
+    }
+
+    /// Change in the world changes the dataset (and so every matrix of it) and stops prefix
+    /// sharing; without change the key is as before (no change text in it).
+    #[test]
+    fn change_in_the_world_changes_the_dataset_and_is_never_a_prefix() {
+        let a = Settings::default();
+        let key = |s: &Settings| DatasetKey::new("e.toml", &checked(s), 1);
+        assert!(!key(&a).grid_making.contains("change"));
+        let mut moved = a.clone();
+        moved.change.displacement_m = 0.5;
+        let mut further = moved.clone();
+        further.change.displacement_m = 1.0;
+        let mut removed = a.clone();
+        removed.change.removal = 0.5;
+        let keys = [key(&a), key(&moved), key(&further), key(&removed)];
+        for (i, k) in keys.iter().enumerate() {
+            for other in &keys[i + 1..] {
+                assert_ne!(k, other);
+            }
+        }
+        let mut days_only = a.clone();
+        days_only.change.days = Some(2);
+        assert_eq!(
+            key(&days_only),
+            key(&a),
+            "days without change change nothing"
+        );
+        let mut fewer = moved.clone();
+        fewer.protocol.places.truncate(3);
+        fewer.protocol.n_train = 15;
+        assert!(!key(&fewer).is_prefix_of(&key(&moved)));
+        let mut plain_fewer = a.clone();
+        plain_fewer.protocol.places.truncate(3);
+        plain_fewer.protocol.n_train = 15;
+        assert!(key(&plain_fewer).is_prefix_of(&key(&a)));
     }
 
     #[test]

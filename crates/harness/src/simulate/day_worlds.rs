@@ -1,0 +1,123 @@
+//! The worlds a dataset's grids are simulated in (docs/DECISIONS.md §13): the environment as
+//! written when the condition has no change, otherwise one rearranged world per day.
+//!
+//! Every grid's scan plan (positions, heading, compass error) is drawn in the environment as
+//! written, so the robot stands at the same poses under every amount of change (paired
+//! comparisons). The world of day `k` of the dataset seeded `seed` is
+//! [`Environment::rearranged`] with the condition's amounts, keeping the robot's disc clear at
+//! every scan position of the dataset's grids on day `k`; object `j` draws from
+//! `derive_seed(seed, [STREAM_CHANGE, k, 0, j])` and the new box of place `p` from
+//! `[STREAM_CHANGE, k, 1, p]` (`j`, `p` the positions in the environment file). A day whose
+//! draws change nothing is the environment itself, with its cache id; a changed world's id is
+//! derived from the environment's id and its obstacles' outlines, so worlds share ray casts in
+//! the simulation cache only when their geometry is the same.
+
+use crate::error::Result;
+use crate::seeds::{STREAM_CHANGE, derive_seed, rng_for};
+use crate::settings::checked::SimulationSettings;
+use crate::simulate::scan_plan::ScanPlan;
+use placelearn_sim::{ChangeStream, Environment};
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+
+/// The scan plans of a dataset's grids, place-major: grid `index` of the environment's place
+/// `places[k]` at position `k · per + index`, in parallel.
+pub(crate) fn dataset_plans(
+    env: &Environment,
+    settings: &SimulationSettings,
+    seed: u64,
+    places: &[usize],
+    per: usize,
+) -> Result<Vec<ScanPlan>> {
+    (0..places.len() * per)
+        .into_par_iter()
+        .map(|i| ScanPlan::for_grid(env, settings, seed, places[i / per], i % per))
+        .collect()
+}
+
+/// The world of each day a dataset's grids are taken on, with its simulation-cache id.
+#[derive(Debug)]
+pub struct DayWorlds<'a> {
+    base: (u64, &'a Environment),
+    /// The changed worlds by day; a day absent here is the environment as written.
+    days: BTreeMap<usize, (u64, Environment)>,
+    settings: &'a SimulationSettings,
+}
+
+impl<'a> DayWorlds<'a> {
+    /// The worlds of a dataset seeded `seed` whose grid `i` (of `per` per place, place-major)
+    /// is scanned along `plans[i]`; `env` is the environment as written with its cache id.
+    pub fn new(
+        env: (u64, &'a Environment),
+        settings: &'a SimulationSettings,
+        seed: u64,
+        plans: &[ScanPlan],
+        per: usize,
+    ) -> Result<Self> {
+        let change = settings.change();
+        let mut worlds = Self {
+            base: env,
+            days: BTreeMap::new(),
+            settings,
+        };
+        if change.is_none() {
+            return Ok(worlds);
+        }
+        let mut clear: BTreeMap<usize, Vec<placelearn_grid::Point2>> = BTreeMap::new();
+        for (i, plan) in plans.iter().enumerate() {
+            clear
+                .entry(change.day_of(i % per))
+                .or_default()
+                .extend(plan.positions.iter().copied());
+        }
+        let amounts = change.amounts();
+        let radius = settings.robot().radius_m;
+        let built = clear
+            .into_par_iter()
+            .map(|(day, positions)| {
+                let streams = |s: ChangeStream| {
+                    let path = match s {
+                        ChangeStream::Object(j) => [STREAM_CHANGE, day as u64, 0, j as u64],
+                        ChangeStream::Addition(p) => [STREAM_CHANGE, day as u64, 1, p as u64],
+                    };
+                    rng_for(seed, &path)
+                };
+                let r = env.1.rearranged(&amounts, &positions, radius, &streams)?;
+                Ok((day, (!r.is_unchanged()).then_some(r.environment)))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        for (day, world) in built {
+            if let Some(world) = world {
+                let id = world_id(env.0, &world);
+                worlds.days.insert(day, (id, world));
+            }
+        }
+        Ok(worlds)
+    }
+
+    /// The world (with its cache id) grid `index` of a place is simulated in.
+    pub fn for_grid(&self, index: usize) -> (u64, &Environment) {
+        let day = self.settings.change().day_of(index);
+        match self.days.get(&day) {
+            Some((id, world)) => (*id, world),
+            None => self.base,
+        }
+    }
+
+    /// The changed worlds, by day (days that changed nothing are absent).
+    pub fn changed(&self) -> impl Iterator<Item = (usize, &Environment)> {
+        self.days.iter().map(|(day, (_, world))| (*day, world))
+    }
+}
+
+/// The cache id of a rearranged world: the environment's id and every obstacle's outline.
+fn world_id(base: u64, world: &Environment) -> u64 {
+    let mut words = vec![world.obstacles().len() as u64];
+    for o in world.obstacles() {
+        words.push(o.polygon.vertices().len() as u64);
+        for v in o.polygon.vertices() {
+            words.extend([v.x.to_bits(), v.y.to_bits()]);
+        }
+    }
+    derive_seed(base, &words)
+}
