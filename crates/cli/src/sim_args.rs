@@ -52,6 +52,14 @@ impl SimArgs {
                     .map_or("settings".into(), |p| p.display().to_string())
             );
         }
+        if !s.learner.two_level.is_off() {
+            anyhow::bail!(
+                "{}: learner.two_level applies to the learning-curve studies of experiment files; the command-line tool's library stores cases only",
+                self.settings
+                    .as_ref()
+                    .map_or("settings".into(), |p| p.display().to_string())
+            );
+        }
         if let Some(e) = self.error {
             s.sonar.error = e;
         }

@@ -23,6 +23,9 @@
 //!   [normalised score](normalised_score) is below a threshold, links consecutive stops'
 //!   places in a [`TopologicalMap`] and, with expectations, first registers the expected
 //!   places' cases around their expected shift ([`register_ternary_around`]).
+//! - Two levels of grid (docs/DECISIONS.md §14): a place's [`generalised_grid`] averages its
+//!   cases registered into one frame; [`two_level_winner`] recognises with it as an extra case,
+//!   as a prior over places, or as attention ([`attended_case`]), by [`TwoLevelMode`].
 //! - [`PlaceLibrary`] learns by storing cases and recognises by registered score; it saves to and
 //!   loads from a versioned binary format ([`library_format`]).
 //! - [`baselines`]: the methods it is compared with (ELDEN-style means and variances of raw
@@ -66,6 +69,7 @@ mod cell_match;
 mod error;
 mod fast_moravec_blackwell;
 mod fast_ternary;
+mod generalised_grid;
 mod library;
 pub mod library_format;
 mod library_rotation;
@@ -84,6 +88,7 @@ mod shift_tree;
 mod ternary;
 mod ternary_search;
 mod topological_map;
+mod two_level;
 mod unsupervised;
 mod window_around;
 
@@ -94,6 +99,7 @@ pub use fast_moravec_blackwell::{
     MbGrid, register_moravec_blackwell, register_moravec_blackwell_pair,
 };
 pub use fast_ternary::TernaryGrid;
+pub use generalised_grid::{FramedCase, attended_case, generalised_grid};
 pub use library::{Case, PlaceLibrary, Recognition};
 pub use library_format::{LIBRARY_FORMAT_VERSION, LIBRARY_MAGIC};
 pub use library_rotation::RotatedRecognition;
@@ -114,6 +120,9 @@ pub use ternary::{
 pub use ternary_search::{register_ternary, register_ternary_pair};
 pub use topological_map::{
     GraphAttributes, MapEdge, NodeLink, NodeLinkLink, NodeLinkNode, TopologicalMap,
+};
+pub use two_level::{
+    CaseOffer, DEFAULT_PRIOR_PLACES, Decider, PlaceOffer, TwoLevelMode, two_level_winner,
 };
 pub use unsupervised::{LearnedCase, StopOutcome, UnsupervisedLearner, UnsupervisedParams};
 pub use window_around::{WindowAround, register_ternary_around};

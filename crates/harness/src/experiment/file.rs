@@ -369,6 +369,33 @@ impl Experiment {
                 ),
             ));
         }
+        if let Some(c) = conditions
+            .iter()
+            .find(|c| !c.settings.learner().two_level.is_off())
+        {
+            let why = match file.kind {
+                StudyKind::LearningCurves
+                    if conditions.iter().any(|c| c.settings.has_heading()) =>
+                {
+                    Some(
+                        "a study that records heading errors (compass error or rotation search in some condition)",
+                    )
+                }
+                StudyKind::LearningCurves => None,
+                StudyKind::Baselines => Some("baselines studies (name the learner as a method)"),
+                StudyKind::Unsupervised => Some("unsupervised studies"),
+            };
+            if let Some(why) = why {
+                return Err(HarnessError::config(
+                    path,
+                    format!(
+                        "condition [{}]: learner.two_level = {:?} is not supported by {why}",
+                        c.label(),
+                        c.settings.learner().two_level.name()
+                    ),
+                ));
+            }
+        }
         let keys = condition_keys(&file);
         let is_key = |key: &str| keys.iter().any(|k| k == key);
         for (i, f) in file.figures.iter().enumerate() {

@@ -65,6 +65,19 @@ pub(crate) fn describe(key: &str, value: &str, scans_per_position: Option<usize>
         ("tour.drift_heading_deg", _) => format!("heading drift {value}° per leg"),
         ("unsupervised.threshold", _) => format!("threshold {value}"),
         ("learner.tau", _) => format!("τ = {value}"),
+        ("learner.two_level", _) => match value {
+            "off" => "cases only".into(),
+            "extra-case" => "generalised grid as an extra case".into(),
+            "prior" => "generalised grids as a prior over places".into(),
+            "attention" => "cases weighted by the generalised grid".into(),
+            other => format!("two-level {other}"),
+        },
+        ("learner.prior_places", _) => format!("prior keeps {value} places"),
+        ("change.displacement_m", Some(0)) => "furniture in place".into(),
+        ("change.displacement_m", _) => format!("furniture moved up to {value} m"),
+        ("change.rotation_deg", _) => format!("furniture turned up to ±{value}°"),
+        ("change.removal", _) => format!("removal probability {value}"),
+        ("change.addition", _) => format!("new-box probability {value}"),
         ("learner.mb_log_base", _) => format!("log base {value}"),
         ("learner.metric", _) => match value {
             "ternary" => "ternary F".into(),
@@ -170,6 +183,8 @@ pub(crate) fn axis_title(key: &str) -> String {
         "grid.clamp_log_odds" => "Log-odds clamp".into(),
         "robot.compass_error_deg" => "Compass error (degrees, largest of a uniform error)".into(),
         "learner.rotation_window_deg" => "Rotations searched either way (degrees)".into(),
+        "change.displacement_m" => "Largest displacement of the furniture between days (m)".into(),
+        "change.removal" => "Probability a piece of furniture is taken away for a day".into(),
         other => other.into(),
     }
 }
@@ -220,6 +235,18 @@ mod tests {
             "threshold 0.5"
         );
         assert_eq!(axis_title("protocol.place_count"), "Number of places");
+        assert_eq!(
+            describe("learner.two_level", "extra-case", None),
+            "generalised grid as an extra case"
+        );
+        assert_eq!(
+            describe("change.displacement_m", "0.0", None),
+            "furniture in place"
+        );
+        assert_eq!(
+            describe("change.displacement_m", "0.5", None),
+            "furniture moved up to 0.5 m"
+        );
         assert_eq!(describe("sonar.error", "0.15", None), "sonar error 0.15");
         assert_eq!(
             describe("learner.metric", "moravec-blackwell", None),

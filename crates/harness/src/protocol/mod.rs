@@ -1,5 +1,6 @@
 //! The paper's protocol and its numbers: score matrices, the learning-curve protocol (partitions,
-//! storage orders, the nearest case), the per-run answers of other methods, the measures and the
+//! storage orders, the nearest case), the per-run answers of other methods and of the two-level
+//! learner, the measures and the
 //! tidy rows of a study's CSV, statistics over datasets, and partition scores (purity, ARI).
 //! May import: `settings`, the base files, `files` and `simulate`.
 
@@ -10,6 +11,7 @@ pub(crate) mod partition_scores;
 pub(crate) mod rows;
 pub(crate) mod score_matrix;
 pub(crate) mod statistics;
+pub(crate) mod two_level_answers;
 
 pub use learning_curve::{
     Answer, HeadingLookup, LearningCurve, PointStats, RunAnswers, TestAnswers,
@@ -25,3 +27,4 @@ pub use rows::{
 };
 pub use score_matrix::ScoreMatrix;
 pub use statistics::{Estimate, PairedDifference, RunningStats, crossover, t_quantile_975};
+pub use two_level_answers::TwoLevelAnswers;

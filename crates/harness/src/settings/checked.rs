@@ -4,7 +4,9 @@
 
 use crate::settings::change::ChangeSettings;
 use crate::settings::error::{InTable, SettingsError};
-use crate::settings::limits::{MAX_CLAMP_LOG_ODDS, MAX_DATASET_MIB, check_shift_cells};
+use crate::settings::limits::{
+    MAX_CLAMP_LOG_ODDS, MAX_DATASET_MIB, MAX_PRIOR_PLACES, check_shift_cells,
+};
 use crate::settings::raw::{LearnerSettings, ProtocolSettings, Settings};
 use crate::settings::tour::{TourSettings, UnsupervisedSettings};
 use placelearn_grid::{GridGeometry, SensingStrategy, SensorModel};
@@ -233,6 +235,21 @@ impl Settings {
             .rotations()
             .validate()
             .map_err(|e| e.in_table("learner"))?;
+        let learner = &self.learner;
+        if !(1..=MAX_PRIOR_PLACES).contains(&learner.prior_places) {
+            return Err(SettingsError::invalid(
+                "learner.prior_places",
+                learner.prior_places,
+                format!("1 to {MAX_PRIOR_PLACES}"),
+            ));
+        }
+        if !learner.two_level.is_off() && simulation.has_heading() {
+            return Err(SettingsError::invalid(
+                "learner.two_level",
+                learner.two_level.name(),
+                "\"off\" under compass error or a rotation search (robot.compass_error_deg > 0 or learner.rotation_window_deg > 0): generalised grids are translation-only",
+            ));
+        }
         Ok(simulation)
     }
 
@@ -385,6 +402,27 @@ mod tests {
         s.grid.smooth_sigma_cells = 0.5;
         let smoothed = toml::to_string(&s.check_simulation().unwrap()).unwrap();
         assert!(smoothed.contains("smooth_sigma_cells = 0.5"));
+    }
+
+    #[test]
+    fn two_level_settings_are_checked_and_left_out_when_off() {
+        let plain = toml::to_string(&Settings::default().check_simulation().unwrap()).unwrap();
+        assert!(!plain.contains("two_level") && !plain.contains("prior_places"));
+        let mut s = Settings::default();
+        s.learner.two_level = placelearn_learner::TwoLevelMode::Prior;
+        s.learner.prior_places = 3;
+        let text = toml::to_string(&s.check_simulation().unwrap()).unwrap();
+        assert!(text.contains("two_level = \"prior\"") && text.contains("prior_places = 3"));
+        s.learner.prior_places = 0;
+        assert_eq!(
+            s.check_simulation().unwrap_err().to_string(),
+            "invalid learner.prior_places = 0: allowed range is 1 to 10000"
+        );
+        s.learner.prior_places = 2;
+        s.learner.rotation_window_deg = 10.0;
+        assert!(s.check_simulation().unwrap_err().to_string().starts_with(
+            "invalid learner.two_level = prior: allowed range is \"off\" under compass"
+        ));
     }
 
     #[test]

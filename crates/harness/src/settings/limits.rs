@@ -1,6 +1,7 @@
 //! The limits settings are checked against, each held once: the largest clamp on a cell's
 //! log-odds, the largest registration shift (and the one check of a shift window against it),
-//! the memory a dataset may need, and the most days a change study spreads encounters over.
+//! the memory a dataset may need, the most days a change study spreads encounters over and the
+//! most places a two-level prior keeps.
 
 use crate::settings::error::SettingsError;
 
@@ -12,6 +13,8 @@ pub const MAX_SHIFT_CELLS: usize = 4096;
 pub const MAX_DATASET_MIB: u128 = 8192;
 /// Most days the encounters of a place may be spread over (`change.days`).
 pub const MAX_CHANGE_DAYS: usize = 10_000;
+/// Most places a two-level prior may keep (`learner.prior_places`).
+pub const MAX_PRIOR_PLACES: usize = 10_000;
 
 /// Refuses a shift window wider than [`MAX_SHIFT_CELLS`], naming its settings key.
 pub fn check_shift_cells(key: &str, cells: usize) -> Result<(), SettingsError> {

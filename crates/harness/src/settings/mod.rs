@@ -19,7 +19,8 @@ pub use change::ChangeSettings;
 pub use checked::{CheckedProtocol, CheckedSettings, SimulationSettings};
 pub use error::SettingsError;
 pub use limits::{
-    MAX_CHANGE_DAYS, MAX_CLAMP_LOG_ODDS, MAX_DATASET_MIB, MAX_SHIFT_CELLS, check_shift_cells,
+    MAX_CHANGE_DAYS, MAX_CLAMP_LOG_ODDS, MAX_DATASET_MIB, MAX_PRIOR_PLACES, MAX_SHIFT_CELLS,
+    check_shift_cells,
 };
 pub use raw::{GridSettings, LearnerSettings, ProtocolSettings, Settings};
 pub use tour::{MAX_TOUR_STOPS, TourSettings, UnsupervisedSettings};

@@ -3,7 +3,9 @@
 //! [`CheckedSettings`](crate::settings::CheckedSettings) that datasets, studies and the protocol take.
 
 use placelearn_grid::{DEFAULT_CLAMP_LOG_ODDS, GridGeometry, SensingStrategy, SensorModel};
-use placelearn_learner::{MbLogBase, MetricKind, RotationWindow};
+use placelearn_learner::{
+    DEFAULT_PRIOR_PLACES, MbLogBase, MetricKind, RotationWindow, TwoLevelMode,
+};
 use placelearn_sim::{RobotSpec, SonarParams};
 use serde::{Deserialize, Serialize};
 
@@ -73,6 +75,20 @@ pub struct LearnerSettings {
     pub rotation_window_deg: f64,
     /// Spacing of the rotations searched, degrees (Δ > 0, at most the window when it is on).
     pub rotation_step_deg: f64,
+    /// How recognition uses each place's generalised grid (docs/DECISIONS.md §14): `"off"`
+    /// (the default: cases only, the paper's learner), `"extra-case"`, `"prior"` or
+    /// `"attention"`. Left out of the canonical text when off.
+    #[serde(skip_serializing_if = "TwoLevelMode::is_off")]
+    pub two_level: TwoLevelMode,
+    /// Places whose cases compete under `two_level = "prior"` (1 to 10 000; default 2). Left
+    /// out of the canonical text at its default.
+    #[serde(skip_serializing_if = "is_default_prior_places")]
+    pub prior_places: usize,
+}
+
+/// Whether `prior_places` is its default (serde's test for leaving it out).
+fn is_default_prior_places(value: &usize) -> bool {
+    *value == DEFAULT_PRIOR_PLACES
 }
 
 impl Default for LearnerSettings {
@@ -84,6 +100,8 @@ impl Default for LearnerSettings {
             mb_log_base: MbLogBase::Two,
             rotation_window_deg: RotationWindow::off().rotation_window_deg,
             rotation_step_deg: RotationWindow::off().rotation_step_deg,
+            two_level: TwoLevelMode::Off,
+            prior_places: DEFAULT_PRIOR_PLACES,
         }
     }
 }

@@ -12,6 +12,7 @@ use crate::protocol::learning_curve::{run_protocol_answers, run_protocol_with_he
 use crate::protocol::method_answers::MethodAnswers;
 use crate::protocol::rows::{CurveRow, StudyTable, curve_rows, pooled_rows};
 use crate::protocol::score_matrix::ScoreMatrix;
+use crate::protocol::two_level_answers::TwoLevelAnswers;
 use crate::seeds::dataset_seed;
 use crate::simulate::dataset::{Dataset, build_dataset_sharing};
 use crate::simulate::sensed_dataset::{SensedDataset, build_sensed_dataset_sharing};
@@ -463,7 +464,8 @@ impl StudyRunner {
         unsupervised_rows(&c.settings, &tours.0, &tours.1, d)
     }
 
-    /// The paper's protocol inside dataset `d` of a condition.
+    /// The paper's protocol inside dataset `d` of a condition (with the two-level learner when
+    /// `learner.two_level` is not off).
     fn learning_curve_rows(
         &mut self,
         exp: &Experiment,
@@ -471,6 +473,21 @@ impl StudyRunner {
         d: usize,
     ) -> Result<Vec<CurveRow>> {
         let (dataset, matrix) = self.matrix(exp, c, d, &Silent)?;
+        let learner = c.settings.learner();
+        if !learner.two_level.is_off() {
+            let two = TwoLevelAnswers::new(
+                &dataset,
+                &matrix,
+                (c.settings.metric(), c.settings.window()),
+                (learner.two_level, learner.prior_places, learner.tau),
+                c.settings.geometry(),
+            );
+            let seed = dataset_seed(exp.file.seed, d);
+            let curve = run_protocol_answers(&dataset, c.settings.protocol(), seed, &|t, s| {
+                two.answers(t, s)
+            })?;
+            return Ok(curve_rows(&curve, d));
+        }
         let heading = |t, s| matrix.heading_correction_deg(t, s);
         let curve = run_protocol_with_heading(
             &dataset,
