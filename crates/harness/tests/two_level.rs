@@ -11,11 +11,12 @@ use placelearn_harness::experiment::{Experiment, Scale};
 use placelearn_harness::files::load_environment;
 use placelearn_harness::progress::Silent;
 use placelearn_harness::protocol::{
-    ScoreMatrix, TwoLevelAnswers, partition, run_protocol, run_protocol_answers,
+    GeneralisedScores, ScoreMatrix, TwoLevelAnswers, partition, run_protocol, run_protocol_answers,
 };
 use placelearn_harness::simulate::{Dataset, LabelledGrid, build_dataset};
 use placelearn_harness::study::StudyRunner;
 use placelearn_learner::{Metric, RegistrationWindow, TwoLevelMode};
+use std::sync::Arc;
 
 const MODES: [TwoLevelMode; 4] = [
     TwoLevelMode::Off,
@@ -45,10 +46,22 @@ fn learner<'a>(
     mode: TwoLevelMode,
     prior_places: usize,
 ) -> TwoLevelAnswers<'a> {
+    sharing(exp, dataset, matrix, mode, prior_places, Arc::default())
+}
+
+/// [`learner`] remembering its registrations in `scores`.
+fn sharing<'a>(
+    exp: &Experiment,
+    dataset: &'a Dataset,
+    matrix: &'a ScoreMatrix,
+    mode: TwoLevelMode,
+    prior_places: usize,
+    scores: Arc<GeneralisedScores>,
+) -> TwoLevelAnswers<'a> {
     let s = &exp.conditions[1].settings;
     TwoLevelAnswers::new(
         dataset,
-        matrix,
+        (matrix, scores),
         (s.metric(), s.window()),
         (mode, prior_places, s.learner().tau),
         s.geometry(),
@@ -109,13 +122,15 @@ fn with_one_case_per_place_every_mode_answers_as_off() {
 
 /// Modes that use the generalised grids give other answers than "off" on a real run (the
 /// study measures which is better), every answer names a place and a position, and a rerun
-/// gives the same answers.
+/// gives the same answers, whether the remembered registrations are fresh or shared by every
+/// run and mode before it.
 #[test]
 fn the_modes_differ_from_off_and_repeat() {
     let (exp, dataset, matrix) = tiny();
     let s = &exp.conditions[1].settings;
     let pool: Vec<usize> = (0..dataset.grids.len()).collect();
     let mut differs = [false; 4];
+    let shared = Arc::new(GeneralisedScores::new());
     for run in 0..10 {
         let (test, train) = partition(&pool, s.protocol(), exp.file.seed, 0, run);
         let off = learner(&exp, &dataset, &matrix, TwoLevelMode::Off, 1)
@@ -125,6 +140,8 @@ fn the_modes_differ_from_off_and_repeat() {
             let two = learner(&exp, &dataset, &matrix, mode, 1);
             let answers = two.answers(&test, &train).unwrap();
             assert_eq!(answers, two.answers(&test, &train).unwrap());
+            let remembering = sharing(&exp, &dataset, &matrix, mode, 1, shared.clone());
+            assert_eq!(remembering.answers(&test, &train).unwrap(), answers);
             for a in &answers {
                 assert_eq!(a.answers.len(), train.len());
                 assert!(
@@ -137,6 +154,7 @@ fn the_modes_differ_from_off_and_repeat() {
         }
     }
     assert_eq!(differs, [false, true, true, true], "modes against off");
+    assert!(!shared.is_empty());
 }
 
 /// A fixed pseudo-random texture of occupied and free cells, so that only the true alignment
@@ -209,7 +227,7 @@ fn the_union_of_two_encounters_wins_as_an_extra_case() {
     let answer = |mode| {
         TwoLevelAnswers::new(
             &dataset,
-            &matrix,
+            (&matrix, Arc::new(GeneralisedScores::new())),
             (metric, window),
             (mode, 1, placelearn_learner::DEFAULT_TAU),
             geometry,

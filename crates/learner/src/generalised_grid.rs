@@ -10,8 +10,9 @@
 //! ≠ 0), and 0 (the prior) where none does: a cell seen by one encounter keeps that encounter's
 //! evidence, a cell on which encounters disagree (furniture moved) falls toward 0, so the
 //! generalised grid has fewer near-certain cells where the place changes. The sum is taken in
-//! `f64` and divided once, so the generalised grid of identical encounters is the encounter bit
-//! for bit.
+//! `f64` in the order the cases are added and divided once, so the generalised grid of identical
+//! encounters is the encounter bit for bit. [`GeneralisedGrid`] adds cases one at a time,
+//! [`generalised_grid`] all at once.
 
 use crate::error::LearnerError;
 use crate::registration::check_same_geometry;
@@ -40,18 +41,84 @@ impl<'a> FramedCase<'a> {
         }
     }
 
-    /// Each of the case's cells `(index in the case, index in the frame)` that lands inside a
-    /// frame of the same geometry.
-    fn cells(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+    /// Each run of the case's cells that lands inside a frame of the same geometry, row by
+    /// row: `(first cell in the case, first cell in the frame, length)`.
+    fn runs(&self) -> impl Iterator<Item = (usize, usize, usize)> + '_ {
         let (rows, cols) = (self.grid.rows() as i64, self.grid.cols() as i64);
-        (0..rows).flat_map(move |r| {
-            let fr = r + i64::from(self.shift_rows);
-            (0..cols).filter_map(move |c| {
-                let fc = c + i64::from(self.shift_cols);
-                ((0..rows).contains(&fr) && (0..cols).contains(&fc))
-                    .then(|| ((r * cols + c) as usize, (fr * cols + fc) as usize))
+        let (dr, dc) = (i64::from(self.shift_rows), i64::from(self.shift_cols));
+        let (c0, c1) = ((-dc).max(0), (cols - dc).min(cols));
+        (0..rows)
+            .filter(move |r| (0..rows).contains(&(r + dr)) && c0 < c1)
+            .map(move |r| {
+                (
+                    (r * cols + c0) as usize,
+                    ((r + dr) * cols + c0 + dc) as usize,
+                    (c1 - c0) as usize,
+                )
             })
-        })
+    }
+}
+
+/// A place's generalised grid built one case at a time (see the module docs): the running sum
+/// of evidence and count of cases holding evidence at each frame cell.
+#[derive(Debug, Clone)]
+pub struct GeneralisedGrid {
+    frame: EvidenceGrid,
+    sum: Vec<f64>,
+    count: Vec<u32>,
+}
+
+impl GeneralisedGrid {
+    /// An empty generalised grid in the frame of `frame` (its geometry, centre and clamp); add
+    /// the frame case itself with shift (0, 0).
+    pub fn new(frame: &EvidenceGrid) -> Self {
+        let cells = frame.geometry().cells();
+        Self {
+            frame: frame.clone(),
+            sum: vec![0.0; cells],
+            count: vec![0; cells],
+        }
+    }
+
+    /// Adds one case. Errors when its geometry is not the frame's.
+    pub fn add(&mut self, case: &FramedCase<'_>) -> Result<(), LearnerError> {
+        check_same_geometry(case.grid.geometry(), self.frame.geometry())?;
+        let log_odds = case.grid.log_odds();
+        for (from, to, len) in case.runs() {
+            let cells = log_odds[from..from + len].iter();
+            let targets = self.sum[to..to + len]
+                .iter_mut()
+                .zip(&mut self.count[to..to + len]);
+            for (&l, (sum, count)) in cells.zip(targets) {
+                if l != 0.0 {
+                    *sum += f64::from(l);
+                    *count += 1;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The generalised grid of the cases added so far.
+    pub fn grid(&self) -> Result<EvidenceGrid, LearnerError> {
+        let mean = self
+            .sum
+            .iter()
+            .zip(&self.count)
+            .map(|(&s, &n)| {
+                if n == 0 {
+                    0.0
+                } else {
+                    (s / f64::from(n)) as f32
+                }
+            })
+            .collect();
+        Ok(EvidenceGrid::from_log_odds(
+            *self.frame.geometry(),
+            self.frame.centre(),
+            self.frame.clamp_log_odds(),
+            mean,
+        )?)
     }
 }
 
@@ -66,37 +133,11 @@ pub fn generalised_grid(cases: &[FramedCase<'_>]) -> Result<EvidenceGrid, Learne
             value: "0".into(),
             allowed: "at least one case to generalise",
         })?;
-    let cells = frame.grid.geometry().cells();
-    let mut sum = vec![0.0f64; cells];
-    let mut count = vec![0u32; cells];
+    let mut general = GeneralisedGrid::new(frame.grid);
     for case in cases {
-        check_same_geometry(case.grid.geometry(), frame.grid.geometry())?;
-        let log_odds = case.grid.log_odds();
-        for (from, to) in case.cells() {
-            let l = log_odds[from];
-            if l != 0.0 {
-                sum[to] += f64::from(l);
-                count[to] += 1;
-            }
-        }
+        general.add(case)?;
     }
-    let mean = sum
-        .iter()
-        .zip(&count)
-        .map(|(&s, &n)| {
-            if n == 0 {
-                0.0
-            } else {
-                (s / f64::from(n)) as f32
-            }
-        })
-        .collect();
-    Ok(EvidenceGrid::from_log_odds(
-        *frame.grid.geometry(),
-        frame.grid.centre(),
-        frame.grid.clamp_log_odds(),
-        mean,
-    )?)
+    general.grid()
 }
 
 /// The case as the attention mode matches it: each cell whose frame cell lies in the
@@ -116,9 +157,14 @@ pub fn attended_case(
     let threshold = log_odds_threshold(tau);
     let general = generalised.log_odds();
     let mut cells = case.grid.log_odds().to_vec();
-    for (from, to) in case.cells() {
-        if classify_with_threshold(general[to], threshold) == 0 {
-            cells[from] = 0.0;
+    for (from, to, len) in case.runs() {
+        for (cell, &g) in cells[from..from + len]
+            .iter_mut()
+            .zip(&general[to..to + len])
+        {
+            if classify_with_threshold(g, threshold) == 0 {
+                *cell = 0.0;
+            }
         }
     }
     Ok(EvidenceGrid::from_log_odds(
@@ -189,6 +235,50 @@ mod tests {
             -4.0,
             "b's row 0 shifted out; b[7] lands on 2"
         );
+    }
+
+    /// Against a cell-by-cell reference, for shifts in every direction (some past the grid),
+    /// and built one case at a time as the batch builds it.
+    #[test]
+    fn shifted_cases_match_a_cell_by_cell_reference() {
+        let cases: Vec<EvidenceGrid> = (0..4).map(|k| grid(pattern(k + 3))).collect();
+        let shifts = [(0, 0), (-2, 3), (4, -1), (1, 7)];
+        let framed: Vec<FramedCase<'_>> = cases
+            .iter()
+            .zip(shifts)
+            .map(|(g, s)| FramedCase::new(g, s))
+            .collect();
+        let (mut sum, mut count) = (vec![0.0f64; 30], vec![0u32; 30]);
+        for f in &framed {
+            for r in 0..6i32 {
+                for c in 0..5i32 {
+                    let (fr, fc) = (r + f.shift_rows, c + f.shift_cols);
+                    let l = f.grid.log_odds()[(r * 5 + c) as usize];
+                    if (0..6).contains(&fr) && (0..5).contains(&fc) && l != 0.0 {
+                        sum[(fr * 5 + fc) as usize] += f64::from(l);
+                        count[(fr * 5 + fc) as usize] += 1;
+                    }
+                }
+            }
+        }
+        let expected: Vec<f32> = sum
+            .iter()
+            .zip(&count)
+            .map(|(&s, &n)| {
+                if n == 0 {
+                    0.0
+                } else {
+                    (s / f64::from(n)) as f32
+                }
+            })
+            .collect();
+        let batch = generalised_grid(&framed).unwrap();
+        assert_eq!(batch.log_odds(), &expected[..]);
+        let mut one_by_one = GeneralisedGrid::new(&cases[0]);
+        for f in &framed {
+            one_by_one.add(f).unwrap();
+        }
+        assert_eq!(one_by_one.grid().unwrap(), batch);
     }
 
     #[test]

@@ -99,7 +99,7 @@ pub use fast_moravec_blackwell::{
     MbGrid, register_moravec_blackwell, register_moravec_blackwell_pair,
 };
 pub use fast_ternary::TernaryGrid;
-pub use generalised_grid::{FramedCase, attended_case, generalised_grid};
+pub use generalised_grid::{FramedCase, GeneralisedGrid, attended_case, generalised_grid};
 pub use library::{Case, PlaceLibrary, Recognition};
 pub use library_format::{LIBRARY_FORMAT_VERSION, LIBRARY_MAGIC};
 pub use library_rotation::RotatedRecognition;

@@ -4,6 +4,7 @@
 //! tidy rows of a study's CSV, statistics over datasets, and partition scores (purity, ARI).
 //! May import: `settings`, the base files, `files` and `simulate`.
 
+pub(crate) mod generalised_scores;
 pub(crate) mod learning_curve;
 pub(crate) mod measure;
 pub(crate) mod method_answers;
@@ -13,6 +14,7 @@ pub(crate) mod score_matrix;
 pub(crate) mod statistics;
 pub(crate) mod two_level_answers;
 
+pub use generalised_scores::{GeneralisedScores, ScoreKey};
 pub use learning_curve::{
     Answer, HeadingLookup, LearningCurve, PointStats, RunAnswers, TestAnswers,
     angle_difference_deg, heading_error_deg, partition, recognition_trace, run_protocol,

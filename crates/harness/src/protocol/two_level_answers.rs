@@ -3,27 +3,31 @@
 //! orders and measures as the paper's learner, with each place's generalised grid kept up to
 //! date as its cases are stored.
 //!
-//! After each stored case, its place's generalised grid is rebuilt from the place's stored
-//! cases in storage order (the first the frame, every other placed by its registration against
-//! the first, read from the score matrix), then, by the mode: the test grids are registered
-//! against it (`extra-case`, `prior`), or against each of the place's cases attended by it
-//! (`attention`). The other places' registrations are kept. Each test grid's answer is
-//! [`two_level_winner`] over the stored cases' registrations (the score matrix's, or the
-//! attended ones) and the generalised grids'; the position estimate is the winner's position
-//! (a generalised grid's is its frame case's) plus the shift. The own-place estimate is the same
-//! rule over the test grid's own place only.
+//! After each stored case, its place's generalised grid is made from the place's stored cases
+//! (the first stored is the frame, every other placed by its registration against the first,
+//! read from the score matrix; summed in the dataset's order), then, by the mode: the test grids
+//! are registered against it (`extra-case`, `prior`), or against each of the place's cases
+//! attended by it (`attention`). The other places' registrations are kept. Each test grid's
+//! answer is [`two_level_winner`] over the stored cases' registrations (the score matrix's, or
+//! the attended ones) and the generalised grids'; the position estimate is the winner's
+//! position (a generalised grid's is its frame case's) plus the shift. The own-place estimate is
+//! the same rule over the test grid's own place only. Registrations are remembered by frame,
+//! stored set and test grid ([`GeneralisedScores`]), so runs that reach the same stored cases
+//! share them.
 
 use crate::error::Result;
+use crate::protocol::generalised_scores::{GeneralisedScores, ScoreKey};
 use crate::protocol::learning_curve::{Answer, TestAnswers};
 use crate::protocol::score_matrix::ScoreMatrix;
 use crate::simulate::dataset::Dataset;
-use placelearn_grid::GridGeometry;
+use placelearn_grid::{EvidenceGrid, GridGeometry};
 use placelearn_learner::{
-    CaseOffer, Decider, FramedCase, Metric, PlaceOffer, PreparedGrid, Registration,
-    RegistrationWindow, TwoLevelMode, attended_case, estimated_position, generalised_grid,
+    CaseOffer, Decider, FramedCase, GeneralisedGrid, Metric, PlaceOffer, PreparedGrid,
+    Registration, RegistrationWindow, TwoLevelMode, attended_case, estimated_position,
     two_level_winner,
 };
 use rayon::prelude::*;
+use std::sync::Arc;
 
 /// The two-level learner on one dataset, ready to answer any run.
 #[derive(Debug)]
@@ -39,23 +43,38 @@ pub struct TwoLevelAnswers<'a> {
     geometry: GridGeometry,
     /// Every grid of the dataset prepared for `metric` (the test grids' short-term form).
     prepared: Vec<PreparedGrid>,
+    /// Each grid's position among its place's grids, when every place has at most 64 (the bit
+    /// of a stored set); `None` turns the memory off.
+    slots: Option<Vec<u32>>,
+    scores: Arc<GeneralisedScores>,
 }
 
 /// What a run has stored so far: every case in storage order, per place its cases in storage
-/// order (the first is the frame of its generalised grid), and the places in the order they
-/// were first stored.
+/// order (the first is the frame of its generalised grid) and their set, and the places in the
+/// order they were first stored.
 struct Stored {
     order: Vec<usize>,
     cases: Vec<Vec<usize>>,
+    sets: Vec<u64>,
     places: Vec<usize>,
+}
+
+/// The registrations of a run's test grids so far: `general[t][p]` against place `p`'s
+/// generalised grid, `attended[t][c]` against case `c` attended by its place's, and each
+/// case's attended grid they were computed against (an unchanged one is not registered again).
+struct Current {
+    general: Vec<Vec<Option<Registration>>>,
+    attended: Vec<Vec<Option<Registration>>>,
+    attended_grids: Vec<Option<EvidenceGrid>>,
 }
 
 impl<'a> TwoLevelAnswers<'a> {
     /// The learner of `mode` on `dataset`, whose pairwise registrations are `matrix` (under
-    /// `metric` and `window`, no rotation); the test grids are prepared once here.
+    /// `metric` and `window`, no rotation), remembering registrations in `scores` (shared by
+    /// every condition with this dataset and registration); the test grids are prepared once.
     pub fn new(
         dataset: &'a Dataset,
-        matrix: &'a ScoreMatrix,
+        (matrix, scores): (&'a ScoreMatrix, Arc<GeneralisedScores>),
         (metric, window): (Metric, RegistrationWindow),
         (mode, prior_places, tau): (TwoLevelMode, usize, f32),
         geometry: GridGeometry,
@@ -65,6 +84,16 @@ impl<'a> TwoLevelAnswers<'a> {
             .par_iter()
             .map(|g| metric.prepare(&g.grid))
             .collect();
+        let mut seen = vec![0u32; dataset.places.len()];
+        let slots: Vec<u32> = dataset
+            .grids
+            .iter()
+            .map(|g| {
+                seen[g.place] += 1;
+                seen[g.place] - 1
+            })
+            .collect();
+        let slots = slots.iter().all(|&s| s < 64).then_some(slots);
         Self {
             dataset,
             matrix,
@@ -75,6 +104,8 @@ impl<'a> TwoLevelAnswers<'a> {
             tau,
             geometry,
             prepared,
+            slots,
+            scores,
         }
     }
 
@@ -90,13 +121,48 @@ impl<'a> TwoLevelAnswers<'a> {
         FramedCase::new(&self.dataset.grids[c].grid, shift)
     }
 
-    /// Registers every test grid of `test` against `stored` (a grid prepared here).
-    fn register_tests(&self, test: &[usize], stored: &PreparedGrid) -> Result<Vec<Registration>> {
+    /// The generalised grid of the place whose stored cases are `cases` (the first the frame),
+    /// summed in the dataset's order so that it depends only on the frame and the set.
+    fn generalised(&self, cases: &[usize]) -> Result<EvidenceGrid> {
+        let first = cases[0];
+        let mut sorted = cases.to_vec();
+        sorted.sort_unstable();
+        let mut general = GeneralisedGrid::new(&self.dataset.grids[first].grid);
+        for c in sorted {
+            general.add(&self.framed(c, first))?;
+        }
+        Ok(general.grid()?)
+    }
+
+    /// Each test grid's registration against `stored` under the memory keys `key(t)`: the
+    /// remembered ones, the others computed against `make()`'s grid (made only when needed).
+    fn registrations(
+        &self,
+        test: &[usize],
+        key: impl Fn(usize) -> Option<ScoreKey>,
+        make: impl FnOnce() -> Result<EvidenceGrid>,
+    ) -> Result<Vec<Registration>> {
+        let known: Vec<Option<Registration>> = test
+            .iter()
+            .map(|&t| key(t).and_then(|k| self.scores.get(&k)))
+            .collect();
+        if known.iter().all(Option::is_some) {
+            return Ok(known.into_iter().flatten().collect());
+        }
+        let stored = self.metric.prepare(&make()?);
         test.iter()
-            .map(|&t| {
-                Ok(self
-                    .metric
-                    .register(&self.prepared[t], stored, self.window)?)
+            .zip(known)
+            .map(|(&t, known)| match known {
+                Some(r) => Ok(r),
+                None => {
+                    let r = self
+                        .metric
+                        .register(&self.prepared[t], &stored, self.window)?;
+                    if let Some(k) = key(t) {
+                        self.scores.insert(k, r);
+                    }
+                    Ok(r)
+                }
             })
             .collect()
     }
@@ -107,8 +173,7 @@ impl<'a> TwoLevelAnswers<'a> {
         &self,
         (ti, t): (usize, usize),
         stored: &Stored,
-        general: &[Vec<Option<Registration>>],
-        attended: &[Vec<Option<Registration>>],
+        current: &Current,
         keep: impl Fn(usize) -> bool,
     ) -> Answer {
         let grids = &self.dataset.grids;
@@ -120,7 +185,9 @@ impl<'a> TwoLevelAnswers<'a> {
                 case,
                 place: grids[case].place,
                 registration: match self.mode {
-                    TwoLevelMode::Attention => attended[ti][case].expect("attended when stored"),
+                    TwoLevelMode::Attention => {
+                        current.attended[ti][case].expect("attended when stored")
+                    }
                     _ => *self.matrix.get(t, case),
                 },
             })
@@ -130,7 +197,7 @@ impl<'a> TwoLevelAnswers<'a> {
             .iter()
             .filter(|&&p| keep(p))
             .filter_map(|&place| {
-                general[ti][place].map(|registration| PlaceOffer {
+                current.general[ti][place].map(|registration| PlaceOffer {
                     place,
                     registration,
                 })
@@ -157,15 +224,18 @@ impl<'a> TwoLevelAnswers<'a> {
     /// What the learner answers about each test grid of `test` after each case of `train` is
     /// stored in that order (see the module docs).
     pub fn answers(&self, test: &[usize], train: &[usize]) -> Result<Vec<TestAnswers>> {
-        let n = self.dataset.grids.len();
         let places = self.dataset.places.len();
         let mut stored = Stored {
             order: Vec::with_capacity(train.len()),
             cases: vec![Vec::new(); places],
+            sets: vec![0; places],
             places: Vec::new(),
         };
-        let mut general = vec![vec![None; places]; test.len()];
-        let mut attended = vec![vec![None; n]; test.len()];
+        let mut current = Current {
+            general: vec![vec![None; places]; test.len()],
+            attended: vec![vec![None; self.dataset.grids.len()]; test.len()],
+            attended_grids: vec![None; self.dataset.grids.len()],
+        };
         let mut out: Vec<TestAnswers> = test.iter().map(|_| TestAnswers::default()).collect();
         for &s in train {
             let p = self.dataset.grids[s].place;
@@ -173,15 +243,18 @@ impl<'a> TwoLevelAnswers<'a> {
                 stored.places.push(p);
             }
             stored.cases[p].push(s);
+            if let Some(slots) = &self.slots {
+                stored.sets[p] |= 1 << slots[s];
+            }
             stored.order.push(s);
-            self.update_place(test, p, &stored, &mut general, &mut attended)?;
+            self.update_place(test, p, &stored, &mut current)?;
             for (ti, &t) in test.iter().enumerate() {
                 let truth = self.dataset.grids[t].place;
-                let all = self.answer((ti, t), &stored, &general, &attended, |_| true);
+                let all = self.answer((ti, t), &stored, &current, |_| true);
                 let own = match stored.cases[truth].is_empty() {
                     true => None,
                     false => {
-                        self.answer((ti, t), &stored, &general, &attended, |q| q == truth)
+                        self.answer((ti, t), &stored, &current, |q| q == truth)
                             .position
                     }
                 };
@@ -192,36 +265,62 @@ impl<'a> TwoLevelAnswers<'a> {
         Ok(out)
     }
 
-    /// Rebuilds place `p`'s generalised grid from its stored cases and registers the test grids
-    /// against what the mode matches: the grid itself, or each of the place's cases attended.
+    /// Brings place `p`'s registrations up to date after one of its cases was stored: the test
+    /// grids against its generalised grid, or against each of its cases attended by it.
     fn update_place(
         &self,
         test: &[usize],
         p: usize,
         stored: &Stored,
-        general: &mut [Vec<Option<Registration>>],
-        attended: &mut [Vec<Option<Registration>>],
+        current: &mut Current,
     ) -> Result<()> {
         if self.mode.is_off() {
             return Ok(());
         }
         let cases = &stored.cases[p];
-        let first = cases[0];
-        let framed: Vec<FramedCase<'_>> = cases.iter().map(|&c| self.framed(c, first)).collect();
-        let grid = generalised_grid(&framed)?;
+        let (first, set) = (cases[0], stored.sets[p]);
+        let remembered = self.slots.is_some();
+        // The generalised grid is made at most once per update, when some registration is new.
+        let general = std::cell::OnceCell::new();
+        let grid = || -> Result<&EvidenceGrid> {
+            if general.get().is_none() {
+                let _ = general.set(self.generalised(cases)?);
+            }
+            Ok(general.get().expect("just set"))
+        };
         if self.mode.registers_generalised() {
-            let regs = self.register_tests(test, &self.metric.prepare(&grid))?;
+            let key = |t| remembered.then_some((first, set, None, t));
+            let regs = self.registrations(test, key, || grid().cloned())?;
             for (ti, r) in regs.into_iter().enumerate() {
-                general[ti][p] = Some(r);
+                current.general[ti][p] = Some(r);
             }
         }
         if self.mode == TwoLevelMode::Attention {
-            for (&c, case) in cases.iter().zip(&framed) {
-                let weighted = attended_case(case, &grid, self.tau)?;
-                let regs = self.register_tests(test, &self.metric.prepare(&weighted))?;
-                for (ti, r) in regs.into_iter().enumerate() {
-                    attended[ti][c] = Some(r);
+            for &c in cases {
+                let key = |t| remembered.then_some((first, set, Some((c, self.tau.to_bits())), t));
+                let known = test
+                    .iter()
+                    .all(|&t| key(t).is_some_and(|k| self.scores.get(&k).is_some()));
+                let weighted = match known {
+                    true => None,
+                    false => Some(attended_case(&self.framed(c, first), grid()?, self.tau)?),
+                };
+                // The same attended grid as at the case's last update: the same registrations.
+                if weighted.is_some() && weighted == current.attended_grids[c] {
+                    continue;
                 }
+                let regs = self.registrations(test, key, || {
+                    weighted.clone().map_or_else(
+                        || Ok(attended_case(&self.framed(c, first), grid()?, self.tau)?),
+                        Ok,
+                    )
+                })?;
+                for (ti, r) in regs.into_iter().enumerate() {
+                    current.attended[ti][c] = Some(r);
+                }
+                // A remembered registration leaves the grid unknown (None), so a later update
+                // never compares against a grid these registrations were not made against.
+                current.attended_grids[c] = weighted;
             }
         }
         Ok(())

@@ -8,6 +8,7 @@ use crate::experiment::file::{Condition, Experiment, StudyKind};
 use crate::files::atomic::write_atomic;
 use crate::progress::Progress;
 use crate::progress::Silent;
+use crate::protocol::generalised_scores::GeneralisedScores;
 use crate::protocol::learning_curve::{run_protocol_answers, run_protocol_with_heading};
 use crate::protocol::method_answers::MethodAnswers;
 use crate::protocol::rows::{CurveRow, StudyTable, curve_rows, pooled_rows};
@@ -47,6 +48,9 @@ pub struct StudyRunner {
     /// The same datasets with each case's readings, for the baselines' methods.
     sensed: HashMap<DatasetKey, Arc<SensedDataset>>,
     matrices: HashMap<MatrixKey, Arc<ScoreMatrix>>,
+    /// Registrations against generalised grids, by dataset and registration (shared by the
+    /// two-level conditions of one dataset).
+    generalised: HashMap<MatrixKey, Arc<GeneralisedScores>>,
     /// Ray casts and first-position evidence shared by all datasets.
     simulation: SimulationCache,
     /// Tours of unsupervised studies, by environment, grid-making settings, places, stops and
@@ -475,9 +479,11 @@ impl StudyRunner {
         let (dataset, matrix) = self.matrix(exp, c, d, &Silent)?;
         let learner = c.settings.learner();
         if !learner.two_level.is_off() {
+            let key = MatrixKey::new(dataset_key(exp, c, d).2, &c.settings);
+            let scores = self.generalised.entry(key).or_default().clone();
             let two = TwoLevelAnswers::new(
                 &dataset,
-                &matrix,
+                (&matrix, scores),
                 (c.settings.metric(), c.settings.window()),
                 (learner.two_level, learner.prior_places, learner.tau),
                 c.settings.geometry(),
