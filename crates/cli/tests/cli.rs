@@ -345,6 +345,25 @@ fn bad_input_gives_a_one_line_error() {
         "{e}"
     );
 
+    // Change in the world and two-level grids belong to experiment files: the command-line
+    // tool refuses them rather than ignoring them.
+    let changing = dir.file("change-settings.toml");
+    std::fs::write(&changing, "[change]\nremoval = 0.5\n").unwrap();
+    let e = fails(args!(
+        "scan {} --x 2.5 --y 2 --settings {}",
+        office(),
+        changing
+    ));
+    assert!(e.contains("[change]") && e.contains("as written"), "{e}");
+    let two_level = dir.file("two-level-settings.toml");
+    std::fs::write(&two_level, "[learner]\ntwo_level = \"prior\"\n").unwrap();
+    let e = fails(args!(
+        "scan {} --x 2.5 --y 2 --settings {}",
+        office(),
+        two_level
+    ));
+    assert!(e.contains("learner.two_level"), "{e}");
+
     let e = fails(args!("scan {} --place kitchen", office()));
     assert!(
         e.contains("\"kitchen\"") && e.contains("lower-left-room"),
