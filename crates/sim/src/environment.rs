@@ -15,6 +15,8 @@ pub struct Obstacle {
     pub name: String,
     /// Its outline.
     pub polygon: Polygon,
+    /// Whether the object may move between days (`moveable` in the environment file).
+    pub moveable: bool,
 }
 
 /// A named place: a region of positions the robot may stand in.
@@ -181,6 +183,21 @@ impl Environment {
             compound: self.compound.clone(),
             map: self.map.clone(),
         })
+    }
+
+    /// The same walls, places and map with other obstacles (a day's rearrangement of the
+    /// furniture): the geometry is built again from them.
+    pub(crate) fn with_obstacles(&self, obstacles: Vec<Obstacle>) -> Environment {
+        let env = Environment::new(
+            self.name.clone(),
+            self.walls.clone(),
+            obstacles,
+            self.places.clone(),
+        );
+        match &self.map {
+            Some((map, unknown)) => env.with_map(map.clone(), *unknown),
+            None => env,
+        }
     }
 
     /// The place called `name`, or an error listing the known names.

@@ -1,10 +1,12 @@
 //! The paper's protocol and its numbers: score matrices, the learning-curve protocol (partitions,
-//! storage orders, the nearest case), the per-run answers of other methods, the measures and the
+//! storage orders, the nearest case), the per-run answers of other methods and of the two-level
+//! learner, the measures and the
 //! tidy rows of a study's CSV, statistics over datasets, and partition scores (purity, ARI).
 //! May import: `settings`, the base files, `files` and `simulate`.
 
 pub(crate) mod confusion;
 pub(crate) mod coverage;
+pub(crate) mod generalised_scores;
 pub(crate) mod learning_curve;
 pub(crate) mod measure;
 pub(crate) mod method_answers;
@@ -12,9 +14,11 @@ pub(crate) mod partition_scores;
 pub(crate) mod rows;
 pub(crate) mod score_matrix;
 pub(crate) mod statistics;
+pub(crate) mod two_level_answers;
 
 pub use confusion::Confusion;
 pub use coverage::{cases_per_m2, place_area_m2};
+pub use generalised_scores::{GeneralisedScores, ScoreKey};
 pub use learning_curve::{
     Answer, HeadingLookup, LearningCurve, PointStats, RunAnswers, TestAnswers,
     angle_difference_deg, heading_error_deg, partition, recognition_trace, run_protocol,
@@ -29,3 +33,4 @@ pub use rows::{
 };
 pub use score_matrix::ScoreMatrix;
 pub use statistics::{Estimate, PairedDifference, RunningStats, crossover, t_quantile_975};
+pub use two_level_answers::TwoLevelAnswers;

@@ -2,8 +2,11 @@
 //! check can make). Datasets, score matrices, studies and the protocol take these types, so no
 //! unchecked value reaches the work.
 
+use crate::settings::change::ChangeSettings;
 use crate::settings::error::{InTable, SettingsError};
-use crate::settings::limits::{MAX_CLAMP_LOG_ODDS, MAX_DATASET_MIB, check_shift_cells};
+use crate::settings::limits::{
+    MAX_CLAMP_LOG_ODDS, MAX_DATASET_MIB, MAX_PRIOR_PLACES, check_shift_cells,
+};
 use crate::settings::raw::{LearnerSettings, ProtocolSettings, Settings};
 use crate::settings::tour::{TourSettings, UnsupervisedSettings};
 use placelearn_grid::{GridGeometry, SensingStrategy, SensorModel};
@@ -24,6 +27,8 @@ pub struct SimulationSettings {
     smooth_sigma_cells: f64,
     sensor_model: SensorModel,
     learner: LearnerSettings,
+    #[serde(skip_serializing_if = "ChangeSettings::is_none")]
+    change: ChangeSettings,
 }
 
 impl SimulationSettings {
@@ -70,6 +75,10 @@ impl SimulationSettings {
     /// The learner's settings as written.
     pub fn learner(&self) -> &LearnerSettings {
         &self.learner
+    }
+    /// Change in the world between days (none: every grid in the environment as written).
+    pub fn change(&self) -> &ChangeSettings {
+        &self.change
     }
     /// The cell match.
     pub fn metric(&self) -> Metric {
@@ -206,6 +215,7 @@ impl Settings {
         if let Some(s) = self.learner.max_shift_cells {
             check_shift_cells("learner.max_shift_cells", s)?;
         }
+        self.change.check()?;
         let simulation = SimulationSettings {
             robot: self.robot,
             sonar: self.sonar,
@@ -215,6 +225,7 @@ impl Settings {
             smooth_sigma_cells: self.grid.smooth_sigma_cells,
             sensor_model: self.sensor_model,
             learner: self.learner,
+            change: self.change,
         };
         simulation
             .metric()
@@ -224,6 +235,21 @@ impl Settings {
             .rotations()
             .validate()
             .map_err(|e| e.in_table("learner"))?;
+        let learner = &self.learner;
+        if !(1..=MAX_PRIOR_PLACES).contains(&learner.prior_places) {
+            return Err(SettingsError::invalid(
+                "learner.prior_places",
+                learner.prior_places,
+                format!("1 to {MAX_PRIOR_PLACES}"),
+            ));
+        }
+        if !learner.two_level.is_off() && simulation.has_heading() {
+            return Err(SettingsError::invalid(
+                "learner.two_level",
+                learner.two_level.name(),
+                "\"off\" under compass error or a rotation search (robot.compass_error_deg > 0 or learner.rotation_window_deg > 0): generalised grids are translation-only",
+            ));
+        }
         Ok(simulation)
     }
 
@@ -392,6 +418,27 @@ mod tests {
         s.grid.smooth_sigma_cells = 0.5;
         let smoothed = toml::to_string(&s.check_simulation().unwrap()).unwrap();
         assert!(smoothed.contains("smooth_sigma_cells = 0.5"));
+    }
+
+    #[test]
+    fn two_level_settings_are_checked_and_left_out_when_off() {
+        let plain = toml::to_string(&Settings::default().check_simulation().unwrap()).unwrap();
+        assert!(!plain.contains("two_level") && !plain.contains("prior_places"));
+        let mut s = Settings::default();
+        s.learner.two_level = placelearn_learner::TwoLevelMode::Prior;
+        s.learner.prior_places = 3;
+        let text = toml::to_string(&s.check_simulation().unwrap()).unwrap();
+        assert!(text.contains("two_level = \"prior\"") && text.contains("prior_places = 3"));
+        s.learner.prior_places = 0;
+        assert_eq!(
+            s.check_simulation().unwrap_err().to_string(),
+            "invalid learner.prior_places = 0: allowed range is 1 to 10000"
+        );
+        s.learner.prior_places = 2;
+        s.learner.rotation_window_deg = 10.0;
+        assert!(s.check_simulation().unwrap_err().to_string().starts_with(
+            "invalid learner.two_level = prior: allowed range is \"off\" under compass"
+        ));
     }
 
     #[test]

@@ -8,12 +8,14 @@ use crate::experiment::file::{Condition, Experiment, StudyKind};
 use crate::files::atomic::write_atomic;
 use crate::progress::Progress;
 use crate::progress::Silent;
+use crate::protocol::generalised_scores::GeneralisedScores;
 use crate::protocol::learning_curve::{run_protocol_answers, run_protocol_with_heading};
 use crate::protocol::measure::Measure;
 use crate::protocol::method_answers::MethodAnswers;
 use crate::protocol::rows::{CurveRow, StudyTable, curve_rows, pooled_rows};
 use crate::protocol::score_matrix::ScoreMatrix;
 use crate::protocol::statistics::RunningStats;
+use crate::protocol::two_level_answers::TwoLevelAnswers;
 use crate::seeds::dataset_seed;
 use crate::settings::raw::ProtocolSettings;
 use crate::simulate::dataset::{Dataset, build_dataset_sharing};
@@ -50,6 +52,9 @@ pub struct StudyRunner {
     /// The same datasets with each case's readings, for the baselines' methods.
     sensed: HashMap<DatasetKey, Arc<SensedDataset>>,
     matrices: HashMap<MatrixKey, Arc<ScoreMatrix>>,
+    /// Registrations against generalised grids, by dataset and registration (shared by the
+    /// two-level conditions of one dataset).
+    generalised: HashMap<MatrixKey, Arc<GeneralisedScores>>,
     /// Ray casts and first-position evidence shared by all datasets.
     simulation: SimulationCache,
     /// Tours of unsupervised studies, by environment, grid-making settings, places, stops and
@@ -476,7 +481,8 @@ impl StudyRunner {
         unsupervised_rows(&c.settings, &tours.0, &tours.1, d)
     }
 
-    /// The paper's protocol inside dataset `d` of a condition.
+    /// The paper's protocol inside dataset `d` of a condition (with the two-level learner when
+    /// `learner.two_level` is not off).
     fn learning_curve_rows(
         &mut self,
         exp: &Experiment,
@@ -484,6 +490,23 @@ impl StudyRunner {
         d: usize,
     ) -> Result<Vec<CurveRow>> {
         let (dataset, matrix) = self.matrix(exp, c, d, &Silent)?;
+        let learner = c.settings.learner();
+        if !learner.two_level.is_off() {
+            let key = MatrixKey::new(dataset_key(exp, c, d).2, &c.settings);
+            let scores = self.generalised.entry(key).or_default().clone();
+            let two = TwoLevelAnswers::new(
+                &dataset,
+                (&matrix, scores),
+                (c.settings.metric(), c.settings.window()),
+                (learner.two_level, learner.prior_places, learner.tau),
+                c.settings.geometry(),
+            );
+            let seed = dataset_seed(exp.file.seed, d);
+            let curve = run_protocol_answers(&dataset, c.settings.protocol(), seed, &|t, s| {
+                two.answers(t, s)
+            })?;
+            return Ok(curve_rows(&curve, d));
+        }
         let heading = |t, s| matrix.heading_correction_deg(t, s);
         let curve = run_protocol_with_heading(
             &dataset,
