@@ -1,4 +1,5 @@
-//! `placelearn run`: run one experiment file with a progress bar, writing its CSV and figures.
+//! `placelearn run`: run one experiment file with a progress bar, writing its CSV and figures,
+//! then print its summary per condition and its contrasts.
 
 use crate::output_path::scale_folder;
 use anyhow::Result;
@@ -7,6 +8,7 @@ use placelearn_harness::progress::TerminalProgress;
 use placelearn_harness::{
     experiment::{Experiment, Scale},
     ops::run_experiment,
+    report::run_summary,
     study::{RunOptions, Shard, StudyRunner},
 };
 use std::path::PathBuf;
@@ -78,6 +80,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
             files.join(", "),
             output.display()
         );
+        print!("{}", run_summary(&exp, &o.results));
     }
     Ok(())
 }

@@ -1,11 +1,13 @@
 //! The generated report: per-condition summaries, each claim's evidence gathered from the
 //! studies and judged by `claims`, REPORT.md (`markdown`, with its fixed text in `setup` and its
-//! short tables in `section_table`) and STUDIES.md (`studies`); the page's shape is checked by `shape`. May import: `study` and below
+//! short tables in `section_table`), STUDIES.md (`studies`) and the summary `placelearn run`
+//! prints (`run_summary`); the page's shape is checked by `shape`. May import: `study` and below
 //! (not `figures`).
 
 pub(crate) mod cases_needed;
 pub mod evidence;
 pub(crate) mod markdown;
+pub(crate) mod run_summary;
 pub(crate) mod section_table;
 pub(crate) mod setup;
 pub mod shape;
@@ -14,6 +16,7 @@ pub(crate) mod summary;
 pub(crate) mod unsupervised_table;
 
 pub use markdown::{check_claims, report_text, write_report, write_timings};
+pub use run_summary::run_summary;
 pub use studies::studies_text;
 pub use summary::{ConditionSummary, summarise};
 pub use unsupervised_table::unsupervised_table;
