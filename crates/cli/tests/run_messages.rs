@@ -1,10 +1,10 @@
 //! What `placelearn run` tells its user besides the files it writes: the summary per condition
-//! and the paired contrasts at the end.
+//! and the paired contrasts at the end, and warnings, with numbers, before a meaningless run.
 
 #[macro_use]
 mod common;
 
-use common::{TempDir, ok, write_experiment};
+use common::{TempDir, ok, placelearn, write_experiment};
 
 /// How many `85.2% ± 2.0%` estimates a line holds.
 fn estimates(line: &str) -> usize {
@@ -74,4 +74,44 @@ fn run_ends_with_the_summary_per_condition_and_the_contrasts() {
         2,
         "both conditions' values: {contrast}"
     );
+}
+
+#[test]
+fn run_warns_with_numbers_of_a_grid_far_beyond_the_sonar_and_goes_on() {
+    let dir = TempDir::new("run-warns");
+    let exp = write_experiment(
+        &dir.0,
+        "huge-cells",
+        "[settings.grid]\ncell_m = 5.0\n\
+         [settings.protocol]\nplaces = [\"lower-left-room\", \"right-of-table\"]\n\
+         datasets = 2\ngrids_per_place = 3\nruns = 2\nn_train = 4\nn_test = 1\n",
+    );
+    let (code, stdout, stderr) =
+        placelearn(&args!("run {} -o {}", exp.display(), dir.file("results")));
+    assert_eq!(code, 0, "the run goes on: {stderr}");
+    let warning = stderr
+        .lines()
+        .find(|l| l.starts_with("warning: the grid is 64 × 64 cells of 5 m"))
+        .unwrap_or_else(|| panic!("no warning: {stderr}"));
+    for number in [
+        "320.0 m × 320.0 m",
+        "sonar.max_range_m = 6.48 m",
+        "49.4×",
+        "99.9% of each grid's cells stay unknown",
+        "the run goes on",
+    ] {
+        assert!(warning.contains(number), "{number}: {warning}");
+    }
+    assert!(stdout.contains("Summary (accuracy"), "{stdout}");
+    // The default grid runs without a word.
+    let quiet = write_experiment(
+        &dir.0,
+        "default-cells",
+        "[settings.protocol]\nplaces = [\"lower-left-room\", \"right-of-table\"]\n\
+         datasets = 2\ngrids_per_place = 3\nruns = 2\nn_train = 4\nn_test = 1\n",
+    );
+    let (code, _, stderr) =
+        placelearn(&args!("run {} -o {}", quiet.display(), dir.file("results")));
+    assert_eq!(code, 0, "{stderr}");
+    assert!(!stderr.contains("warning"), "{stderr}");
 }

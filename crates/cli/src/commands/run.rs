@@ -9,6 +9,7 @@ use placelearn_harness::{
     experiment::{Experiment, Scale},
     ops::run_experiment,
     report::run_summary,
+    settings::setting_warnings,
     study::{RunOptions, Shard, StudyRunner},
 };
 use std::path::PathBuf;
@@ -34,6 +35,27 @@ pub struct RunArgs {
     pub shard: Option<Shard>,
 }
 
+/// Prints, before any work, each warning of the conditions' settings once (a sweep's conditions
+/// often share one), naming the conditions it concerns when not all do.
+fn warn_of_settings(exp: &Experiment) {
+    let mut warnings: Vec<(String, Vec<String>)> = Vec::new();
+    for c in &exp.conditions {
+        for w in setting_warnings(c.settings.simulation()) {
+            match warnings.iter_mut().find(|(text, _)| *text == w) {
+                Some((_, labels)) => labels.push(c.label()),
+                None => warnings.push((w, vec![c.label()])),
+            }
+        }
+    }
+    for (text, labels) in warnings {
+        if labels.len() == exp.conditions.len() {
+            eprintln!("warning: {text}; the run goes on");
+        } else {
+            eprintln!("warning ({}): {text}; the run goes on", labels.join("; "));
+        }
+    }
+}
+
 /// Runs `run`.
 pub fn run(args: &RunArgs) -> Result<()> {
     let scale = if args.quick {
@@ -42,6 +64,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
         Scale::Full
     };
     let exp = Experiment::load(&args.experiment, scale)?;
+    warn_of_settings(&exp);
     let mut runner = StudyRunner::new();
     let options = RunOptions {
         force: args.force,
