@@ -107,6 +107,42 @@ fn train_on_simulated_cases_then_recognise_new_grids() {
 }
 
 #[test]
+fn recognize_warns_when_the_true_place_is_not_in_the_library() {
+    let dir = TempDir::new("truth-absent");
+    let lib = dir.file("lib.bin");
+    let train = "train {} --places lower-left-room,right-of-table --cases-per-place 2 -o {}";
+    ok(args!(train, office(), lib));
+    let recognise = "recognize {} --environment {} --place {} --seed 2";
+    let (code, stdout, stderr) = placelearn(&args!(recognise, lib, office(), "upper-right-room"));
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("truth upper-right-room"), "{stdout}");
+    assert!(
+        stderr.contains(
+            "warning: the true place upper-right-room is not in the library (its 2 place(s): lower-left-room, right-of-table): no answer can be right"
+        ),
+        "{stderr}"
+    );
+    // A place of the library: no warning.
+    let (_, _, stderr) = placelearn(&args!(recognise, lib, office(), "right-of-table"));
+    assert!(!stderr.contains("warning"), "{stderr}");
+    // Recorded readings: the labels the library lacks, once each.
+    let readings = workspace().join("configs/example-readings.csv");
+    let (code, _, stderr) = placelearn(&args!(
+        "recognize {} --readings {}",
+        lib,
+        readings.display()
+    ));
+    assert_eq!(code, 0, "{stderr}");
+    assert!(
+        stderr.contains("warning: 1 labelled place(s) of")
+            && stderr.contains(
+                "are not in the library (upper-left-room; it holds lower-left-room, right-of-table)"
+            ),
+        "{stderr}"
+    );
+}
+
+#[test]
 fn train_and_recognise_from_recorded_readings() {
     let dir = TempDir::new("readings");
     let text = std::fs::read_to_string(workspace().join("configs/example-readings.csv")).unwrap();

@@ -81,6 +81,20 @@ fn line(a: &Answer) -> String {
     )
 }
 
+/// The warning when the true place `truth` is not one of the library's places: no answer can be
+/// right, and the position error measures the distance to another place. `None` when it is.
+fn truth_not_in_library(library: &PlaceLibrary, truth: &str) -> Option<String> {
+    let names = library.place_names();
+    if names.contains(&truth) {
+        return None;
+    }
+    Some(format!(
+        "the true place {truth} is not in the library (its {} place(s): {}): no answer can be right, and the position error is the distance to a case of another place",
+        names.len(),
+        names.join(", ")
+    ))
+}
+
 /// The raw settings with the rotation flags applied.
 fn with_rotation_flags(mut s: Settings, args: &RecognizeArgs) -> Settings {
     if let Some(w) = args.rotation_window_deg {
@@ -209,12 +223,17 @@ pub fn run(args: &RecognizeArgs) -> Result<()> {
     if let Some(csv) = &args.readings {
         let cases = read_readings(csv, settings.robot(), settings.sonar())?;
         let (mut right, mut labelled) = (0, 0);
+        let mut absent: Vec<&str> = Vec::new();
         for case in &cases {
             let r = recognise(&recorded_grid(csv, &settings, case)?)?;
             let truth = match &case.place {
                 Some(p) => {
                     labelled += 1;
                     right += usize::from(*p == r.recognition.place);
+                    if truth_not_in_library(&library, p).is_some() && !absent.contains(&p.as_str())
+                    {
+                        absent.push(p);
+                    }
                     format!("  truth {p}")
                 }
                 None => String::new(),
@@ -223,6 +242,15 @@ pub fn run(args: &RecognizeArgs) -> Result<()> {
         }
         if labelled > 0 {
             println!("recognised {right} of {labelled} labelled cases");
+        }
+        if !absent.is_empty() {
+            eprintln!(
+                "warning: {} labelled place(s) of {} are not in the library ({}; it holds {}): no answer can be right for their cases",
+                absent.len(),
+                csv.display(),
+                absent.join(", "),
+                library.place_names().join(", ")
+            );
         }
         return Ok(());
     }
@@ -259,5 +287,10 @@ pub fn run(args: &RecognizeArgs) -> Result<()> {
         first.y,
         first.distance(a.recognition.estimated_position)
     );
+    if env.places().iter().any(|p| p.name == truth)
+        && let Some(w) = truth_not_in_library(&library, &truth)
+    {
+        eprintln!("warning: {w}");
+    }
     Ok(())
 }
