@@ -251,7 +251,28 @@ fn missing_environment_file_is_named() {
     let e = Experiment::load(&path, Scale::Full)
         .unwrap_err()
         .to_string();
-    assert!(e.contains("nowhere.toml"), "{e}");
+    // The key, the path as resolved, and where relative paths resolve.
+    let resolved = dir.join("nowhere.toml").display().to_string();
+    for needle in [
+        "e.toml: environment = \"nowhere.toml\"",
+        &format!("no such file {resolved}"),
+        "resolves against the experiment file's folder",
+        &dir.display().to_string(),
+    ] {
+        assert!(e.contains(needle), "{needle:?} not in {e}");
+    }
+    // An absolute path is not said to resolve against anything.
+    let absolute = dir.join("elsewhere.toml").display().to_string();
+    std::fs::write(
+        &path,
+        format!("name = \"e\"\ntitle = \"t\"\nenvironment = {absolute:?}\nseed = 1\n"),
+    )
+    .unwrap();
+    let e = Experiment::load(&path, Scale::Full)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains(&format!("no such file {absolute}")), "{e}");
+    assert!(!e.contains("resolves against"), "{e}");
     let _ = std::fs::remove_dir_all(dir);
 }
 

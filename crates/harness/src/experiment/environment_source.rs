@@ -46,6 +46,38 @@ impl EnvironmentSource {
         }
     }
 
+    /// What is wrong when the source, as written in an experiment file in `base_dir`, is a file
+    /// that does not exist: the key, the path as written and as resolved, and for a relative
+    /// path that it resolves against the experiment file's folder. `None` when nothing is.
+    pub fn missing_file(&self, base_dir: &Path) -> Option<String> {
+        let EnvironmentSource::File(written) = self else {
+            return None;
+        };
+        let resolved = base_dir.join(written);
+        if resolved.exists() {
+            return None;
+        }
+        let how = if written.is_absolute() {
+            String::new()
+        } else {
+            let folder = if base_dir.as_os_str().is_empty() {
+                Path::new(".")
+            } else {
+                base_dir
+            };
+            format!(
+                " (a relative environment path resolves against the experiment file's folder, {}, \
+                 not the current directory)",
+                folder.display()
+            )
+        };
+        Some(format!(
+            "environment = {:?}: no such file {}{how}",
+            written.display().to_string(),
+            resolved.display()
+        ))
+    }
+
     /// The file, if the source is one.
     pub fn path(&self) -> Option<&Path> {
         match self {

@@ -326,6 +326,9 @@ impl Experiment {
         let text = read_text(path)?;
         let file: ExperimentFile = parse_toml(path, &text)?;
         let base_dir = path.parent().unwrap_or(Path::new("."));
+        if let Some(message) = file.environment.missing_file(base_dir) {
+            return Err(HarnessError::config(path, message));
+        }
         let environment = file.environment.resolved(base_dir);
         // The place names of the first dataset's environment (the same names in every generated
         // building of one description).
