@@ -172,6 +172,74 @@ fn learn_runs_on_a_recorded_tour_and_writes_a_library() {
     );
 }
 
+#[test]
+fn map_nodes_carry_their_dead_reckoned_position_and_read_back() {
+    let dir = TempDir::new("learn-positions");
+    let (tour, map) = (dir.file("tour.csv"), dir.file("map.json"));
+    let text = recorded_tour(true);
+    std::fs::write(&tour, &text).unwrap();
+    // Threshold above every normalised score: each of the 9 stops is a place of its own, so
+    // node i stands where stop i was dead-reckoned; the odometry is the true displacement
+    // between first scans, so that is case i's first scan position.
+    ok(args!("learn {} --threshold 1.5 --map {}", tour, map));
+    let mut firsts: Vec<(f64, f64)> = Vec::new();
+    let mut case = None;
+    for l in text.lines().skip(1) {
+        let f: Vec<&str> = l.split(',').collect();
+        if case != Some(f[0]) {
+            case = Some(f[0]);
+            firsts.push((f[2].parse().unwrap(), f[3].parse().unwrap()));
+        }
+    }
+    let written = std::fs::read_to_string(&map).unwrap();
+    let graph =
+        placelearn_harness::files::read_map_json(std::path::Path::new(&map), &written).unwrap();
+    assert_eq!(graph.nodes.len(), 9);
+    for (node, &(x, y)) in graph.nodes.iter().zip(&firsts) {
+        let (nx, ny) = (node.x_m.unwrap(), node.y_m.unwrap());
+        assert!(
+            (nx - x).abs() < 1e-9 && (ny - y).abs() < 1e-9,
+            "{node:?} against {x}, {y}"
+        );
+    }
+    // What was read writes a file that reads back the same graph (positions to rounding).
+    let again = placelearn_harness::files::read_map_json(
+        std::path::Path::new("again.json"),
+        &serde_json::to_string_pretty(&graph).unwrap(),
+    )
+    .unwrap();
+    assert_eq!((&again.links, again.nodes.len()), (&graph.links, 9));
+    for (a, b) in again.nodes.iter().zip(&graph.nodes) {
+        assert_eq!((a.id, a.cases), (b.id, b.cases));
+        assert!(
+            (a.x_m.unwrap() - b.x_m.unwrap()).abs() < 1e-12,
+            "{a:?} {b:?}"
+        );
+        assert!(
+            (a.y_m.unwrap() - b.y_m.unwrap()).abs() < 1e-12,
+            "{a:?} {b:?}"
+        );
+    }
+    // A file without positions (the format before) still reads, without them.
+    let value: serde_json::Value = serde_json::from_str(&written).unwrap();
+    let mut old = value.clone();
+    for n in old["nodes"].as_array_mut().unwrap() {
+        let n = n.as_object_mut().unwrap();
+        n.remove("x_m");
+        n.remove("y_m");
+    }
+    let old = serde_json::to_string_pretty(&old).unwrap();
+    let graph =
+        placelearn_harness::files::read_map_json(std::path::Path::new("old.json"), &old).unwrap();
+    assert!(
+        graph
+            .nodes
+            .iter()
+            .all(|n| n.x_m.is_none() && n.y_m.is_none())
+    );
+    assert_eq!(graph.nodes.len(), 9);
+}
+
 /// `text` with field `field` of data line `row` (1-based, after the header) set to `value`.
 fn nth_field_replaced(text: &str, row: usize, field: usize, value: &str) -> String {
     text.lines()

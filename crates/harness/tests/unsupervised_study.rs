@@ -82,7 +82,7 @@ fn the_map_is_node_link_json_that_parses_back() {
     let tours = runner.tours(&exp, c, 0).unwrap();
     let (learner, outcomes) = learn_tour(&c.settings, &tours.0, false).unwrap();
     assert_eq!(outcomes.len(), 6);
-    let text = map_json(learner.map());
+    let text = map_json(learner.map(), &[]);
     let graph = read_map_json(Path::new("map.json"), &text).unwrap();
     assert!(!graph.directed && !graph.multigraph);
     assert_eq!(graph.nodes.len(), learner.places());

@@ -75,6 +75,7 @@ mod metric;
 mod moravec_blackwell;
 mod nearest_case;
 pub mod normalised_score;
+mod place_positions;
 mod registration;
 mod rotated_grids;
 mod rotated_registration;
@@ -104,6 +105,7 @@ pub use mb_log_base::{
 pub use metric::{Metric, MetricKind, PreparedGrid};
 pub use moravec_blackwell::{MB_MAX_CERTAINTY, MoravecBlackwellMatch, mb_certainty, mb_term};
 pub use nearest_case::{NearestCase, estimated_position};
+pub use place_positions::dead_reckoned_places;
 pub use registration::{Registration, RegistrationWindow, check_same_geometry, register_naive};
 pub use rotated_grids::RotatedGrids;
 pub use rotated_registration::{RotatedRegistration, register_rotated_naive};

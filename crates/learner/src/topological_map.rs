@@ -118,8 +118,14 @@ impl TopologicalMap {
             .collect()
     }
 
-    /// The map as a node-link graph.
+    /// The map as a node-link graph, its nodes without positions.
     pub fn node_link(&self) -> NodeLink {
+        self.node_link_at(&[])
+    }
+
+    /// The map as a node-link graph, node `i` at `positions[i]` (metres, east and north) where
+    /// that is given.
+    pub fn node_link_at(&self, positions: &[Option<(f64, f64)>]) -> NodeLink {
         NodeLink {
             directed: false,
             multigraph: false,
@@ -128,7 +134,15 @@ impl TopologicalMap {
                 .cases
                 .iter()
                 .enumerate()
-                .map(|(id, &cases)| NodeLinkNode { id, cases })
+                .map(|(id, &cases)| {
+                    let at = positions.get(id).copied().flatten();
+                    NodeLinkNode {
+                        id,
+                        cases,
+                        x_m: at.map(|p| p.0),
+                        y_m: at.map(|p| p.1),
+                    }
+                })
                 .collect(),
             links: self
                 .edges
@@ -174,6 +188,14 @@ pub struct NodeLinkNode {
     pub id: usize,
     /// Cases stored under it.
     pub cases: usize,
+    /// Its estimated position east, metres (`placelearn learn --map`: dead-reckoned, see
+    /// [`dead_reckoned_places`](crate::dead_reckoned_places)); left out when not estimated, so
+    /// files without it read as before.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub x_m: Option<f64>,
+    /// Its estimated position north, metres.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub y_m: Option<f64>,
 }
 
 /// A link: moves between two places.

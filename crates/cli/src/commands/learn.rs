@@ -18,7 +18,7 @@ use placelearn_harness::{
     simulate::{recorded_tour_text, simulate_tour},
     study::{LEARNING_TOUR, TEST_TOUR, learn_stops, learn_tour, second_tour_accuracy},
 };
-use placelearn_learner::{PlaceLibrary, StopOutcome, UnsupervisedLearner};
+use placelearn_learner::{PlaceLibrary, StopOutcome, UnsupervisedLearner, dead_reckoned_places};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
@@ -54,7 +54,9 @@ pub struct LearnArgs {
     /// place-1, … in the order found, each case at its stop's first scan position)
     #[arg(short, long, value_name = "FILE")]
     pub output: Option<PathBuf>,
-    /// Write the learned map here as networkx node-link JSON
+    /// Write the learned map here as networkx node-link JSON; each node's x_m, y_m is the
+    /// place's position as the learner estimates it (its stops dead-reckoned from the first
+    /// stop by the odometry alone, averaged)
     #[arg(long, value_name = "FILE")]
     pub map: Option<PathBuf>,
     /// Write the simulated learning tour here as a recorded tour (the file `placelearn tour -o`
@@ -69,18 +71,26 @@ pub struct LearnArgs {
     pub sim: SimArgs,
 }
 
-/// A learned tour: the learner, each stop's outcome, its grid and first scan position, and the
-/// learning's wall time.
+/// A learned tour: the learner, each stop's outcome, its grid and first scan position, the
+/// odometry that reached it, and the learning's wall time.
 struct Learned<'a> {
     learner: UnsupervisedLearner,
     outcomes: Vec<StopOutcome>,
     stops: Vec<(&'a EvidenceGrid, Point2)>,
+    odometry: Vec<(f64, f64)>,
     time: Duration,
 }
 
 impl Learned<'_> {
     fn places(&self) -> Vec<usize> {
         self.outcomes.iter().map(|o| o.place).collect()
+    }
+
+    /// Each learned place's position as the learner estimates it: its stops dead-reckoned from
+    /// the first stop's position by the odometry alone.
+    fn positions(&self) -> Vec<Option<(f64, f64)>> {
+        let start = self.stops.first().map_or((0.0, 0.0), |s| (s.1.x, s.1.y));
+        dead_reckoned_places(start, &self.places(), &self.odometry)
     }
 }
 
@@ -121,6 +131,7 @@ fn learn_simulated(a: &LearnArgs) -> Result<()> {
             .iter()
             .map(|s| (&s.grid, s.position()))
             .collect(),
+        odometry: learning.odometry(settings.tour()),
         time: start.elapsed(),
     };
     write_outputs(a, &settings, &learned)?;
@@ -208,6 +219,7 @@ fn learn_recorded(a: &LearnArgs) -> Result<()> {
             .zip(&recorded)
             .map(|(g, s)| (g, s.case.first_position))
             .collect(),
+        odometry: recorded.iter().map(|s| s.odometry_m).collect(),
         time: start.elapsed(),
     };
     write_outputs(a, &settings, &learned)?;
@@ -241,7 +253,8 @@ fn write_outputs(
     learned: &Learned,
 ) -> Result<()> {
     if let Some(path) = &a.map {
-        write_atomic(path, map_json(learned.learner.map()).as_bytes())?;
+        let text = map_json(learned.learner.map(), &learned.positions());
+        write_atomic(path, text.as_bytes())?;
     }
     if let Some(path) = &a.output {
         let mut library = PlaceLibrary::new(settings.metric(), settings.window())?;
