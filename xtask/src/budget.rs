@@ -18,6 +18,10 @@ pub struct Tolerance {
     pub wall_floor_s: f64,
     /// Allowed relative excess of peak resident memory (0.25 = +25%).
     pub memory: f64,
+    /// Allowed absolute excess of peak resident memory in MiB, whichever of the two is larger
+    /// (a small study's peak is mostly the process itself: its binary and allocator, which
+    /// grow with the code, not with the study).
+    pub memory_floor_mib: f64,
 }
 
 /// One study's budget.
@@ -54,6 +58,7 @@ impl BudgetFile {
             ("tolerance.wall", t.wall),
             ("tolerance.wall_floor_s", t.wall_floor_s),
             ("tolerance.memory", t.memory),
+            ("tolerance.memory_floor_mib", t.memory_floor_mib),
         ] {
             if !(v.is_finite() && v >= 0.0) {
                 bail!(
@@ -111,7 +116,7 @@ impl Verdict {
 }
 
 /// The one rule: wall time is over when it exceeds the budget by more than both the relative
-/// and the absolute tolerance; memory when it exceeds the budget by more than the relative one.
+/// and the absolute tolerance; memory likewise, by more than both of its tolerances.
 pub fn judge(budget: &StudyBudget, t: &Tolerance, m: &Measured) -> (Verdict, Verdict) {
     let wall_limit = (budget.wall_s * (1.0 + t.wall)).max(budget.wall_s + t.wall_floor_s);
     let wall = if m.wall_s > wall_limit {
@@ -121,7 +126,7 @@ pub fn judge(budget: &StudyBudget, t: &Tolerance, m: &Measured) -> (Verdict, Ver
     };
     let memory = match budget.peak_mib {
         None => Verdict::Unbudgeted,
-        Some(b) if m.peak_mib > b * (1.0 + t.memory) => Verdict::Over,
+        Some(b) if m.peak_mib > (b * (1.0 + t.memory)).max(b + t.memory_floor_mib) => Verdict::Over,
         Some(_) => Verdict::Within,
     };
     (wall, memory)
@@ -141,10 +146,11 @@ pub fn check(
     };
     let t = file.tolerance;
     println!(
-        "\nbudget ({scale_name} scale; over = wall > max(budget × {:.2}, budget + {} s), memory > budget × {:.2}):",
+        "\nbudget ({scale_name} scale; over = wall > max(budget × {:.2}, budget + {} s), memory > max(budget × {:.2}, budget + {} MiB)):",
         1.0 + t.wall,
         t.wall_floor_s,
-        1.0 + t.memory
+        1.0 + t.memory,
+        t.memory_floor_mib
     );
     println!(
         "| study | wall s | budget s | | peak MiB | budget MiB | |\n|---|---|---|---|---|---|---|"
@@ -207,6 +213,7 @@ mod tests {
         wall: 0.5,
         wall_floor_s: 1.0,
         memory: 0.25,
+        memory_floor_mib: 8.0,
     };
 
     fn m(wall_s: f64, peak_mib: f64) -> Measured {
@@ -237,6 +244,13 @@ mod tests {
         };
         assert_eq!(judge(&b, &T, &m(1.0, 125.0)).1, Verdict::Within);
         assert_eq!(judge(&b, &T, &m(1.0, 126.0)).1, Verdict::Over);
+        // A small study: the absolute floor decides.
+        let small = StudyBudget {
+            wall_s: 1.0,
+            peak_mib: Some(19.0),
+        };
+        assert_eq!(judge(&small, &T, &m(1.0, 27.0)).1, Verdict::Within);
+        assert_eq!(judge(&small, &T, &m(1.0, 27.5)).1, Verdict::Over);
         let none = StudyBudget {
             wall_s: 10.0,
             peak_mib: None,
@@ -307,7 +321,7 @@ mod tests {
         let path = dir.join("budget.toml");
         std::fs::write(
             &path,
-            "[tolerance]\nwall = 0.5\nwall_floor_s = 1\nmemory = 0.25\n[full]\n[quick]\nfig3 = { wall_s = -1 }\n",
+            "[tolerance]\nwall = 0.5\nwall_floor_s = 1\nmemory = 0.25\nmemory_floor_mib = 8\n[full]\n[quick]\nfig3 = { wall_s = -1 }\n",
         )
         .unwrap();
         let e = BudgetFile::load(&path).unwrap_err().to_string();
