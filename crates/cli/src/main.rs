@@ -63,7 +63,20 @@ enum Command {
     Generate(generate::GenerateArgs),
 }
 
+/// Lets the process end quietly when the reader of its output goes away (`placelearn scan … |
+/// head`), as Unix tools do: Rust ignores SIGPIPE, so without this a closed pipe makes the next
+/// `println!` panic with "failed printing to stdout: Broken pipe".
+fn end_quietly_on_a_closed_pipe() {
+    #[cfg(unix)]
+    // SAFETY: called first in `main`, before any other thread exists; SIG_DFL is a valid
+    // disposition for SIGPIPE.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
 fn main() -> ExitCode {
+    end_quietly_on_a_closed_pipe();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => {

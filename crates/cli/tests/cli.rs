@@ -485,3 +485,39 @@ fn grid_of_a_place_and_index_is_the_experiments_grid() {
         );
     }
 }
+
+/// A reader that goes away (`placelearn scan … | head`) ends the tool quietly, without the
+/// panic "failed printing to stdout: Broken pipe".
+#[test]
+fn a_closed_pipe_ends_the_output_without_a_panic() {
+    use std::io::Read;
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_placelearn"))
+        .args([
+            "scan",
+            "configs/office.toml",
+            "--place",
+            "lower-left-room",
+            "--scans",
+            "2000",
+        ])
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary starts");
+    let mut first = [0u8; 64];
+    let mut out = child.stdout.take().expect("stdout");
+    out.read_exact(&mut first).expect("some output");
+    drop(out);
+    let mut err = String::new();
+    child
+        .stderr
+        .take()
+        .expect("stderr")
+        .read_to_string(&mut err)
+        .expect("stderr reads");
+    let status = child.wait().expect("the tool ends");
+    assert!(!err.contains("panicked"), "{err}");
+    assert_ne!(status.code(), Some(101), "{err}");
+}
