@@ -135,21 +135,15 @@ impl Environment {
     /// The same environment with every place region scaled by `factor` about its centroid
     /// (walls, obstacles and map unchanged): smaller places for studies of place extent.
     pub fn with_places_scaled(&self, factor: f64) -> Environment {
-        Environment {
-            name: self.name.clone(),
-            walls: self.walls.clone(),
-            obstacles: self.obstacles.clone(),
-            places: self
-                .places
+        self.with_places(
+            self.places
                 .iter()
                 .map(|p| Place {
                     name: p.name.clone(),
                     region: p.region.scaled_about_centroid(factor),
                 })
                 .collect(),
-            compound: self.compound.clone(),
-            map: self.map.clone(),
-        }
+        )
     }
 
     /// The same environment with every place region cut to the part within `radius_m` of its
@@ -175,14 +169,19 @@ impl Environment {
                 })
             })
             .collect::<Result<Vec<_>, SimError>>()?;
-        Ok(Environment {
+        Ok(self.with_places(places))
+    }
+
+    /// The same walls, obstacles, geometry and map with other places.
+    fn with_places(&self, places: Vec<Place>) -> Environment {
+        Environment {
             name: self.name.clone(),
             walls: self.walls.clone(),
             obstacles: self.obstacles.clone(),
             places,
             compound: self.compound.clone(),
             map: self.map.clone(),
-        })
+        }
     }
 
     /// The same walls, places and map with other obstacles (a day's rearrangement of the

@@ -9,7 +9,7 @@ use super::select::{chance, selected};
 use crate::experiment::file::FigureSpec;
 use crate::experiment::words::axis_title;
 use crate::experiment::words::values_in_words;
-use crate::protocol::coverage::cases_per_m2;
+use crate::protocol::coverage::{density, place_area_m2};
 use crate::protocol::measure::{Measure, NEAREST_BINS, nearest_bin};
 use crate::protocol::rows::CurveRow;
 use crate::study::results::StudyResults;
@@ -111,7 +111,7 @@ pub(crate) fn by_distance_plot(spec: &FigureSpec, results: &StudyResults) -> Cur
 }
 
 /// `spec.measure` after each number of stored cases against the coverage density it gives
-/// ([`cases_per_m2`]), one line per series: whether accuracy follows the cases per unit area,
+/// ([`density`]), one line per series: whether accuracy follows the cases per unit area,
 /// whatever the number of places.
 pub(crate) fn by_density_plot(spec: &FigureSpec, results: &StudyResults) -> CurvePlot {
     let excluded: Vec<&str> = spec.filter.keys().map(String::as_str).collect();
@@ -119,12 +119,13 @@ pub(crate) fn by_density_plot(spec: &FigureSpec, results: &StudyResults) -> Curv
         .into_iter()
         .map(|(identity, c, rows)| {
             let k = c.settings.protocol().places_per_run();
+            let area = place_area_m2(rows);
             let points = rows
                 .iter()
                 .filter(|r| r.dataset.is_none() && r.measure == spec.measure)
                 .filter_map(|r| {
                     Some(PlotPoint {
-                        x: cases_per_m2(rows, r.n_train as f64, k)?,
+                        x: density(r.n_train as f64, k, area?),
                         mean: r.mean,
                         ci95: r.ci95,
                     })

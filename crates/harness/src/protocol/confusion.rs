@@ -1,12 +1,14 @@
 //! How alike a study's places are to the learner, from their grids alone: every grid of a
 //! dataset recognised by leave-one-out against all the others (the nearest case by the one
-//! recognition rule, [`NearestCase`]), counted as a confusion matrix by place name, and each
+//! recognition rule, [`recognition_trace`]), counted as a confusion matrix by place name, and each
 //! place's separation — the best score among its own other grids minus the best among other
-//! places' grids, averaged over its grids (positive: the place's grids find each other first).
+//! places' grids ([`margins`] after every other grid is stored), averaged over its grids (positive:
+//! the place's grids find each other first).
 
+use crate::protocol::learning_curve::{margins, recognition_trace};
 use crate::protocol::score_matrix::ScoreMatrix;
 use crate::simulate::dataset::Dataset;
-use placelearn_learner::NearestCase;
+use placelearn_learner::Registration;
 
 /// Leave-one-out recognition of every grid of one or more datasets, pooled by place name.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -44,25 +46,19 @@ impl Confusion {
         assert_eq!(matrix.len(), dataset.grids.len(), "the dataset's matrix");
         let ids: Vec<usize> = dataset.places.iter().map(|p| self.index(p)).collect();
         for (t, grid) in dataset.grids.iter().enumerate() {
-            let mut nearest = NearestCase::default();
-            let (mut own, mut other) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
-            for (s, stored) in dataset.grids.iter().enumerate().filter(|(s, _)| *s != t) {
-                let reg = *matrix.get(t, s);
-                nearest.offer(s, reg);
-                let best = match stored.place == grid.place {
-                    true => &mut own,
-                    false => &mut other,
-                };
-                *best = best.max(reg.score);
-            }
-            let Some((winner, _)) = nearest.best() else {
+            let offers: Vec<(usize, Registration)> = (0..dataset.grids.len())
+                .filter(|&s| s != t)
+                .map(|s| (s, *matrix.get(t, s)))
+                .collect();
+            let Some(&(winner, _)) = recognition_trace(&offers).last() else {
                 continue;
             };
             let (truth, answer) = (ids[grid.place], ids[dataset.grids[winner].place]);
             self.counts[truth][answer] += 1;
-            if own.is_finite() && other.is_finite() {
+            let own = |s: usize| dataset.grids[s].place == grid.place;
+            if let Some(Some(margin)) = margins(&offers, own).last() {
                 let s = &mut self.separation[truth];
-                *s = (s.0 + own - other, s.1 + 1);
+                *s = (s.0 + margin, s.1 + 1);
             }
         }
     }
@@ -107,7 +103,6 @@ mod tests {
     use super::*;
     use crate::simulate::dataset::LabelledGrid;
     use placelearn_grid::{EvidenceGrid, GridGeometry, Point2};
-    use placelearn_learner::Registration;
 
     fn dataset(places: &[usize]) -> Dataset {
         let g = GridGeometry {

@@ -17,7 +17,14 @@ pub fn place_area_m2(rows: &[CurveRow]) -> Option<f64> {
 /// place per m² of place (`None` without a recorded area). `cases` may be fractional (a
 /// crossover).
 pub fn cases_per_m2(rows: &[CurveRow], cases: f64, places_per_run: usize) -> Option<f64> {
-    Some(cases / places_per_run as f64 / place_area_m2(rows)?)
+    Some(density(cases, places_per_run, place_area_m2(rows)?))
+}
+
+/// The coverage density of `cases` training cases among `places_per_run` places of `area_m2`
+/// each: cases per place per m² of place. For many points of one condition, look the area up
+/// once ([`place_area_m2`]) and call this.
+pub fn density(cases: f64, places_per_run: usize, area_m2: f64) -> f64 {
+    cases / places_per_run as f64 / area_m2
 }
 
 #[cfg(test)]

@@ -17,7 +17,7 @@ pub(crate) mod statistics;
 pub(crate) mod two_level_answers;
 
 pub use confusion::Confusion;
-pub use coverage::{cases_per_m2, place_area_m2};
+pub use coverage::{cases_per_m2, density, place_area_m2};
 pub use generalised_scores::{GeneralisedScores, ScoreKey};
 pub use learning_curve::{
     Answer, HeadingLookup, LearningCurve, PointStats, RunAnswers, TestAnswers,

@@ -11,7 +11,7 @@
 use crate::experiment::file::{Condition, Experiment};
 use crate::protocol::measure::Measure;
 use crate::protocol::rows::{CurveRow, curve};
-use crate::protocol::{cases_per_m2, place_area_m2};
+use crate::protocol::{density, place_area_m2};
 use crate::study::results::{StudyOutcome, StudyResults};
 
 /// The logit's argument is clamped to this distance from 0 and 1.
@@ -109,9 +109,12 @@ pub(crate) fn coverage_conditions(results: &StudyResults) -> Vec<(&Condition, &[
 /// density it gives.
 fn points(c: &Condition, rows: &[CurveRow]) -> Vec<Point> {
     let k = c.settings.protocol().places_per_run();
+    let Some(area) = place_area_m2(rows) else {
+        return Vec::new();
+    };
     curve(rows, Measure::Accuracy)
         .into_iter()
-        .filter_map(|p| Some((cases_per_m2(rows, p.n_train as f64, k)?, k, p.mean)))
+        .map(|p| (density(p.n_train as f64, k, area), k, p.mean))
         .collect()
 }
 
