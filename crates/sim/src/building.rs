@@ -84,6 +84,60 @@ impl BuildingWidths {
     }
 }
 
+/// What the generator makes alike, one factor at a time (what makes two rooms alike to the
+/// learner). The default changes nothing. Every variation makes the same random draws in the
+/// same order as the default and only overrides what they give, so a seed's building differs
+/// from its default only in the factor varied: the same rooms, doors and furniture elsewhere.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct BuildingVariation {
+    /// Furnish the rooms (desk, shelf, table as drawn); `false`: every room empty.
+    pub furniture: bool,
+    /// Every room 4.5 m wide and every row 4.75 m deep (the middles of the drawn ranges) instead
+    /// of the drawn sizes. Rooms are then all one size when the two rows of each band hold the
+    /// same number of rooms (an even number per band); a shorter row is still stretched.
+    pub uniform_rooms: bool,
+    /// Every door in the middle of its room's corridor wall instead of at a drawn offset.
+    pub centred_doors: bool,
+}
+
+impl Default for BuildingVariation {
+    fn default() -> Self {
+        Self {
+            furniture: true,
+            uniform_rooms: false,
+            centred_doors: false,
+        }
+    }
+}
+
+impl BuildingVariation {
+    /// Whether nothing is varied.
+    pub fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+
+    /// A short tag of what is varied, for identities and names: empty when nothing is.
+    pub fn tag(&self) -> String {
+        let mut parts = Vec::new();
+        if !self.furniture {
+            parts.push("empty");
+        }
+        if self.uniform_rooms {
+            parts.push("uniform");
+        }
+        if self.centred_doors {
+            parts.push("centred-doors");
+        }
+        parts.join("+")
+    }
+}
+
+/// Width of every room with uniform rooms, metres.
+const UNIFORM_ROOM_WIDTH_M: f64 = 4.5;
+/// Depth of every row with uniform rooms, metres.
+const UNIFORM_ROW_DEPTH_M: f64 = 4.75;
+
 /// A generated building and where its rooms are: what [`generate_building_layout`] returns.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BuildingLayout {
@@ -242,6 +296,16 @@ pub fn generate_building_layout(
     params: &BuildingParams,
     widths: &BuildingWidths,
 ) -> Result<BuildingLayout, SimError> {
+    generate_varied_building(params, widths, &BuildingVariation::default())
+}
+
+/// [`generate_building_layout`] with one or more factors made alike ([`BuildingVariation`]);
+/// with the default variation it is that building.
+pub fn generate_varied_building(
+    params: &BuildingParams,
+    widths: &BuildingWidths,
+    variation: &BuildingVariation,
+) -> Result<BuildingLayout, SimError> {
     if !(2..=500).contains(&params.rooms) {
         return Err(invalid("rooms", params.rooms, "2 to 500"));
     }
@@ -254,8 +318,15 @@ pub fn generate_building_layout(
     let mut corridors = Vec::new();
     for b in 0..bands {
         let n = params.rooms / bands + usize::from(b < params.rooms % bands);
-        let south = row(&mut rng, n / 2);
-        let north = row(&mut rng, n - n / 2);
+        let uniform = |(widths, depth): (Vec<f64>, f64)| match variation.uniform_rooms {
+            true => (
+                vec![UNIFORM_ROOM_WIDTH_M; widths.len()],
+                UNIFORM_ROW_DEPTH_M,
+            ),
+            false => (widths, depth),
+        };
+        let south = uniform(row(&mut rng, n / 2));
+        let north = uniform(row(&mut rng, n - n / 2));
         rows_raw.push([south, north]);
         corridors.push(rng.random_range(widths.corridor_m[0]..widths.corridor_m[1]));
     }
@@ -278,7 +349,11 @@ pub fn generate_building_layout(
                     .windows(2)
                     .map(|s| {
                         let door = rng.random_range(widths.door_m[0]..widths.door_m[1]);
-                        let a = rng.random_range(s[0] + 0.3..s[1] - 0.3 - door);
+                        let drawn = rng.random_range(s[0] + 0.3..s[1] - 0.3 - door);
+                        let a = match variation.centred_doors {
+                            true => (s[0] + s[1] - door) / 2.0,
+                            false => drawn,
+                        };
                         (cm(a), cm(a + door))
                     })
                     .collect();
@@ -325,7 +400,12 @@ pub fn generate_building_layout(
                     y1: yb,
                     door_south,
                 };
-                furnish(&mut rng, &label, &extent, &mut obstacles);
+                // Drawn even for empty rooms, so that every later draw is the default's.
+                let mut furniture = Vec::new();
+                furnish(&mut rng, &label, &extent, &mut furniture);
+                if variation.furniture {
+                    obstacles.extend(furniture);
+                }
                 room_boxes.push([s[0], ya, s[1], yb]);
                 places.push(PlaceSpec {
                     name: label,
@@ -371,7 +451,15 @@ pub fn generate_building_layout(
         corridor_boxes.push([0.0, 0.0, x_start, cm(y0)]);
     }
     let spec = EnvironmentSpec {
-        name: format!("building-{}-rooms-seed-{}", params.rooms, params.seed),
+        name: match variation.is_default() {
+            true => format!("building-{}-rooms-seed-{}", params.rooms, params.seed),
+            false => format!(
+                "building-{}-rooms-seed-{}-{}",
+                params.rooms,
+                params.seed,
+                variation.tag()
+            ),
+        },
         description: format!(
             "Generated office floor: {} rooms in {bands} band(s) of two rows along a corridor{}, seed {}",
             params.rooms,
@@ -429,6 +517,46 @@ mod tests {
             text.matches("\"moveable\":true").count(),
             spec.obstacles.len()
         );
+    }
+
+    #[test]
+    fn a_variation_changes_only_its_factor() {
+        let params = BuildingParams {
+            rooms: 16,
+            seed: 5,
+            corridor_places: false,
+        };
+        let widths = BuildingWidths::default();
+        let build = |v: BuildingVariation| generate_varied_building(&params, &widths, &v).unwrap();
+        let plain = build(BuildingVariation::default());
+        assert_eq!(plain, generate_building_layout(&params, &widths).unwrap());
+        let empty = build(BuildingVariation {
+            furniture: false,
+            ..Default::default()
+        });
+        assert!(empty.spec.obstacles.is_empty() && !plain.spec.obstacles.is_empty());
+        assert_eq!(empty.spec.walls, plain.spec.walls);
+        assert_eq!(empty.spec.places, plain.spec.places);
+        let uniform = build(BuildingVariation {
+            uniform_rooms: true,
+            ..Default::default()
+        });
+        for r in &uniform.rooms {
+            assert!(
+                (r[2] - r[0] - 4.5).abs() < 0.011 && (r[3] - r[1] - 4.75).abs() < 0.011,
+                "{r:?}"
+            );
+        }
+        // The same furniture is drawn (one piece per draw), only moved with its room.
+        assert_eq!(uniform.spec.obstacles.len(), plain.spec.obstacles.len());
+        let centred = build(BuildingVariation {
+            centred_doors: true,
+            ..Default::default()
+        });
+        assert_eq!(centred.rooms, plain.rooms);
+        assert_eq!(centred.spec.obstacles, plain.spec.obstacles);
+        assert_ne!(centred.spec.walls, plain.spec.walls);
+        assert!(centred.spec.name.ends_with("-centred-doors"));
     }
 
     #[test]

@@ -56,7 +56,8 @@ mod segmentation_score;
 mod sonar;
 
 pub use building::{
-    BuildingLayout, BuildingParams, BuildingWidths, generate_building, generate_building_layout,
+    BuildingLayout, BuildingParams, BuildingVariation, BuildingWidths, generate_building,
+    generate_building_layout, generate_varied_building,
 };
 pub use building_truth::{
     BuildingRaster, WALL_HALF_THICKNESS_M, label_pgm, map_pgm, map_yaml, rasterise_building,

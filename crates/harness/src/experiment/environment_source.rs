@@ -5,7 +5,10 @@
 use crate::error::Result;
 use crate::files::environment::load_environment;
 use crate::seeds::derive_seed;
-use placelearn_sim::{BuildingParams, Environment, generate_building};
+use placelearn_sim::{
+    BuildingParams, BuildingVariation, BuildingWidths, Environment, generate_building,
+    generate_varied_building,
+};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -107,6 +110,48 @@ impl EnvironmentSource {
                     "generated:rooms={}:corridor_places={}:seed={}",
                     b.rooms, b.corridor_places, b.seed
                 )
+            }
+        }
+    }
+
+    /// [`identity`](Self::identity) of dataset `d`'s building made alike by `variation` (the
+    /// same as `identity` when nothing is varied).
+    pub fn varied_identity(
+        &self,
+        study_seed: u64,
+        d: usize,
+        variation: &BuildingVariation,
+    ) -> String {
+        match variation.is_default() {
+            true => self.identity(study_seed, d),
+            false => format!("{}:{}", self.identity(study_seed, d), variation.tag()),
+        }
+    }
+
+    /// [`load`](Self::load) of dataset `d`'s building made alike by `variation`; an environment
+    /// file cannot be varied.
+    pub fn load_varied(
+        &self,
+        study_seed: u64,
+        d: usize,
+        variation: &BuildingVariation,
+    ) -> Result<Environment> {
+        if variation.is_default() {
+            return self.load(study_seed, d);
+        }
+        match self {
+            EnvironmentSource::File(p) => Err(crate::error::HarnessError::config(
+                p,
+                format!(
+                    "[building] ({}) varies a generated building; this environment is a file: use environment = {{ generated = {{ rooms = N }} }}",
+                    variation.tag()
+                ),
+            )),
+            EnvironmentSource::Generated { generated } => {
+                let params = Self::building(*generated, study_seed, d);
+                let layout =
+                    generate_varied_building(&params, &BuildingWidths::default(), variation)?;
+                Ok(layout.spec.build()?)
             }
         }
     }

@@ -47,6 +47,10 @@ pub enum FigureKind {
     /// Accuracy (or `measure`) against the coverage density, training cases per place per m²
     /// of place, one line per series (studies with `protocol.coverage`).
     ByDensity,
+    /// Each place's accuracy after the last stored case against how distinct it is from its
+    /// grids alone (its leave-one-out accuracy), one point per place and dataset, one colour per
+    /// series (studies with `protocol.coverage`).
+    ByDistinctiveness,
     /// Every grid of every dataset recognised by leave-one-out against the others, for the one
     /// condition its `filter` picks: a confusion matrix of places with each place's accuracy and
     /// separation (`<file>.csv` beside the figure).
@@ -65,6 +69,7 @@ impl FigureKind {
             FigureKind::Sweep => "sweep",
             FigureKind::ByDistance => "by-distance",
             FigureKind::ByDensity => "by-density",
+            FigureKind::ByDistinctiveness => "by-distinctiveness",
             FigureKind::Confusion => "confusion",
             FigureKind::LearnedMap => "learned-map",
         }
@@ -104,6 +109,12 @@ pub struct FigureSpec {
     /// Draw 95% confidence intervals as error bars.
     #[serde(default = "default_true")]
     pub error_bars: bool,
+    /// Confusion figures: only this dataset (from 0). Places are pooled by name over the
+    /// datasets otherwise, which means something only when every dataset is drawn in one world;
+    /// a generated building per dataset names different rooms alike, so there a confusion figure
+    /// must pick one dataset.
+    #[serde(default)]
+    pub dataset: Option<usize>,
 }
 
 fn default_kind() -> FigureKind {
@@ -150,7 +161,8 @@ pub struct ContrastSpec {
     pub a: toml::Table,
     /// The second condition's sweep values.
     pub b: toml::Table,
-    /// The measure compared: `accuracy` (after the last stored case) or `accuracy_area`.
+    /// The measure compared: `accuracy` (after the last stored case), `accuracy_area`, or
+    /// `loo_accuracy` (how distinct the places are, in studies with `protocol.coverage`).
     #[serde(default = "default_contrast_measure")]
     pub measure: Measure,
 }
@@ -426,6 +438,30 @@ impl Experiment {
                     ));
                 }
             }
+            if f.kind == FigureKind::Confusion && f.dataset.is_none() && !environment.is_shared() {
+                return Err(HarnessError::config(
+                    path,
+                    format!(
+                        "figures[{i}] ({}): a confusion figure of a study with a generated building per dataset needs `dataset = N` (rooms of different buildings share names, so they cannot be pooled)",
+                        f.file
+                    ),
+                ));
+            }
+            let datasets = conditions
+                .iter()
+                .map(|c| c.settings.protocol().datasets)
+                .min()
+                .unwrap_or(0);
+            if let Some(d) = f.dataset.filter(|&d| d >= datasets) {
+                return Err(HarnessError::config(
+                    path,
+                    format!(
+                        "figures[{i}] ({}): dataset = {d}, but the study has {datasets} dataset(s) (0 to {})",
+                        f.file,
+                        datasets.saturating_sub(1)
+                    ),
+                ));
+            }
             if matches!(f.kind, FigureKind::Crossover | FigureKind::Sweep) && f.x.is_none() {
                 return Err(HarnessError::config(
                     path,
@@ -473,11 +509,14 @@ impl Experiment {
         for (i, c) in file.contrasts.iter().enumerate() {
             unique(format!("contrasts[{i}].a"), &c.a)?;
             unique(format!("contrasts[{i}].b"), &c.b)?;
-            if !matches!(c.measure, Measure::Accuracy | Measure::AccuracyArea) {
+            if !matches!(
+                c.measure,
+                Measure::Accuracy | Measure::AccuracyArea | Measure::LooAccuracy
+            ) {
                 return Err(HarnessError::config(
                     path,
                     format!(
-                        "contrasts[{i}].measure = {:?}: allowed \"accuracy\" or \"accuracy_area\"",
+                        "contrasts[{i}].measure = {:?}: allowed \"accuracy\", \"accuracy_area\" or \"loo_accuracy\" (with protocol.coverage)",
                         c.measure.name()
                     ),
                 ));

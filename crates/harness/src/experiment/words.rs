@@ -80,6 +80,18 @@ pub(crate) fn describe(key: &str, value: &str, scans_per_position: Option<usize>
         ("change.removal", _) => format!("removal probability {value}"),
         ("change.addition", _) => format!("new-box probability {value}"),
         ("learner.mb_log_base", _) => format!("log base {value}"),
+        ("building.furniture", _) => match value {
+            "false" => "empty rooms".into(),
+            _ => "furnished rooms".into(),
+        },
+        ("building.uniform_rooms", _) => match value {
+            "true" => "rooms all 4.5 × 4.75 m".into(),
+            _ => "rooms of drawn sizes".into(),
+        },
+        ("building.centred_doors", _) => match value {
+            "true" => "doors centred".into(),
+            _ => "doors at drawn offsets".into(),
+        },
         ("learner.metric", _) => match value {
             "ternary" => "ternary F".into(),
             "moravec-blackwell" => "Moravec/Blackwell".into(),

@@ -161,6 +161,29 @@ pub(crate) fn draw_marked_line<'a, DB: DrawingBackend + 'a>(
     Ok(())
 }
 
+/// Draws the points `pts` as markers of series `i`, unjoined, with a legend entry when
+/// labelled.
+pub(crate) fn draw_markers<'a, DB: DrawingBackend + 'a>(
+    chart: &mut MetricChart<'a, DB>,
+    pts: &[(f64, f64)],
+    i: usize,
+    label: Option<String>,
+) -> std::result::Result<(), String> {
+    let c = colour(i);
+    let series = chart
+        .draw_series(
+            pts.iter()
+                .map(|&p| EmptyElement::at(p) + marker::<DB>(i, c)),
+        )
+        .map_err(msg)?;
+    if let Some(label) = label {
+        series
+            .label(label)
+            .legend(move |(x, y)| EmptyElement::at((x, y)) + marker::<DB>(i, c));
+    }
+    Ok(())
+}
+
 /// A text style of the figure font at `size` pixels, black.
 pub(crate) fn text(size: f64) -> TextStyle<'static> {
     TextStyle::from((FONT, size).into_font()).color(&BLACK)

@@ -46,5 +46,6 @@ pub(crate) fn curves_from_table(path: &Path, table: &StudyTable, measure: Measur
         measure,
         lines,
         error_bars: true,
+        scatter: false,
     }
 }

@@ -3,7 +3,9 @@
 //! chance level as a dashed line), and the same drawing against any numeric x (a sweep key, a
 //! distance).
 
-use super::canvas::{FONT, Figure, colour, draw_marked_line, frame, msg, text, title_band};
+use super::canvas::{
+    FONT, Figure, colour, draw_marked_line, draw_markers, frame, msg, text, title_band,
+};
 use crate::protocol::measure::Measure;
 use crate::protocol::rows::{CurvePoint, CurveRow, curve};
 use plotters::coord::Shift;
@@ -78,6 +80,8 @@ pub(crate) struct CurvePlot {
     pub lines: Vec<Line>,
     /// Draw 95% confidence intervals.
     pub error_bars: bool,
+    /// Draw each line's points as markers only, unjoined (a scatter of unordered points).
+    pub scatter: bool,
 }
 
 /// The y-axis label of a measure.
@@ -90,6 +94,10 @@ pub(crate) fn measure_label(measure: Measure) -> &'static str {
         Measure::CoverageM => "Distance to the nearest same-place case (m)",
         Measure::Margin => "Score margin of the true place over the best other",
         Measure::PlaceAreaM2 => "Area of a place (m²)",
+        Measure::LooAccuracy | Measure::LooAccuracyPlace(_) => {
+            "Leave-one-out accuracy of the grids"
+        }
+        Measure::AccuracyPlace(_) => "Recognition accuracy of the place",
         Measure::PlacesFound | Measure::TruePlaces => "Number of places",
         Measure::Purity => "Purity",
         Measure::AdjustedRand | Measure::AdjustedRandExpected => "Adjusted Rand index",
@@ -254,7 +262,10 @@ impl Figure for CurvePlot {
                     }))
                     .map_err(msg)?;
             }
-            draw_marked_line(&mut chart, &pts, i, line.label.clone())?;
+            match self.scatter {
+                true => draw_markers(&mut chart, &pts, i, line.label.clone())?,
+                false => draw_marked_line(&mut chart, &pts, i, line.label.clone())?,
+            }
         }
         if let Some(label) = &chance_label {
             // An empty series carries the chance entry, so that it comes last in the legend.

@@ -51,6 +51,7 @@ fn learning_curve(spec: &FigureSpec, results: &StudyResults) -> CurvePlot {
         measure: measures[0],
         lines,
         error_bars: spec.error_bars,
+        scatter: false,
     }
 }
 
@@ -66,10 +67,16 @@ pub fn draw_study_figures(exp: &Experiment, results: &StudyResults, out_dir: &Pa
                 write_figure(&plot, &png)?;
                 write_figure(&plot, &svg)?;
             }
-            FigureKind::Sweep | FigureKind::ByDistance | FigureKind::ByDensity => {
+            FigureKind::Sweep
+            | FigureKind::ByDistance
+            | FigureKind::ByDensity
+            | FigureKind::ByDistinctiveness => {
                 let plot = match spec.kind {
                     FigureKind::Sweep => super::sweep::sweep_plot(spec, results),
                     FigureKind::ByDistance => super::sweep::by_distance_plot(spec, results),
+                    FigureKind::ByDistinctiveness => {
+                        super::sweep::by_distinctiveness_plot(spec, results)
+                    }
                     _ => super::sweep::by_density_plot(spec, results),
                 };
                 write_figure(&plot, &png)?;
@@ -126,8 +133,8 @@ pub fn draw_learned_maps(runner: &mut StudyRunner, exp: &Experiment, out_dir: &P
 }
 
 /// Draws the confusion figures a study's file asks for into `out_dir`: for the condition the
-/// figure's filter picks, every grid of every dataset recognised by leave-one-out against the
-/// others of its dataset, pooled by place name: `<file>.png`, `<file>.svg` and `<file>.csv`
+/// figure's filter picks, every grid of every dataset (or of the figure's one `dataset`)
+/// recognised by leave-one-out against the others of its dataset, pooled by place name: `<file>.png`, `<file>.svg` and `<file>.csv`
 /// (the counts and each place's leave-one-out accuracy and separation).
 pub fn draw_confusions(runner: &mut StudyRunner, exp: &Experiment, out_dir: &Path) -> Result<()> {
     for spec in exp
@@ -140,7 +147,11 @@ pub fn draw_confusions(runner: &mut StudyRunner, exp: &Experiment, out_dir: &Pat
             continue;
         };
         let mut confusion = crate::protocol::Confusion::default();
-        for d in 0..c.settings.protocol().datasets {
+        let datasets = match spec.dataset {
+            Some(d) => d..d + 1,
+            None => 0..c.settings.protocol().datasets,
+        };
+        for d in datasets {
             let (dataset, matrix) = runner.matrix(exp, c, d, &Silent)?;
             confusion.add_dataset(&dataset, &matrix);
         }

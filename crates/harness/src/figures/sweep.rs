@@ -66,6 +66,7 @@ pub(crate) fn sweep_plot(spec: &FigureSpec, results: &StudyResults) -> CurvePlot
         measure: spec.measure,
         lines,
         error_bars: spec.error_bars,
+        scatter: false,
     }
 }
 
@@ -107,6 +108,7 @@ pub(crate) fn by_distance_plot(spec: &FigureSpec, results: &StudyResults) -> Cur
         measure: Measure::Accuracy,
         lines,
         error_bars: spec.error_bars,
+        scatter: false,
     }
 }
 
@@ -144,5 +146,50 @@ pub(crate) fn by_density_plot(spec: &FigureSpec, results: &StudyResults) -> Curv
         measure: spec.measure,
         lines,
         error_bars: spec.error_bars,
+        scatter: false,
+    }
+}
+
+/// Each place's accuracy after the last stored case against its leave-one-out accuracy (how
+/// distinct it is from its grids alone), one point per place and dataset, one series per
+/// condition: whether the places the learner misses are the ones whose grids look alike.
+pub(crate) fn by_distinctiveness_plot(spec: &FigureSpec, results: &StudyResults) -> CurvePlot {
+    let excluded: Vec<&str> = spec.filter.keys().map(String::as_str).collect();
+    let lines = selected(&results.conditions, &spec.filter, &excluded)
+        .into_iter()
+        .map(|(identity, c, rows)| {
+            let value = |d: Option<usize>, m: Measure| {
+                rows.iter()
+                    .find(|r| r.dataset == d && r.measure == m)
+                    .map(|r| r.mean)
+            };
+            let mut points: Vec<PlotPoint> = rows
+                .iter()
+                .filter_map(|r| match r.measure {
+                    Measure::LooAccuracyPlace(p) => Some(PlotPoint {
+                        x: r.mean,
+                        mean: value(r.dataset, Measure::AccuracyPlace(p))?,
+                        ci95: 0.0,
+                    }),
+                    _ => None,
+                })
+                .collect();
+            points.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.mean.total_cmp(&b.mean)));
+            Line {
+                label: values_in_words(c, &identity),
+                points,
+                chance: chance(c),
+            }
+        })
+        .collect();
+    CurvePlot {
+        title: spec.title.clone(),
+        x_title:
+            "Leave-one-out accuracy of the place's grids (how distinct it is, from its grids alone)"
+                .into(),
+        measure: Measure::Accuracy,
+        lines,
+        error_bars: false,
+        scatter: true,
     }
 }

@@ -259,3 +259,38 @@ fn a_study_csv_plots_as_learning_curves() {
     assert!(err.to_string().contains("expected header"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn distinctiveness_points_pair_each_place_of_each_dataset() {
+    let (exp, mut results) = study(
+        "[[figures]]\nfile = \"d\"\ntitle = \"Per place\"\nkind = \"by-distinctiveness\"\n\
+         series = \"protocol.subset_size\"\nfilter = { \"strategy.positions\" = 1 }\n",
+    );
+    let per_place = |dataset, measure, mean| CurveRow {
+        n_train: 4,
+        measure,
+        dataset: Some(dataset),
+        n: 12,
+        mean,
+        ci95: 0.1,
+    };
+    // Condition 0: two datasets of two places; dataset 1 lacks place 1's accuracy.
+    results.conditions[0].1.extend([
+        per_place(0, Measure::LooAccuracyPlace(0), 0.9),
+        per_place(0, Measure::AccuracyPlace(0), 0.8),
+        per_place(0, Measure::LooAccuracyPlace(1), 0.4),
+        per_place(0, Measure::AccuracyPlace(1), 0.5),
+        per_place(1, Measure::LooAccuracyPlace(0), 0.6),
+        per_place(1, Measure::AccuracyPlace(0), 0.7),
+        per_place(1, Measure::LooAccuracyPlace(1), 0.3),
+    ]);
+    let plot = crate::figures::sweep::by_distinctiveness_plot(&exp.file.figures[0], &results);
+    let xy: Vec<(f64, f64)> = plot.lines[0].points.iter().map(|p| (p.x, p.mean)).collect();
+    assert_eq!(xy, [(0.4, 0.5), (0.6, 0.7), (0.9, 0.8)]);
+    assert!(plot.scatter && plot.lines[1].points.is_empty());
+    let dir = scratch("distinct");
+    draw_study_figures(&exp, &results, &dir).unwrap();
+    let svg = std::fs::read_to_string(dir.join("d.svg")).unwrap();
+    assert!(svg.contains("Leave-one-out accuracy of the place"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -41,6 +41,9 @@ pub struct LearningCurve {
     /// recognised after the last stored case (1 or 0), binned by the distance from its position
     /// to the nearest stored case of its own place.
     pub accuracy_nearest: [RunningStats; NEAREST_BINS],
+    /// Per place of the dataset (studies with `protocol.coverage`; empty otherwise): whether
+    /// each of its test grids was recognised after the last stored case (1 or 0).
+    pub accuracy_by_place: Vec<RunningStats>,
 }
 
 /// All `k`-subsets of `0..n`, in lexicographic order.
@@ -97,13 +100,48 @@ pub fn partition(
 /// against each stored case in storage order: the winning case and its registration, by the
 /// learner's one recognition rule ([`NearestCase`]).
 pub fn recognition_trace(offers: &[(usize, Registration)]) -> Vec<(usize, Registration)> {
+    recognition_trace_among(offers.iter().copied().map(Some))
+}
+
+/// [`recognition_trace`] when some stored cases do not compete ([`competing_offers`]): `None`
+/// for a stored case that is not offered, and the answer after it is the one before.
+///
+/// # Panics
+///
+/// When the first stored case does not compete: [`competing_offers`] always offers it.
+pub fn recognition_trace_among(
+    offers: impl IntoIterator<Item = Option<(usize, Registration)>>,
+) -> Vec<(usize, Registration)> {
     let mut nearest = NearestCase::default();
+    offers
+        .into_iter()
+        .map(|offer| {
+            if let Some((case, reg)) = offer {
+                nearest.offer(case, reg);
+            }
+            let (winner, reg) = nearest.best().expect("the first stored case competes");
+            (winner, *reg)
+        })
+        .collect()
+}
+
+/// The stored cases that compete for a test grid ([`ProtocolSettings::competing_cases`]):
+/// every case of its own place (`own(case)`) and the first `cap` of the other places', in
+/// storage order; `None` for the others. Every case competes when `cap` is `None`.
+pub fn competing_offers(
+    offers: &[(usize, Registration)],
+    own: impl Fn(usize) -> bool,
+    cap: Option<usize>,
+) -> Vec<Option<(usize, Registration)>> {
+    let mut others = 0usize;
     offers
         .iter()
         .map(|&(case, reg)| {
-            nearest.offer(case, reg);
-            let (winner, reg) = nearest.best().expect("a case was offered");
-            (winner, *reg)
+            if own(case) {
+                return Some((case, reg));
+            }
+            others += 1;
+            (cap.is_none_or(|cap| others <= cap)).then_some((case, reg))
         })
         .collect()
 }
@@ -212,15 +250,25 @@ pub type HeadingLookup<'a> = &'a (dyn Fn(usize, usize) -> f64 + Sync);
 /// own place so far (`own(case)`) minus the best among the others so far; `None` until both
 /// exist.
 pub fn margins(offers: &[(usize, Registration)], own: impl Fn(usize) -> bool) -> Vec<Option<f64>> {
+    margins_among(offers.iter().copied().map(Some), own)
+}
+
+/// [`margins`] when some stored cases do not compete (`None`, [`competing_offers`]).
+pub fn margins_among(
+    offers: impl IntoIterator<Item = Option<(usize, Registration)>>,
+    own: impl Fn(usize) -> bool,
+) -> Vec<Option<f64>> {
     let (mut best_own, mut best_other) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
     offers
-        .iter()
-        .map(|&(case, reg)| {
-            let best = match own(case) {
-                true => &mut best_own,
-                false => &mut best_other,
-            };
-            *best = best.max(reg.score);
+        .into_iter()
+        .map(|offer| {
+            if let Some((case, reg)) = offer {
+                let best = match own(case) {
+                    true => &mut best_own,
+                    false => &mut best_other,
+                };
+                *best = best.max(reg.score);
+            }
             (best_own.is_finite() && best_other.is_finite()).then_some(best_own - best_other)
         })
         .collect()
@@ -242,7 +290,9 @@ pub fn run_protocol(
 /// of dataset grid `test` against stored grid `stored` (a lookup into a [`ScoreMatrix`](crate::protocol::ScoreMatrix),
 /// or a fresh computation).
 ///
-/// After each stored case every test grid is recognised by [`recognition_trace`]; the estimated
+/// After each stored case every test grid is recognised by [`recognition_trace`] among the
+/// stored cases that compete ([`competing_offers`]: all, unless `protocol.competing_cases`
+/// caps the other places' cases); the estimated
 /// position is the learner's [`estimated_position`]; the true-place estimate is the same rule
 /// restricted to the test grid's own place's stored cases. With `heading = Some(h)`,
 /// `h(test, stored)` is the heading correction of that registration (degrees; 0 when no
@@ -282,9 +332,11 @@ pub fn run_protocol_with_heading(
                         own_place.best().and_then(|(w, r)| answer(w, r).position)
                     })
                     .collect();
-                let trace = recognition_trace(&offers);
+                let own = |j: usize| dataset.grids[j].place == truth;
+                let competing = competing_offers(&offers, own, protocol.competing_cases);
+                let trace = recognition_trace_among(competing.iter().copied());
                 let margin = match protocol.coverage {
-                    true => margins(&offers, |j| dataset.grids[j].place == truth),
+                    true => margins_among(competing.iter().copied(), own),
                     false => Vec::new(),
                 };
                 let heading_error = match heading {
@@ -343,6 +395,10 @@ pub fn run_protocol_answers<E: Send>(
     let mut points = vec![PointStats::default(); n_train];
     let mut accuracy_area = RunningStats::default();
     let mut accuracy_nearest = [RunningStats::default(); NEAREST_BINS];
+    let mut accuracy_by_place = match protocol.coverage {
+        true => vec![RunningStats::default(); dataset.places.len()],
+        false => Vec::new(),
+    };
     for (s, places) in place_sets.iter().enumerate() {
         let pool = dataset.pool(places);
         let runs = (0..protocol.runs)
@@ -409,6 +465,12 @@ pub fn run_protocol_answers<E: Send>(
                     let right = last.place == Some(truth.place);
                     accuracy_nearest[nearest_bin_of(d)].push(f64::from(u8::from(right)));
                 }
+                if let (Some(place), Some(last)) = (
+                    accuracy_by_place.get_mut(truth.place),
+                    test_answers.answers.last(),
+                ) {
+                    place.push(f64::from(u8::from(last.place == Some(truth.place))));
+                }
             }
             let n_test = test.len() as f64;
             for (k, point) in points.iter_mut().enumerate() {
@@ -439,6 +501,7 @@ pub fn run_protocol_answers<E: Send>(
         points,
         accuracy_area,
         accuracy_nearest,
+        accuracy_by_place,
     })
 }
 
@@ -478,6 +541,44 @@ mod tests {
             vec![None, Some(-2.0), Some(-2.0), Some(4.0)]
         );
         assert!(margins(&[], |_| true).is_empty());
+    }
+
+    #[test]
+    fn a_cap_on_competing_cases_keeps_the_own_place_and_the_first_others() {
+        let reg = |score| Registration {
+            score,
+            shift_rows: 0,
+            shift_cols: 0,
+            overlap_cells: 1,
+        };
+        // Even cases are of the own place; the later others score higher than the own place.
+        let offers = [(1, reg(2.0)), (0, reg(3.0)), (3, reg(9.0)), (2, reg(4.0))];
+        let own = |c: usize| c.is_multiple_of(2);
+        let capped = competing_offers(&offers, own, Some(1));
+        assert_eq!(
+            capped.iter().map(Option::is_some).collect::<Vec<_>>(),
+            [true, true, false, true]
+        );
+        let winners: Vec<usize> = recognition_trace_among(capped.iter().copied())
+            .iter()
+            .map(|w| w.0)
+            .collect();
+        assert_eq!(winners, [1, 0, 0, 2]);
+        assert_eq!(
+            margins_among(capped.iter().copied(), own),
+            vec![None, Some(1.0), Some(1.0), Some(2.0)]
+        );
+        // Uncapped, the third case wins, as in the plain trace.
+        let all = competing_offers(&offers, own, None);
+        assert!(all.iter().all(Option::is_some));
+        assert_eq!(
+            recognition_trace_among(all.iter().copied()),
+            recognition_trace(&offers)
+        );
+        assert_eq!(
+            margins_among(all.iter().copied(), own),
+            margins(&offers, own)
+        );
     }
 
     #[test]

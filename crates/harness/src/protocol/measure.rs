@@ -9,6 +9,11 @@ pub const NEAREST_BIN_EDGES_M: [f64; 4] = [0.5, 1.0, 1.5, 2.0];
 /// Number of distance bins.
 pub const NEAREST_BINS: usize = NEAREST_BIN_EDGES_M.len() + 1;
 
+/// Name prefix of [`Measure::AccuracyPlace`].
+const ACCURACY_PLACE: &str = "accuracy_place_";
+/// Name prefix of [`Measure::LooAccuracyPlace`].
+const LOO_ACCURACY_PLACE: &str = "loo_accuracy_place_";
+
 /// The measure of a result row.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(try_from = "String", into = "String")]
@@ -49,6 +54,20 @@ pub enum Measure {
     /// `protocol.coverage`): with the cases per place, the coverage density. One row per
     /// condition and dataset, at the largest n_train; `n` is the number of places.
     PlaceAreaM2,
+    /// How distinct a dataset's places are, from its grids alone (studies with
+    /// `protocol.coverage`): every grid of the dataset recognised among all its other grids by
+    /// the one recognition rule (leave-one-out nearest neighbour), the fraction recognised as
+    /// their own place averaged over the places. One row per condition and dataset, at the
+    /// largest n_train; `n` is the number of places.
+    LooAccuracy,
+    /// Accuracy after the last stored case of the test grids of one place (studies with
+    /// `protocol.coverage`): the place's index among the dataset's places, from 0. Per dataset
+    /// only (never pooled: the index names different places in different datasets).
+    AccuracyPlace(u16),
+    /// [`Measure::LooAccuracy`] of one place: the fraction of its grids recognised as their own
+    /// place among all the dataset's other grids. Per dataset only, like
+    /// [`Measure::AccuracyPlace`].
+    LooAccuracyPlace(u16),
     /// Unsupervised learning: number of places learned on the first tour.
     PlacesFound,
     /// Unsupervised learning: number of true places the first tour visited.
@@ -99,14 +118,15 @@ impl Measure {
         Measure::ShiftsPerStopExpected,
     ];
 
-    /// Every measure.
+    /// Every measure but the per-place ones ([`Measure::AccuracyPlace`],
+    /// [`Measure::LooAccuracyPlace`]), which [`Measure::from_name`] reads by their prefix.
     pub fn all() -> impl Iterator<Item = Measure> {
         Self::CURVE
             .into_iter()
             .chain([Measure::AccuracyArea])
             .chain((0..NEAREST_BINS as u8).map(Measure::AccuracyNearest))
             .chain(Self::UNSUPERVISED)
-            .chain([Measure::PlaceAreaM2])
+            .chain([Measure::PlaceAreaM2, Measure::LooAccuracy])
     }
 
     /// The name used in CSV and experiment files.
@@ -122,6 +142,9 @@ impl Measure {
             Measure::CoverageM => "coverage_m".into(),
             Measure::Margin => "margin".into(),
             Measure::PlaceAreaM2 => "place_area_m2".into(),
+            Measure::LooAccuracy => "loo_accuracy".into(),
+            Measure::AccuracyPlace(p) => format!("{ACCURACY_PLACE}{p}"),
+            Measure::LooAccuracyPlace(p) => format!("{LOO_ACCURACY_PLACE}{p}"),
             Measure::AccuracyNearest(b) => {
                 let (lo, hi) = nearest_bin(b as usize);
                 match hi {
@@ -144,7 +167,27 @@ impl Measure {
 
     /// The measure called `name` in CSV and experiment files.
     pub fn from_name(name: &str) -> Option<Self> {
+        let place = |prefix: &str| {
+            let index = name.strip_prefix(prefix)?;
+            // Only the canonical spelling, so that names round-trip.
+            let p: u16 = index.parse().ok()?;
+            (p.to_string() == index).then_some(p)
+        };
+        if let Some(p) = place(LOO_ACCURACY_PLACE) {
+            return Some(Measure::LooAccuracyPlace(p));
+        }
+        if let Some(p) = place(ACCURACY_PLACE) {
+            return Some(Measure::AccuracyPlace(p));
+        }
         Self::all().find(|m| m.name() == name)
+    }
+
+    /// True for the measures of one place of a dataset, which are never pooled over datasets.
+    pub fn is_per_place(self) -> bool {
+        matches!(
+            self,
+            Measure::AccuracyPlace(_) | Measure::LooAccuracyPlace(_)
+        )
     }
 
     /// True for the position-error measures (metres).
@@ -166,6 +209,9 @@ impl Measure {
             Measure::Accuracy
                 | Measure::AccuracyArea
                 | Measure::AccuracyNearest(_)
+                | Measure::LooAccuracy
+                | Measure::AccuracyPlace(_)
+                | Measure::LooAccuracyPlace(_)
                 | Measure::Purity
                 | Measure::AdjustedRand
                 | Measure::AdjustedRandExpected
@@ -186,6 +232,9 @@ impl Measure {
             Measure::CoverageM => "distance to the nearest same-place case".into(),
             Measure::Margin => "score margin of the true place over the best other".into(),
             Measure::PlaceAreaM2 => "mean area of a place".into(),
+            Measure::LooAccuracy => "leave-one-out accuracy of the grids (distinctiveness)".into(),
+            Measure::AccuracyPlace(p) => format!("accuracy of place {p} after the last case"),
+            Measure::LooAccuracyPlace(p) => format!("leave-one-out accuracy of place {p}"),
             Measure::AccuracyNearest(b) => match nearest_bin(b as usize) {
                 (lo, Some(hi)) => format!("nearest same-place case {lo}–{hi} m away"),
                 (lo, None) => format!("nearest same-place case ≥ {lo} m away"),
@@ -266,5 +315,18 @@ mod tests {
         assert_eq!(nearest_bin_of(0.5), 1);
         assert_eq!(nearest_bin_of(7.0), 4);
         assert!(Measure::try_from("speed".to_string()).is_err());
+        for m in [Measure::AccuracyPlace(0), Measure::LooAccuracyPlace(63)] {
+            assert_eq!(Measure::from_name(&m.name()), Some(m));
+            assert!(m.is_per_place() && m.is_fraction());
+        }
+        assert_eq!(Measure::LooAccuracyPlace(7).name(), "loo_accuracy_place_7");
+        for bad in [
+            "accuracy_place_",
+            "accuracy_place_07",
+            "accuracy_place_-1",
+            "accuracy_place_x",
+        ] {
+            assert_eq!(Measure::from_name(bad), None, "{bad}");
+        }
     }
 }

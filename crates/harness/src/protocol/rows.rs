@@ -119,14 +119,29 @@ pub fn curve_rows(curve: &LearningCurve, dataset: usize) -> Vec<CurveRow> {
             ));
         }
     }
+    for (p, s) in curve.accuracy_by_place.iter().enumerate() {
+        if s.count() > 0 {
+            let place = u16::try_from(p).expect("at most 65535 places");
+            rows.push(CurveRow::from_stats(
+                dataset,
+                last,
+                Measure::AccuracyPlace(place),
+                s,
+            ));
+        }
+    }
     rows
 }
 
 /// The pooled rows of a condition's per-dataset rows: for every (training count, measure) in
-/// order of first appearance, the mean of the dataset means with a t-interval over datasets.
+/// order of first appearance, the mean of the dataset means with a t-interval over datasets
+/// (per-place measures are not pooled: [`Measure::is_per_place`]).
 pub fn pooled_rows(per_dataset: &[CurveRow]) -> Vec<CurveRow> {
     let mut keys: Vec<(usize, Measure)> = Vec::new();
-    for r in per_dataset.iter().filter(|r| r.dataset.is_some()) {
+    for r in per_dataset
+        .iter()
+        .filter(|r| r.dataset.is_some() && !r.measure.is_per_place())
+    {
         if !keys.contains(&(r.n_train, r.measure)) {
             keys.push((r.n_train, r.measure));
         }

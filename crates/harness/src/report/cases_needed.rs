@@ -5,13 +5,16 @@
 //! look-alikes — with claim 5c's rule applied to places of fixed extent.
 
 use crate::claims::Verdict;
-use crate::claims::rules::pct;
+use crate::claims::rules::{pct, points, points_short};
 use crate::experiment::file::{Condition, Experiment};
 use crate::protocol::measure::Measure;
 use crate::protocol::rows::{CurveRow, cases_to, curve, dataset_values};
-use crate::protocol::{PairedDifference, cases_per_m2, place_area_m2};
-use crate::report::coverage_model::{coverage_conditions, fit_on, prediction_rows};
+use crate::protocol::{Estimate, PairedDifference, cases_per_m2, place_area_m2};
+use crate::report::coverage_model::{
+    Terms, capped_conditions, coverage_conditions, fit_on, prediction_rows,
+};
 use crate::report::evidence::cases_per_place_judgement;
+use crate::report::summary::contrast_values;
 use crate::study::results::{StudyOutcome, StudyResults};
 use std::fmt::Write;
 
@@ -21,6 +24,58 @@ const LEVEL: f64 = 0.9;
 /// Whether a study records coverage, so that the section has a row of it.
 pub(crate) fn records_coverage(results: &StudyResults) -> bool {
     !coverage_conditions(results).is_empty()
+}
+
+/// Whether a study's coverage conditions differ in their number of places (a scaling study),
+/// rather than in the world at one number of places.
+fn places_vary(results: &StudyResults) -> bool {
+    let conditions = coverage_conditions(results);
+    let k = |i: usize| conditions[i].0.settings.protocol().places_per_run();
+    !conditions.is_empty() && k(0) != k(conditions.len() - 1)
+}
+
+/// For a study at one number of places whose contrasts compare distinctiveness
+/// (`loo_accuracy`): a table row per such contrast, what making its factor alike (`a` as
+/// drawn, `b` alike) does to distinctiveness and to accuracy after the last case, paired by
+/// dataset. Empty for any other study.
+fn likeness_rows(exp: &Experiment, results: &StudyResults) -> Vec<String> {
+    if places_vary(results) {
+        return Vec::new();
+    }
+    let cell = |spec: &crate::experiment::file::ContrastSpec, measure| {
+        let a = contrast_values(results, &spec.a, measure);
+        let b = contrast_values(results, &spec.b, measure);
+        (a.len() == b.len() && a.len() >= 2).then(|| {
+            let d = PairedDifference::of(&a, &b);
+            format!(
+                "{} → {} | {} ({} of {} higher)",
+                pct(Estimate::of(&a).mean),
+                pct(Estimate::of(&b).mean),
+                points_short(&d),
+                d.positive,
+                d.estimate.n
+            )
+        })
+    };
+    exp.file
+        .contrasts
+        .iter()
+        .filter(|c| c.measure == Measure::LooAccuracy)
+        .filter_map(|c| {
+            Some(format!(
+                "| {} | {} | {} |",
+                c.name,
+                cell(c, Measure::LooAccuracy)?,
+                cell(c, Measure::Accuracy)?
+            ))
+        })
+        .collect()
+}
+
+/// Whether the section cites a study's contrasts itself (a study of what makes rooms alike), so
+/// that *Beyond the paper* need not repeat them.
+pub(crate) fn cites_in_section(exp: &Experiment, results: &StudyResults) -> bool {
+    !exp.file.predicts && records_coverage(results) && !likeness_rows(exp, results).is_empty()
 }
 
 /// Whether a study's places have one fixed extent (`protocol.place_radius_m`).
@@ -156,12 +211,93 @@ fn extent_line(
     ))
 }
 
+/// Per-dataset accuracy after a condition's last case.
+fn final_accuracy((c, rows): (&Condition, &[CurveRow])) -> Vec<(usize, f64)> {
+    dataset_values(rows, Measure::Accuracy, c.settings.protocol().n_train)
+}
+
+/// The paired difference `a − b` over the datasets both have.
+fn paired(a: &[(usize, f64)], b: &[(usize, f64)]) -> PairedDifference {
+    let (x, y): (Vec<f64>, Vec<f64>) = a
+        .iter()
+        .filter_map(|(d, x)| b.iter().find(|(e, _)| e == d).map(|(_, y)| (*x, *y)))
+        .unzip();
+    PairedDifference::of(&x, &y)
+}
+
+/// The control that holds the competing cases fixed (`protocol.competing_cases`): its fall in
+/// accuracy from the fewest to the most places, and at the most places what the cap is worth
+/// against the same worlds' uncapped study (`uncapped`, the same datasets and partitions).
+/// Returns the line and the capped fall (few − many).
+fn capped_line(
+    capped: (&Experiment, &StudyResults),
+    uncapped: &[(&Experiment, &StudyResults)],
+) -> Option<(String, PairedDifference)> {
+    let conditions = capped_conditions(capped.1);
+    let (few, many) = (*conditions.first()?, *conditions.last()?);
+    let k = |c: &Condition| c.settings.protocol().places_per_run();
+    let (kf, km) = (k(few.0), k(many.0));
+    let cap = many.0.settings.protocol().competing_cases?;
+    let fall = paired(&final_accuracy(few), &final_accuracy(many));
+    let mut line = format!(
+        "*{}*: each test grid against every stored case of its own place and the first {cap} of other places: accuracy after the last case {} at {kf} places and {} at {km}: {} ({kf} − {km})",
+        capped.0.file.title,
+        last(few.0, few.1, Measure::Accuracy).map_or("—".into(), pct),
+        last(many.0, many.1, Measure::Accuracy).map_or("—".into(), pct),
+        points(&fall),
+    );
+    let same = uncapped.iter().find_map(|(e, r)| {
+        let c = coverage_conditions(r)
+            .into_iter()
+            .find(|(c, _)| k(c) == km)?;
+        (same_worlds(e, capped.0)
+            && c.0.settings.protocol().place_shape_bits()
+                == many.0.settings.protocol().place_shape_bits())
+        .then_some((*e, c))
+    });
+    if let Some((e, plain)) = same {
+        let _ = write!(
+            line,
+            "; every case competing, in the same worlds and partitions (*{}*), {} at {km} places: the cap is worth {}",
+            e.file.title,
+            last(plain.0, plain.1, Measure::Accuracy).map_or("—".into(), pct),
+            points(&paired(&final_accuracy(many), &final_accuracy(plain))),
+        );
+    }
+    Some((line, fall))
+}
+
 /// What the section's numbers decide between "a place needs cases in proportion to its area"
 /// and "more places bring look-alikes": the area hypothesis alone is rejected when, with the
 /// extent held fixed, claim 5c's rule still fails (`fixed`), and test grids with a same-place
 /// case within 0.5 m still lose accuracy as places are added (`close`, few − many, clearly
 /// positive in every study).
-pub(crate) fn decision(fixed: &[Verdict], close: &[PairedDifference]) -> String {
+///
+/// With the control that holds the competing cases fixed (`capped`, its falls few − many), the
+/// decision also says which kind of look-alike it is: the number of stored cases to be fooled
+/// by (no clear fall with the cap) or the variety of places (a clear fall remains).
+pub(crate) fn decision(
+    fixed: &[Verdict],
+    close: &[PairedDifference],
+    capped: &[PairedDifference],
+) -> String {
+    let base = area_decision(fixed, close);
+    if capped.is_empty() || !base.starts_with("area alone is rejected") {
+        return base;
+    }
+    let control = match capped.iter().any(PairedDifference::clearly_positive) {
+        false => {
+            "With the competing cases held at a fixed number, accuracy shows no clear fall as places are added (its 95% CI includes 0), and the cap is worth points at the most places (the line above): most of the loss comes from the number of other places' stored cases a test grid can be fooled by, which grows with k at a fixed number of cases per place; a smaller effect of how varied the places are is not excluded by these datasets."
+        }
+        true => {
+            "With the competing cases held at a fixed number, accuracy still falls clearly as places are added: beyond their number, more places bring more varied look-alikes."
+        }
+    };
+    format!("{base} {control}")
+}
+
+/// [`decision`] between area and look-alikes, before the control on competing cases.
+fn area_decision(fixed: &[Verdict], close: &[PairedDifference]) -> String {
     if fixed.is_empty() || close.is_empty() {
         return "undecided: no study holds the extent of a place fixed and records coverage".into();
     }
@@ -178,7 +314,9 @@ pub(crate) fn decision(fixed: &[Verdict], close: &[PairedDifference]) -> String 
 pub(crate) fn cases_needed_section(md: &mut String, outcomes: &[(Experiment, StudyOutcome)]) {
     let studies: Vec<&(Experiment, StudyOutcome)> = outcomes
         .iter()
-        .filter(|(e, o)| !e.file.predicts && records_coverage(&o.results))
+        .filter(|(e, o)| {
+            !e.file.predicts && records_coverage(&o.results) && places_vary(&o.results)
+        })
         .collect();
     if studies.is_empty() {
         return;
@@ -219,48 +357,114 @@ pub(crate) fn cases_needed_section(md: &mut String, outcomes: &[(Experiment, Stu
             );
         }
     }
+    let mut close_lines = Vec::new();
     for (exp, o) in &studies {
         if let Some((line, diff)) = close_case_line(exp, &o.results) {
             close_differences.push(diff);
-            let _ = writeln!(md, "- **Look-alikes at fixed coverage**: {line}.");
+            close_lines.push(line);
         }
     }
+    if !close_lines.is_empty() {
+        let _ = writeln!(
+            md,
+            "- **Look-alikes at fixed coverage**: {}.",
+            close_lines.join("; ")
+        );
+    }
+    let mut extent_lines = Vec::new();
     for (discs, od) in studies.iter().filter(|(_, o)| has_fixed_extent(&o.results)) {
         for (rooms, or) in studies
             .iter()
             .filter(|(e, o)| !has_fixed_extent(&o.results) && same_worlds(e, discs))
         {
             if let Some(line) = extent_line((rooms, &or.results), (discs, &od.results)) {
-                let _ = writeln!(md, "- **Area at the fewest places**: {line}.");
+                extent_lines.push(line);
             }
+        }
+    }
+    if !extent_lines.is_empty() {
+        let _ = writeln!(
+            md,
+            "- **Area at the fewest places**: {}.",
+            extent_lines.join("; ")
+        );
+    }
+    let plain: Vec<(&Experiment, &StudyResults)> =
+        studies.iter().map(|(e, o)| (e, &o.results)).collect();
+    let mut capped_falls = Vec::new();
+    for (exp, o) in outcomes
+        .iter()
+        .filter(|(_, o)| !capped_conditions(&o.results).is_empty())
+    {
+        if let Some((line, fall)) = capped_line((exp, &o.results), &plain) {
+            capped_falls.push(fall);
+            let _ = writeln!(md, "- **Competing cases held fixed**: {line}.");
         }
     }
     let _ = writeln!(
         md,
         "- **What the numbers decide**: {}\n",
-        decision(&fixed_verdicts, &close_differences)
+        decision(&fixed_verdicts, &close_differences, &capped_falls)
     );
-    if let Some((model, n)) = fit_on(outcomes) {
-        let [b0, b1, b2] = model.0;
+    likeness_table(md, outcomes);
+    model_paragraph(md, outcomes);
+}
+
+/// What makes two rooms alike: the table of every study that makes one factor of its world
+/// alike at a time ([`likeness_rows`]).
+fn likeness_table(md: &mut String, outcomes: &[(Experiment, StudyOutcome)]) {
+    for (exp, o) in outcomes.iter().filter(|(e, _)| !e.file.predicts) {
+        let rows = likeness_rows(exp, &o.results);
+        if rows.is_empty() {
+            continue;
+        }
         let _ = writeln!(
             md,
-            "**A model that predicts.** Fitted on {n} points (every condition and number of cases of the studies above): accuracy = 1/k + (1 − 1/k) · σ({b0:.2} {b1:+.2} · ln(cases per m²) {b2:+.2} · log₂ k). Tested on worlds it was not fitted on, before it saw them:\n"
+            "**What makes rooms alike** (*{}*; distinctiveness D is the leave-one-out accuracy of the grids; differences in points, as drawn − alike, paired by building):\n\n| factor made alike | D, as drawn → alike | difference | accuracy after the last case | difference |\n|---|---|---|---|---|",
+            exp.file.title
         );
-        let rows = prediction_rows(&model, outcomes);
-        if !rows.is_empty() {
-            let _ = writeln!(
-                md,
-                "| world (not fitted) | places | cases per m² after the last case | measured | predicted | mean error over the curve (points) |\n|---|---|---|---|---|---|"
-            );
-            for row in rows {
-                let _ = writeln!(md, "{row}");
-            }
-            md.push('\n');
+        for row in rows {
+            let _ = writeln!(md, "{row}");
         }
+        md.push('\n');
+    }
+}
+
+/// The model, fitted without and with distinctiveness, and its test on the worlds it was not
+/// fitted on.
+fn model_paragraph(md: &mut String, outcomes: &[(Experiment, StudyOutcome)]) {
+    let (Some((plain, n)), Some((distinct, nd))) = (
+        fit_on(Terms::Coverage, outcomes),
+        fit_on(Terms::WithDistinctiveness, outcomes),
+    ) else {
+        return;
+    };
+    let b = |m: &crate::report::coverage_model::CoverageModel, i: usize| m.coefficients[i];
+    let _ = writeln!(
+        md,
+        "**A model that predicts.** Fitted on {n} points (every condition and number of cases of the studies above): accuracy = 1/k + (1 − 1/k) · σ({:.2} {:+.2} · ln(cases per m²) {:+.2} · log₂ k). With distinctiveness (each condition's leave-one-out accuracy of its grids, D, computed from the grids alone), on {nd} points: σ({:.2} {:+.2} · ln(cases per m²) {:+.2} · log₂ k {:+.2} · logit D above chance). Tested on worlds they were not fitted on, before they saw them:\n",
+        b(&plain, 0),
+        b(&plain, 1),
+        b(&plain, 2),
+        b(&distinct, 0),
+        b(&distinct, 1),
+        b(&distinct, 2),
+        b(&distinct, 3),
+    );
+    let rows = prediction_rows(&[&plain, &distinct], outcomes);
+    if !rows.is_empty() {
+        let _ = writeln!(
+            md,
+            "| world (not fitted) | places | cases per m² after the last case | distinctiveness D | measured | predicted from coverage and k (mean error over the curve, points) | predicted with D (mean error) |\n|---|---|---|---|---|---|---|"
+        );
+        for row in rows {
+            let _ = writeln!(md, "{row}");
+        }
+        md.push('\n');
     }
     let _ = writeln!(
         md,
-        "The model leaves out how distinct places are (the confusion matrices and separations beside Figure 3 measure it, not yet per world); grid resolution is in *Beyond the paper*.\n"
+        "The model takes D per world and number of places; each place's own accuracy against its own D is drawn in the distinctiveness figures (e.g. [scaling-distinctiveness](scaling-distinctiveness.png)); grid resolution is in *Beyond the paper*.\n"
     );
 }
 
@@ -273,10 +477,18 @@ mod tests {
         let clear = PairedDifference::of(&[0.99, 1.0, 0.98], &[0.9, 0.92, 0.91]);
         let none = PairedDifference::of(&[0.9, 0.95, 0.91], &[0.91, 0.93, 0.92]);
         let not = Verdict::NotReproduced;
-        assert!(decision(&[not], &[clear]).starts_with("area alone is rejected"));
-        assert!(decision(&[Verdict::Reproduced], &[none]).starts_with("the area hypothesis holds"));
-        assert!(decision(&[not], &[none]).starts_with("mixed"));
-        assert!(decision(&[not, Verdict::Partly], &[clear]).starts_with("mixed"));
-        assert!(decision(&[], &[clear]).starts_with("undecided"));
+        assert!(decision(&[not], &[clear], &[]).starts_with("area alone is rejected"));
+        assert!(
+            decision(&[Verdict::Reproduced], &[none], &[]).starts_with("the area hypothesis holds")
+        );
+        assert!(decision(&[not], &[none], &[]).starts_with("mixed"));
+        assert!(decision(&[not, Verdict::Partly], &[clear], &[]).starts_with("mixed"));
+        assert!(decision(&[], &[clear], &[]).starts_with("undecided"));
+        // The control on competing cases names the kind of look-alike, only once area is out.
+        let cases = decision(&[not], &[clear], &[none]);
+        assert!(cases.starts_with("area alone is rejected") && cases.contains("can be fooled by"));
+        let variety = decision(&[not], &[clear], &[clear]);
+        assert!(variety.contains("more varied look-alikes"));
+        assert!(!decision(&[not], &[none], &[clear]).contains("varied"));
     }
 }

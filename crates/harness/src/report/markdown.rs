@@ -283,7 +283,10 @@ fn beyond(md: &mut String, outcomes: &[(Experiment, StudyOutcome)]) {
             ));
             continue;
         }
-        if paper || !exp.file.explains.is_empty() {
+        if paper
+            || !exp.file.explains.is_empty()
+            || crate::report::cases_needed::cites_in_section(exp, &o.results)
+        {
             continue;
         }
         if exp.file.kind == StudyKind::Unsupervised {

@@ -101,7 +101,11 @@ pub fn by_distance(exp: &Experiment, results: &StudyResults) -> Option<String> {
 }
 
 /// The per-dataset values of the contrast's measure for the condition `filter` picks.
-fn contrast_values(results: &StudyResults, filter: &toml::Table, measure: Measure) -> Vec<f64> {
+pub(crate) fn contrast_values(
+    results: &StudyResults,
+    filter: &toml::Table,
+    measure: Measure,
+) -> Vec<f64> {
     results
         .conditions
         .iter()

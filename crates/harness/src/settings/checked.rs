@@ -11,6 +11,7 @@ use crate::settings::raw::{LearnerSettings, ProtocolSettings, Settings};
 use crate::settings::tour::{TourSettings, UnsupervisedSettings};
 use placelearn_grid::{GridGeometry, SensingStrategy, SensorModel};
 use placelearn_learner::{Metric, RegistrationWindow, RotationWindow};
+use placelearn_sim::BuildingVariation;
 use placelearn_sim::{RobotSpec, SonarParams};
 use serde::Serialize;
 
@@ -161,6 +162,8 @@ pub struct CheckedSettings {
     protocol: CheckedProtocol,
     tour: TourSettings,
     unsupervised: UnsupervisedSettings,
+    #[serde(skip_serializing_if = "BuildingVariation::is_default")]
+    building: BuildingVariation,
 }
 
 impl CheckedSettings {
@@ -179,6 +182,10 @@ impl CheckedSettings {
     /// Unsupervised place learning (studies of `kind = "unsupervised"`).
     pub fn unsupervised(&self) -> &UnsupervisedSettings {
         &self.unsupervised
+    }
+    /// What a generated building makes alike (`[building]`).
+    pub fn building(&self) -> &BuildingVariation {
+        &self.building
     }
 }
 
@@ -331,6 +338,16 @@ impl Settings {
                 ));
             }
         }
+        if let Some(n) = p.competing_cases {
+            range("competing_cases", n, 1, 1_000_000)?;
+            if !self.learner.two_level.is_off() {
+                return Err(SettingsError::invalid(
+                    "protocol.competing_cases",
+                    n,
+                    "unset with learner.two_level (the cap is a rule of the plain library's recognition)",
+                ));
+            }
+        }
         let per_dataset = p.place_count.unwrap_or(p.places.len());
         let places_in_pool = match p.subset_size {
             Some(k) => {
@@ -370,6 +387,7 @@ impl Settings {
             protocol: CheckedProtocol(p),
             tour: self.tour,
             unsupervised: self.unsupervised,
+            building: self.building,
         })
     }
 }
@@ -438,6 +456,29 @@ mod tests {
         s.learner.rotation_window_deg = 10.0;
         assert!(s.check_simulation().unwrap_err().to_string().starts_with(
             "invalid learner.two_level = prior: allowed range is \"off\" under compass"
+        ));
+    }
+
+    #[test]
+    fn a_cap_on_competing_cases_is_checked_and_left_out_when_unset() {
+        let s = Settings::default();
+        let places: Vec<&str> = s.protocol.places.iter().map(String::as_str).collect();
+        let plain = toml::to_string(s.check(&places).unwrap().protocol()).unwrap();
+        assert!(!plain.contains("competing_cases"));
+        let mut capped = s.clone();
+        capped.protocol.competing_cases = Some(0);
+        assert_eq!(
+            capped.check(&places).unwrap_err().to_string(),
+            "invalid protocol.competing_cases = 0: allowed range is 1 to 1000000"
+        );
+        capped.protocol.competing_cases = Some(8);
+        assert_eq!(
+            capped.check(&places).unwrap().protocol().competing_cases,
+            Some(8)
+        );
+        capped.learner.two_level = placelearn_learner::TwoLevelMode::Prior;
+        assert!(capped.check(&places).unwrap_err().to_string().starts_with(
+            "invalid protocol.competing_cases = 8: allowed range is unset with learner.two_level"
         ));
     }
 

@@ -151,6 +151,13 @@ pub struct ProtocolSettings {
     /// (`place_area_m2`). Off by default: those rows are only in the studies that ask.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub coverage: bool,
+    /// When set, each test grid competes against every stored case of its own place and only
+    /// the first this-many stored cases of the other places, in storage order: the control that
+    /// holds the number of competing cases fixed while the number of places varies. Unset: every
+    /// stored case competes. Only for the evidence-grid library's own protocol (not with
+    /// `learner.two_level`, nor for the baselines' other methods).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub competing_cases: Option<usize>,
 }
 
 impl ProtocolSettings {
@@ -188,6 +195,7 @@ impl Default for ProtocolSettings {
             place_scale: 1.0,
             place_radius_m: None,
             coverage: false,
+            competing_cases: None,
         }
     }
 }
@@ -217,4 +225,8 @@ pub struct Settings {
     pub unsupervised: crate::settings::tour::UnsupervisedSettings,
     /// Change in the world between the days the grids are taken on (none by default).
     pub change: crate::settings::change::ChangeSettings,
+    /// What a generated building makes alike, one factor at a time (nothing by default; only
+    /// with `environment = { generated = … }`).
+    #[serde(skip_serializing_if = "placelearn_sim::BuildingVariation::is_default")]
+    pub building: placelearn_sim::BuildingVariation,
 }

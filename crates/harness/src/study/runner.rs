@@ -8,6 +8,7 @@ use crate::experiment::file::{Condition, Experiment, StudyKind};
 use crate::files::atomic::write_atomic;
 use crate::progress::Progress;
 use crate::progress::Silent;
+use crate::protocol::confusion::Confusion;
 use crate::protocol::generalised_scores::GeneralisedScores;
 use crate::protocol::learning_curve::{run_protocol_answers, run_protocol_with_heading};
 use crate::protocol::measure::Measure;
@@ -26,7 +27,7 @@ use crate::study::cache_keys::{DatasetKey, MatrixKey, condition_fingerprint, rot
 use crate::study::results::{StudyOutcome, StudyResults};
 use crate::study::unsupervised::{LEARNING_TOUR, TEST_TOUR, unsupervised_rows};
 use placelearn_learner::{Metric, RecognizerSpec, RotationWindow};
-use placelearn_sim::Environment;
+use placelearn_sim::{BuildingVariation, Environment};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -100,9 +101,16 @@ pub(crate) fn read_saved_rows(file: &Path) -> Result<Vec<CurveRow>> {
 /// Dataset `d` of a condition: its seed, its environment's identity and its cache key.
 fn dataset_key(exp: &Experiment, c: &Condition, d: usize) -> (u64, String, DatasetKey) {
     let seed = dataset_seed(exp.file.seed, d);
-    let identity = exp.environment.identity(exp.file.seed, d);
+    let identity = condition_identity(exp, c, d);
     let key = DatasetKey::new(&identity, &c.settings, seed);
     (seed, identity, key)
+}
+
+/// The identity of the environment dataset `d` of a condition is drawn in: the experiment's,
+/// with what the condition's `[building]` makes alike.
+fn condition_identity(exp: &Experiment, c: &Condition, d: usize) -> String {
+    exp.environment
+        .varied_identity(exp.file.seed, d, c.settings.building())
 }
 
 /// The simulation cache's key of an environment, from its identity
@@ -154,7 +162,12 @@ impl StudyRunner {
 
     /// Dataset `d`'s environment of a study, loaded (or generated) once.
     pub fn environment(&mut self, exp: &Experiment, d: usize) -> Result<Arc<Environment>> {
-        self.shaped_environment(exp, d, &ProtocolSettings::default())
+        self.shaped_environment(
+            exp,
+            d,
+            &ProtocolSettings::default(),
+            &BuildingVariation::default(),
+        )
     }
 
     /// Dataset `d`'s environment with its place regions shaped by the protocol (scaled by
@@ -164,16 +177,20 @@ impl StudyRunner {
         exp: &Experiment,
         d: usize,
         protocol: &ProtocolSettings,
+        variation: &BuildingVariation,
     ) -> Result<Arc<Environment>> {
         let shape = protocol.place_shape_bits();
-        let key = (exp.environment.identity(exp.file.seed, d), shape);
+        let key = (
+            exp.environment.varied_identity(exp.file.seed, d, variation),
+            shape,
+        );
         if let Some(e) = self.environments.get(&key) {
             return Ok(e.clone());
         }
         let env = if shape == ProtocolSettings::default().place_shape_bits() {
-            Arc::new(exp.environment.load(exp.file.seed, d)?)
+            Arc::new(exp.environment.load_varied(exp.file.seed, d, variation)?)
         } else {
-            let file = self.environment(exp, d)?;
+            let file = self.shaped_environment(exp, d, &ProtocolSettings::default(), variation)?;
             Arc::new(match protocol.place_radius_m {
                 Some(r) => file
                     .with_places_within(r)
@@ -193,7 +210,7 @@ impl StudyRunner {
         c: &Condition,
         d: usize,
     ) -> Result<Arc<Environment>> {
-        self.shaped_environment(exp, d, c.settings.protocol())
+        self.shaped_environment(exp, d, c.settings.protocol(), c.settings.building())
     }
 
     /// Checks, before any work, that the robot fits somewhere in every place of every condition
@@ -220,7 +237,7 @@ impl StudyRunner {
             };
             for name in &protocol.places {
                 let key = (
-                    exp.environment.identity(exp.file.seed, d),
+                    condition_identity(exp, c, d),
                     name.clone(),
                     robot.radius_m.to_bits(),
                     protocol.place_shape_bits(),
@@ -426,6 +443,16 @@ impl StudyRunner {
                 )
             }
             spec => {
+                if protocol.competing_cases.is_some() {
+                    return Err(HarnessError::config(
+                        &exp.path,
+                        format!(
+                            "condition [{}]: protocol.competing_cases caps the evidence-grid library's competing cases; method {} does not recognise by stored cases' scores",
+                            c.label(),
+                            method.name
+                        ),
+                    ));
+                }
                 let (_, dataset) = self.dataset(exp, c, d, &Silent)?;
                 let cases = self.sensed_dataset(exp, c, d, &Silent)?;
                 let answers = MethodAnswers::new(&spec, c.settings.window(), cases)?;
@@ -447,7 +474,7 @@ impl StudyRunner {
         d: usize,
     ) -> Result<Arc<(Tour, Tour)>> {
         let seed = dataset_seed(exp.file.seed, d);
-        let identity = exp.environment.identity(exp.file.seed, d);
+        let identity = condition_identity(exp, c, d);
         let t = c.settings.tour();
         let key = format!(
             "{identity}|{}|{:?}|{}|{}|{seed}",
@@ -521,6 +548,7 @@ impl StudyRunner {
         if c.settings.protocol().coverage {
             let env = self.condition_environment(exp, c, d)?;
             rows.push(place_area_row(&env, &dataset, d, curve.points.len())?);
+            rows.extend(loo_accuracy_rows(&dataset, &matrix, d, curve.points.len()));
         }
         Ok(rows)
     }
@@ -618,4 +646,41 @@ fn place_area_row(
         mean: areas.mean(),
         ci95: areas.ci95(),
     })
+}
+
+/// The [`Measure::LooAccuracy`] row of dataset `d` (how distinct its places are from its grids
+/// alone: each place's leave-one-out accuracy, [`Confusion`], averaged over the places), and a
+/// [`Measure::LooAccuracyPlace`] row per place.
+fn loo_accuracy_rows(
+    dataset: &Dataset,
+    matrix: &ScoreMatrix,
+    d: usize,
+    n_train: usize,
+) -> Vec<CurveRow> {
+    let mut confusion = Confusion::default();
+    confusion.add_dataset(dataset, matrix);
+    let row = |measure, stats: &RunningStats| CurveRow {
+        dataset: Some(d),
+        n_train,
+        measure,
+        n: stats.count(),
+        mean: stats.mean(),
+        ci95: stats.ci95(),
+    };
+    let mut places = RunningStats::default();
+    let mut rows = Vec::new();
+    // A fresh confusion numbers the places in the dataset's order.
+    for p in 0..confusion.places.len() {
+        // Each of the place's grids, 1 when recognised as its own place.
+        let mut one = RunningStats::default();
+        let grids: u64 = confusion.counts[p].iter().sum();
+        for g in 0..grids {
+            one.push(f64::from(u8::from(g < confusion.counts[p][p])));
+        }
+        places.push(confusion.accuracy(p));
+        let index = u16::try_from(p).expect("at most 65535 places");
+        rows.push(row(Measure::LooAccuracyPlace(index), &one));
+    }
+    rows.insert(0, row(Measure::LooAccuracy, &places));
+    rows
 }
