@@ -85,7 +85,7 @@ impl FreeSpace {
     /// The free cell nearest to `p` (by the distance of its centre) within two cells of the cell
     /// holding `p`; a collision-free position always has one unless the raster is much coarser
     /// than the robot.
-    fn free_cell_near(&self, p: Point2) -> Option<usize> {
+    pub(crate) fn free_cell_near(&self, p: Point2) -> Option<usize> {
         let col = ((p.x - self.origin.x) / self.cell_m).floor() as i64;
         let row = ((p.y - self.origin.y) / self.cell_m).floor() as i64;
         let mut best: Option<(f64, usize)> = None;
@@ -133,22 +133,7 @@ impl FreeSpace {
             if d > dist[i] {
                 continue;
             }
-            let (row, col) = ((i / self.cols) as i64, (i % self.cols) as i64);
-            for &(dr, dc, cost, passes) in MOVES.iter() {
-                let cell = |(pr, pc): (i64, i64)| -> Option<usize> {
-                    let (r, c) = (row + pr, col + pc);
-                    (r >= 0 && c >= 0 && r < self.rows as i64 && c < self.cols as i64)
-                        .then(|| r as usize * self.cols + c as usize)
-                };
-                let Some(j) = cell((dr, dc)) else { continue };
-                let clear = self.free[j]
-                    && passes
-                        .iter()
-                        .flatten()
-                        .all(|&p| cell(p).is_some_and(|k| self.free[k]));
-                if !clear {
-                    continue;
-                }
+            for (j, cost) in self.moves_from(i) {
                 let nd = d + cost;
                 if nd < dist[j] {
                     dist[j] = nd;
@@ -157,6 +142,67 @@ impl FreeSpace {
             }
         }
         None
+    }
+
+    /// The cells one move reaches from cell `i`, with the move's cost in 1/1000 cell sides:
+    /// the one rule of which raster steps the robot can take, used by paths and by
+    /// [`FreeSpace::components`]. Symmetric: `j` is reached from `i` exactly when `i` is
+    /// reached from `j` (a move and its reverse need the same cells free).
+    pub(crate) fn moves_from(&self, i: usize) -> impl Iterator<Item = (usize, u64)> + '_ {
+        let (row, col) = ((i / self.cols) as i64, (i % self.cols) as i64);
+        let cell = move |(pr, pc): (i64, i64)| -> Option<usize> {
+            let (r, c) = (row + pr, col + pc);
+            (r >= 0 && c >= 0 && r < self.rows as i64 && c < self.cols as i64)
+                .then(|| r as usize * self.cols + c as usize)
+        };
+        MOVES.iter().filter_map(move |&(dr, dc, cost, passes)| {
+            let j = cell((dr, dc))?;
+            let clear = self.free[j]
+                && passes
+                    .iter()
+                    .flatten()
+                    .all(|&p| cell(p).is_some_and(|k| self.free[k]));
+            clear.then_some((j, cost))
+        })
+    }
+
+    /// The raster's size, `(cols, rows)`; cell `row * cols + col` has its centre at
+    /// `origin + ((col + ½) · cell_m, (row + ½) · cell_m)`.
+    pub(crate) fn size(&self) -> (usize, usize) {
+        (self.cols, self.rows)
+    }
+
+    /// True when cell `index` is free.
+    pub(crate) fn is_free(&self, index: usize) -> bool {
+        self.free[index]
+    }
+
+    /// The centre of cell `index`.
+    pub(crate) fn cell_centre(&self, index: usize) -> Point2 {
+        self.centre(index)
+    }
+
+    /// The columns and rows `(c0, r0, c1, r1)`, inclusive, of the cells that overlap the box
+    /// from `lo` to `hi`; `None` when it misses the raster.
+    pub(crate) fn cells_within(
+        &self,
+        lo: Point2,
+        hi: Point2,
+    ) -> Option<(usize, usize, usize, usize)> {
+        let index = |v: f64, o: f64| ((v - o) / self.cell_m).floor();
+        let (c0, c1) = (index(lo.x, self.origin.x), index(hi.x, self.origin.x));
+        let (r0, r1) = (index(lo.y, self.origin.y), index(hi.y, self.origin.y));
+        let (cols, rows) = (self.cols as f64, self.rows as f64);
+        if c1 < 0.0 || r1 < 0.0 || c0 >= cols || r0 >= rows {
+            return None;
+        }
+        let clamp = |v: f64, n: f64| v.clamp(0.0, n - 1.0) as usize;
+        Some((
+            clamp(c0, cols),
+            clamp(r0, rows),
+            clamp(c1, cols),
+            clamp(r1, rows),
+        ))
     }
 }
 

@@ -48,6 +48,7 @@ mod occupancy_map;
 mod pixel_neighbours;
 mod place_labels;
 mod polygon;
+mod reachability;
 mod rearrangement;
 mod robot;
 mod room_segmentation;
@@ -79,6 +80,7 @@ pub use occupancy_map::{
 };
 pub use place_labels::{LabelImage, places_from_labels};
 pub use polygon::Polygon;
+pub use reachability::{FreeParts, MIN_REACHABLE_SHARE, PlaceReach, Reach};
 pub use rearrangement::{ChangeStream, Rearrangement};
 pub use robot::RobotSpec;
 pub use room_segmentation::{

@@ -20,5 +20,5 @@ pub use sensed_dataset::{
     recorded_sensed_case, simulate_case,
 };
 pub use simulation_cache::SimulationCache;
-pub use tour::{Tour, TourStop, simulate_tour};
+pub use tour::{Tour, TourStop, simulate_tour, tour_free_space};
 pub use tour_csv::{recorded_tour_text, tour_csv, tour_reading_rows};

@@ -10,8 +10,10 @@
 //! - **Stop**: a uniform collision-free position in the place (`sample_position`) and a uniform
 //!   turret heading; further positions of a multi-position strategy nearby. A position with no
 //!   collision-free path from the previous stop (a pocket of the place the robot cannot drive
-//!   into) is drawn again, up to [`MAX_STOP_DRAWS`] times; the draws of a tour whose every
-//!   position is reachable are unchanged by this rule.
+//!   into) is drawn again, up to [`MAX_STOP_DRAWS`] times; so is a first stop outside the main
+//!   part of the free space (the part holding most free cells of the toured places,
+//!   [`Reach`]), since no path would leave its pocket. The draws of a tour whose every position
+//!   is reachable from the main part are unchanged by this rule.
 //! - **Path length**: the shortest collision-free path on a raster of `tour.raster_cell_m`
 //!   (default 0.1 m) of free space inflated by the robot radius ([`FreeSpace`]).
 //! - **Odometry** of the leg into stop `i`: the true displacement `d` turned by a heading error
@@ -27,7 +29,7 @@ use crate::settings::checked::SimulationSettings;
 use crate::settings::tour::TourSettings;
 use crate::simulate::scan_plan::ScanPlan;
 use placelearn_grid::{EvidenceGrid, Point2, SonarReading};
-use placelearn_sim::{Environment, FreeSpace, sample_position, standard_normal};
+use placelearn_sim::{Environment, FreeSpace, Reach, RobotSpec, sample_position, standard_normal};
 use rand::RngExt;
 use rayon::prelude::*;
 
@@ -152,6 +154,17 @@ fn route(
     order.into_iter().map(|k| places[k]).collect()
 }
 
+/// The free space on which tours plan their paths: `env` inflated by the robot's radius, on a
+/// raster of `tour.raster_cell_m`. `placelearn places` checks its rooms on the same raster, so
+/// that a room it keeps is one a tour can reach.
+pub fn tour_free_space(
+    env: &Environment,
+    robot: &RobotSpec,
+    tour: &TourSettings,
+) -> Result<FreeSpace> {
+    Ok(FreeSpace::new(env, robot.radius_m, tour.raster_cell_m)?)
+}
+
 /// Tour number `tour_index` of `env` under `seed`: `tour.stops` stops in the places numbered
 /// `places` (positions in the environment's list), each grid simulated by `settings`.
 ///
@@ -171,7 +184,8 @@ pub fn simulate_tour(
             error: Box::new(crate::settings::SettingsError::NoPlaces),
         });
     }
-    let free = FreeSpace::new(env, settings.robot().radius_m, tour.raster_cell_m)?;
+    let free = tour_free_space(env, settings.robot(), tour)?;
+    let reach = Reach::of(env, &free, places);
     let mut rng = rng_for(seed, &[STREAM_TOUR, tour_index]);
     let order = route(env, places, tour.stops, &mut rng);
     let mut plans: Vec<(usize, ScanPlan, f64)> = Vec::with_capacity(order.len());
@@ -182,23 +196,28 @@ pub fn simulate_tour(
             let first = sample_position(env, settings.robot(), region, &mut rng)?;
             let heading = rng.random_range(0.0..std::f64::consts::TAU);
             let plan = ScanPlan::starting_at(env, settings, region, first, heading, &mut rng)?;
-            let Some((from, prev, _)) = plans.last() else {
-                break (plan, 0.0);
-            };
-            if let Some(path_m) = free.path_length(prev.positions[0], first) {
-                break (plan, path_m);
+            match plans.last() {
+                None if reach.joins_main(&free, first) => break (plan, 0.0),
+                Some((_, prev, _)) => {
+                    if let Some(path_m) = free.path_length(prev.positions[0], first) {
+                        break (plan, path_m);
+                    }
+                }
+                None => {}
             }
             draws += 1;
             if draws == MAX_STOP_DRAWS {
+                let from = match plans.last() {
+                    Some((from, _, _)) => format!("from {}", env.places()[*from].name),
+                    None => "from the main free space (the part holding most of the toured places' free space)".into(),
+                };
                 return Err(HarnessError::config(
                     env.name(),
                     format!(
-                        "no collision-free path for the robot from {} to {} on a raster of {} m \
-                         ({MAX_STOP_DRAWS} positions drawn in {})",
-                        env.places()[*from].name,
-                        region.name,
-                        tour.raster_cell_m,
-                        region.name
+                        "no collision-free path for the robot {from} to {} on a raster of {} m \
+                         ({MAX_STOP_DRAWS} positions drawn in {}; placelearn places leaves out \
+                         rooms the robot cannot reach)",
+                        region.name, tour.raster_cell_m, region.name
                     ),
                 ));
             }
