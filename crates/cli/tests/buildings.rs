@@ -24,10 +24,11 @@ fn map_path(stem: &str) -> PathBuf {
     workspace().join(format!("configs/maps/{stem}.yaml"))
 }
 
-/// The number in `found N rooms` of `places` output.
+/// The number in `found N rooms` of `places` output (the line after the room table).
 fn rooms_found(stdout: &str) -> usize {
     stdout
-        .strip_prefix("found ")
+        .lines()
+        .find_map(|l| l.strip_prefix("found "))
         .and_then(|s| s.split_whitespace().next())
         .and_then(|n| n.parse().ok())
         .unwrap_or_else(|| panic!("no room count in {stdout}"))
@@ -50,8 +51,16 @@ fn places_on_both_willow_maps_write_a_loadable_toml_and_an_overlay_of_the_maps_s
         let text = std::fs::read_to_string(&toml).unwrap();
         assert!(text.contains(&format!("{stem}.yaml\"")), "{text}");
         let env = load_environment(Path::new(&toml)).unwrap();
+        // One place per room the robot can reach, under the segmentation's names (rooms it
+        // cannot reach are left out and flagged in the table, places_reach.rs).
         let names: Vec<&str> = env.places().iter().map(|p| p.name.as_str()).collect();
-        let expected: Vec<String> = (1..=rooms).map(|k| format!("room-{k}")).collect();
+        let expected: Vec<String> = (1..=rooms)
+            .map(|k| format!("room-{k}"))
+            .filter(|name| {
+                !out.lines()
+                    .any(|l| l.starts_with(&format!("{name} ")) && l.contains("unreachable"))
+            })
+            .collect();
         assert_eq!(names, expected, "{stem}");
         assert!(env.walls().len() > 100, "{stem}: walls traced from the map");
         // The overlay is the map, each pixel a k × k square, under a title band.

@@ -8,7 +8,7 @@ use placelearn_grid::Point2;
 use placelearn_harness::experiment::{Experiment, Scale};
 use placelearn_harness::files::load_environment;
 use placelearn_harness::files::load_occupancy_map;
-use placelearn_harness::ops::write_automatic_places;
+use placelearn_harness::ops::{RoomChecks, write_automatic_places};
 use placelearn_sim::{
     Environment, MapGeometryOptions, OccupancyMap, RobotSpec, SegmentationMethod,
     SegmentationParams, UnknownCells, sample_position,
@@ -184,17 +184,19 @@ fn noise_free_ranges_agree_with_the_raster() {
 fn automatic_places_find_the_willow_rooms_and_draw_them() {
     let dir = common::scratch("willow-places");
     let (toml_out, png_out) = (dir.join("places.toml"), dir.join("places.png"));
-    let found = write_automatic_places(
+    let written = write_automatic_places(
         &willow(FULL),
         &SegmentationParams {
             method: SegmentationMethod::DoorWidth,
             ..Default::default()
         },
         1.0,
+        &RoomChecks::default(),
         &toml_out,
         &png_out,
     )
     .unwrap();
+    let found = &written.found;
     let rooms = found.segmentation.rooms.len();
     eprintln!("willow-full: {rooms} rooms");
     assert!((50..=80).contains(&rooms), "{rooms} rooms");
@@ -210,7 +212,8 @@ fn automatic_places_find_the_willow_rooms_and_draw_them() {
     assert!(office_a != office_b && office_b != corridor && office_a != corridor);
     // The TOML is an environment file naming the map: it loads, with the same places.
     let env = load_environment(&toml_out).unwrap();
-    assert_eq!(env.places().len(), found.places.len());
+    let kept = written.written.iter().filter(|w| **w).count();
+    assert_eq!(env.places().len(), kept);
     assert_eq!(env.places()[0].name, "room-1");
     let png = std::fs::read(&png_out).unwrap();
     assert!(png.starts_with(b"\x89PNG"));

@@ -52,6 +52,7 @@ mod reachability;
 mod rearrangement;
 mod robot;
 mod room_segmentation;
+mod room_shape;
 mod sampling;
 mod segmentation_score;
 mod sonar;
@@ -86,6 +87,7 @@ pub use robot::RobotSpec;
 pub use room_segmentation::{
     RoomSegmentation, SegmentationMethod, SegmentationParams, segment_rooms,
 };
+pub use room_shape::{RoomShape, room_shapes};
 pub use sampling::{MAX_SAMPLING_ATTEMPTS, sample_nearby_position, sample_position};
 pub use segmentation_score::{MATCH_IOU, SegmentationScore, score_segmentation};
 pub use sonar::{FarEcho, INCH_M, NoiseScope, SonarParams};

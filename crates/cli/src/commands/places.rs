@@ -5,8 +5,10 @@ use crate::output_path::{as_flag, as_named_flag, check_extension, check_image_ex
 use anyhow::{Result, bail};
 use clap::{Args, ValueEnum};
 use placelearn_harness::{
-    files::{load_environment, read_label_image},
-    ops::write_automatic_places,
+    HarnessError,
+    files::{load_environment, load_toml, read_label_image},
+    ops::{RoomChecks, RoomRow, Unreachable, room_table, write_automatic_places},
+    settings::Settings,
 };
 use placelearn_sim::{
     MATCH_IOU, MapGeometryOptions, SegmentationMethod, SegmentationParams, UnknownCells,
@@ -91,6 +93,17 @@ pub struct PlacesArgs {
     /// found, matched one-to-one at IoU ≥ 0.5
     #[arg(long, value_name = "LABELS.png")]
     pub truth: Option<PathBuf>,
+    /// Write the rooms the robot cannot reach too, each under a comment saying so [default:
+    /// leave them out; the other rooms keep their names]. A room is reachable when at least
+    /// half its free space (for the robot's disc) joins the main free space, on the raster
+    /// `placelearn tour` plans its paths on
+    #[arg(long)]
+    pub keep_unreachable: bool,
+    /// Settings file whose [robot] (radius_m) and [tour] (raster_cell_m) tables are those of
+    /// the tours that will run on the rooms, as `placelearn tour --settings` reads them
+    /// [default: the Nomad 200, radius 0.229 m; a raster of 0.1 m]
+    #[arg(long, value_name = "FILE")]
+    pub settings: Option<PathBuf>,
 }
 
 /// Runs `places`.
@@ -138,13 +151,16 @@ pub fn run(args: &PlacesArgs) -> Result<()> {
     .map_err(|e| as_named_flag(e, "--tolerance-px"))?;
     // Read before anything is written, so that an unreadable truth file leaves no output behind.
     let truth = args.truth.as_deref().map(read_label_image).transpose()?;
-    let found = write_automatic_places(
+    let checks = room_checks(args)?;
+    let written = write_automatic_places(
         &args.map,
         &params,
         args.tolerance_px,
+        &checks,
         &args.output,
         &overlay,
     )?;
+    let found = &written.found;
     // The file just written must load as an environment: walls traced, every place valid.
     let env = load_environment(&args.output)?;
     let areas: Vec<f64> = found.segmentation.rooms.iter().map(|r| r.area_m2).collect();
@@ -167,6 +183,31 @@ pub fn run(args: &PlacesArgs) -> Result<()> {
             ", {smallest:.1} to {largest:.1} m², covering {in_rooms_m2:.0} of {free_m2:.0} m² of free space"
         )
     };
+    print!("{}", room_table(&written.rows));
+    let unreachable: Vec<String> = written
+        .unreachable()
+        .map(RoomRow::unreachable_note)
+        .collect();
+    if !unreachable.is_empty() {
+        eprintln!(
+            "warning: {} of {} rooms cannot be reached by the robot (radius {} m, on the {} m raster placelearn tour plans its paths on): {}; {}",
+            unreachable.len(),
+            written.rows.len(),
+            checks.robot.radius_m,
+            checks.tour.raster_cell_m,
+            unreachable.join(", "),
+            match checks.unreachable {
+                Unreachable::Drop => format!(
+                    "left out of {} (the other rooms keep their names; --keep-unreachable writes them, marked)",
+                    args.output.display()
+                ),
+                Unreachable::Keep => format!(
+                    "written to {} under a comment (--keep-unreachable): a tour that visits one fails",
+                    args.output.display()
+                ),
+            }
+        );
+    }
     println!(
         "found {} rooms in {} ({}{sizes}); wrote {} ({} places, {} wall segments) and {}",
         found.segmentation.rooms.len(),
@@ -194,4 +235,28 @@ pub fn run(args: &PlacesArgs) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// The robot and tour raster of `--settings` (or the defaults), and what to do with rooms the
+/// robot cannot reach.
+fn room_checks(args: &PlacesArgs) -> Result<RoomChecks> {
+    let settings: Settings = match &args.settings {
+        Some(path) => load_toml(path)?,
+        None => Settings::default(),
+    };
+    let checked = |error| HarnessError::Settings {
+        path: args.settings.clone(),
+        error: Box::new(error),
+    };
+    let simulation = settings.check_simulation().map_err(checked)?;
+    settings.tour.check().map_err(checked)?;
+    Ok(RoomChecks {
+        robot: *simulation.robot(),
+        tour: settings.tour,
+        unreachable: if args.keep_unreachable {
+            Unreachable::Keep
+        } else {
+            Unreachable::Drop
+        },
+    })
 }

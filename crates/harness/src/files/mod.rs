@@ -8,6 +8,7 @@ pub(crate) mod environment;
 pub(crate) mod map_environment;
 pub(crate) mod map_json;
 pub(crate) mod occupancy_map;
+pub(crate) mod places_toml;
 pub(crate) mod raster;
 pub mod readings_csv;
 pub(crate) mod recorded_tour;
@@ -21,6 +22,7 @@ pub use map_environment::{
 };
 pub use map_json::{map_json, read_map_json};
 pub use occupancy_map::{MapYaml, load_occupancy_map, parse_map_yaml};
+pub use places_toml::{POINTS_PER_LINE, places_toml};
 pub use raster::{read_label_image, read_map_image};
 pub use recorded_tour::{
     ODOMETRY_COLUMNS, RecordedStop, parse_recorded_tour, read_recorded_tour, recorded_tour_csv,
