@@ -184,3 +184,24 @@ fn the_rooms_toml_wraps_its_points_and_loads_to_the_segmentations_polygons() {
         "{stdout}"
     );
 }
+
+#[test]
+fn a_truth_image_of_another_size_is_refused_before_anything_is_written() {
+    let dir = TempDir::new("truth-size");
+    let labels = dir.0.join("small.pgm");
+    let mut pgm = b"P5\n4 3\n255\n".to_vec();
+    pgm.extend([0u8; 12]);
+    std::fs::write(&labels, pgm).unwrap();
+    let toml = dir.file("rooms.toml");
+    let e = fails(args!(
+        "places {} -o {} --truth {}",
+        raw_willow(),
+        toml,
+        labels.display()
+    ));
+    assert!(
+        e.contains("small.pgm") && e.contains("4 × 3") && e.contains("566 × 608"),
+        "{e}"
+    );
+    assert!(!Path::new(&toml).exists() && !dir.0.join("rooms.png").exists());
+}

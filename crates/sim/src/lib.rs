@@ -89,5 +89,5 @@ pub use room_segmentation::{
 };
 pub use room_shape::{RoomShape, room_shapes};
 pub use sampling::{MAX_SAMPLING_ATTEMPTS, sample_nearby_position, sample_position};
-pub use segmentation_score::{MATCH_IOU, SegmentationScore, score_segmentation};
+pub use segmentation_score::{MATCH_IOU, SegmentationScore, check_truth_size, score_segmentation};
 pub use sonar::{FarEcho, INCH_M, NoiseScope, SonarParams};

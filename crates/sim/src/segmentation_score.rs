@@ -58,21 +58,28 @@ fn label_sizes(labels: &[u32]) -> BTreeMap<u32, usize> {
     sizes
 }
 
+/// Errors unless the true label image `truth` is `width × height` pixels, the size of the map
+/// (and of the segmentation) it scores.
+pub fn check_truth_size(truth: &LabelImage, width: usize, height: usize) -> Result<(), SimError> {
+    if (truth.width, truth.height) != (width, height) {
+        return Err(SimError::SizeMismatch {
+            what: "the true label image".into(),
+            width: truth.width,
+            height: truth.height,
+            expected_width: width,
+            expected_height: height,
+        });
+    }
+    Ok(())
+}
+
 /// Scores `found` against `truth` (see the module docs). Errors: images of different sizes, a
 /// label vector that does not fill its image, or a truth without any room.
 pub fn score_segmentation(
     found: &LabelImage,
     truth: &LabelImage,
 ) -> Result<SegmentationScore, SimError> {
-    if (truth.width, truth.height) != (found.width, found.height) {
-        return Err(SimError::SizeMismatch {
-            what: "the true label image".into(),
-            width: truth.width,
-            height: truth.height,
-            expected_width: found.width,
-            expected_height: found.height,
-        });
-    }
+    check_truth_size(truth, found.width, found.height)?;
     for (what, image) in [("true", truth), ("found", found)] {
         if image.labels.len() != image.width * image.height {
             return Err(crate::error::env_error(

@@ -6,13 +6,13 @@ use anyhow::{Result, bail};
 use clap::{Args, ValueEnum};
 use placelearn_harness::{
     HarnessError,
-    files::{load_environment, load_toml, read_label_image},
+    files::{load_environment, load_occupancy_map, load_toml, read_label_image},
     ops::{RoomChecks, RoomRow, Unreachable, room_table, write_automatic_places},
     settings::Settings,
 };
 use placelearn_sim::{
     MATCH_IOU, MapGeometryOptions, SegmentationMethod, SegmentationParams, UnknownCells,
-    score_segmentation,
+    check_truth_size, score_segmentation,
 };
 use std::path::PathBuf;
 
@@ -151,6 +151,11 @@ pub fn run(args: &PlacesArgs) -> Result<()> {
     .map_err(|e| as_named_flag(e, "--tolerance-px"))?;
     // Read before anything is written, so that an unreadable truth file leaves no output behind.
     let truth = args.truth.as_deref().map(read_label_image).transpose()?;
+    if let (Some(truth), Some(path)) = (&truth, &args.truth) {
+        let map = load_occupancy_map(&args.map)?;
+        check_truth_size(truth, map.width(), map.height())
+            .map_err(|e| anyhow::anyhow!("--truth {}: {e}", path.display()))?;
+    }
     let checks = room_checks(args)?;
     let written = write_automatic_places(
         &args.map,

@@ -175,15 +175,10 @@ pub fn write_automatic_places(
     let file = MapEnvironmentFile {
         name: None,
         description: format!(
-            "{} of the {} rooms found automatically ({}): those the robot can reach{}",
+            "{} of {} rooms found automatically ({})",
             kept.len(),
             rows.len(),
-            params.describe(),
-            if checks.unreachable == Unreachable::Keep {
-                " and, marked, those it cannot"
-            } else {
-                ""
-            }
+            params.describe()
         ),
         map: relative_to(map_yaml, &folder),
         unknown: params.unknown,
