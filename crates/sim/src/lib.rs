@@ -48,9 +48,11 @@ mod occupancy_map;
 mod pixel_neighbours;
 mod place_labels;
 mod polygon;
+mod reachability;
 mod rearrangement;
 mod robot;
 mod room_segmentation;
+mod room_shape;
 mod sampling;
 mod segmentation_score;
 mod sonar;
@@ -80,11 +82,13 @@ pub use occupancy_map::{
 };
 pub use place_labels::{LabelImage, places_from_labels};
 pub use polygon::Polygon;
+pub use reachability::{FreeParts, MIN_REACHABLE_SHARE, PlaceReach, Reach};
 pub use rearrangement::{ChangeStream, Rearrangement};
 pub use robot::RobotSpec;
 pub use room_segmentation::{
     RoomSegmentation, SegmentationMethod, SegmentationParams, segment_rooms,
 };
+pub use room_shape::{RoomShape, room_shapes};
 pub use sampling::{MAX_SAMPLING_ATTEMPTS, sample_nearby_position, sample_position};
-pub use segmentation_score::{MATCH_IOU, SegmentationScore, score_segmentation};
+pub use segmentation_score::{MATCH_IOU, SegmentationScore, check_truth_size, score_segmentation};
 pub use sonar::{FarEcho, INCH_M, NoiseScope, SonarParams};
