@@ -161,8 +161,9 @@ pub(crate) fn draw_marked_line<'a, DB: DrawingBackend + 'a>(
     Ok(())
 }
 
-/// Draws the points `pts` as markers of series `i`, unjoined, with a legend entry when
-/// labelled.
+/// Draws the points `pts` as markers of series `i`, unjoined, with a legend entry of the
+/// marker alone when labelled ([`draw_marked_line`] without the line; the legends differ in
+/// type, so the two stay apart).
 pub(crate) fn draw_markers<'a, DB: DrawingBackend + 'a>(
     chart: &mut MetricChart<'a, DB>,
     pts: &[(f64, f64)],

@@ -70,6 +70,24 @@ pub(crate) fn sweep_plot(spec: &FigureSpec, results: &StudyResults) -> CurvePlot
     }
 }
 
+/// One line per condition the figure's filter selects (series told apart by the sweep values
+/// the filter leaves free), its points made by `points` from the condition and its rows.
+fn line_per_condition(
+    spec: &FigureSpec,
+    results: &StudyResults,
+    points: impl Fn(&crate::experiment::file::Condition, &[CurveRow]) -> Vec<PlotPoint>,
+) -> Vec<Line> {
+    let excluded: Vec<&str> = spec.filter.keys().map(String::as_str).collect();
+    selected(&results.conditions, &spec.filter, &excluded)
+        .into_iter()
+        .map(|(identity, c, rows)| Line {
+            label: values_in_words(c, &identity),
+            points: points(c, rows),
+            chance: chance(c),
+        })
+        .collect()
+}
+
 /// The middle of distance bin `b` (the open last bin is drawn half a bin past its edge).
 fn bin_middle(b: usize) -> f64 {
     match nearest_bin(b) {
@@ -80,28 +98,19 @@ fn bin_middle(b: usize) -> f64 {
 
 /// Accuracy after the last stored case by distance to the nearest same-place stored case.
 pub(crate) fn by_distance_plot(spec: &FigureSpec, results: &StudyResults) -> CurvePlot {
-    let excluded: Vec<&str> = spec.filter.keys().map(String::as_str).collect();
-    let lines = selected(&results.conditions, &spec.filter, &excluded)
-        .into_iter()
-        .map(|(identity, c, rows)| {
-            let n_train = c.settings.protocol().n_train;
-            let points = (0..NEAREST_BINS)
-                .filter_map(|b| {
-                    let row = pooled(rows, Measure::AccuracyNearest(b as u8), n_train)?;
-                    Some(PlotPoint {
-                        x: bin_middle(b),
-                        mean: row.mean,
-                        ci95: row.ci95,
-                    })
+    let lines = line_per_condition(spec, results, |c, rows| {
+        let n_train = c.settings.protocol().n_train;
+        (0..NEAREST_BINS)
+            .filter_map(|b| {
+                let row = pooled(rows, Measure::AccuracyNearest(b as u8), n_train)?;
+                Some(PlotPoint {
+                    x: bin_middle(b),
+                    mean: row.mean,
+                    ci95: row.ci95,
                 })
-                .collect();
-            Line {
-                label: values_in_words(c, &identity),
-                points,
-                chance: chance(c),
-            }
-        })
-        .collect();
+            })
+            .collect()
+    });
     CurvePlot {
         title: spec.title.clone(),
         x_title: "Distance to the nearest stored case of the same place (m; last bin ≥ 2 m)".into(),
@@ -116,30 +125,20 @@ pub(crate) fn by_distance_plot(spec: &FigureSpec, results: &StudyResults) -> Cur
 /// ([`density`]), one line per series: whether accuracy follows the cases per unit area,
 /// whatever the number of places.
 pub(crate) fn by_density_plot(spec: &FigureSpec, results: &StudyResults) -> CurvePlot {
-    let excluded: Vec<&str> = spec.filter.keys().map(String::as_str).collect();
-    let lines = selected(&results.conditions, &spec.filter, &excluded)
-        .into_iter()
-        .map(|(identity, c, rows)| {
-            let k = c.settings.protocol().places_per_run();
-            let area = place_area_m2(rows);
-            let points = rows
-                .iter()
-                .filter(|r| r.dataset.is_none() && r.measure == spec.measure)
-                .filter_map(|r| {
-                    Some(PlotPoint {
-                        x: density(r.n_train as f64, k, area?),
-                        mean: r.mean,
-                        ci95: r.ci95,
-                    })
+    let lines = line_per_condition(spec, results, |c, rows| {
+        let k = c.settings.protocol().places_per_run();
+        let area = place_area_m2(rows);
+        rows.iter()
+            .filter(|r| r.dataset.is_none() && r.measure == spec.measure)
+            .filter_map(|r| {
+                Some(PlotPoint {
+                    x: density(r.n_train as f64, k, area?),
+                    mean: r.mean,
+                    ci95: r.ci95,
                 })
-                .collect();
-            Line {
-                label: values_in_words(c, &identity),
-                points,
-                chance: chance(c),
-            }
-        })
-        .collect();
+            })
+            .collect()
+    });
     CurvePlot {
         title: spec.title.clone(),
         x_title: "Training cases per place per m² of place".into(),
@@ -154,34 +153,26 @@ pub(crate) fn by_density_plot(spec: &FigureSpec, results: &StudyResults) -> Curv
 /// distinct it is from its grids alone), one point per place and dataset, one series per
 /// condition: whether the places the learner misses are the ones whose grids look alike.
 pub(crate) fn by_distinctiveness_plot(spec: &FigureSpec, results: &StudyResults) -> CurvePlot {
-    let excluded: Vec<&str> = spec.filter.keys().map(String::as_str).collect();
-    let lines = selected(&results.conditions, &spec.filter, &excluded)
-        .into_iter()
-        .map(|(identity, c, rows)| {
-            let value = |d: Option<usize>, m: Measure| {
-                rows.iter()
-                    .find(|r| r.dataset == d && r.measure == m)
-                    .map(|r| r.mean)
-            };
-            let mut points: Vec<PlotPoint> = rows
-                .iter()
-                .filter_map(|r| match r.measure {
-                    Measure::LooAccuracyPlace(p) => Some(PlotPoint {
-                        x: r.mean,
-                        mean: value(r.dataset, Measure::AccuracyPlace(p))?,
-                        ci95: 0.0,
-                    }),
-                    _ => None,
-                })
-                .collect();
-            points.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.mean.total_cmp(&b.mean)));
-            Line {
-                label: values_in_words(c, &identity),
-                points,
-                chance: chance(c),
-            }
-        })
-        .collect();
+    let lines = line_per_condition(spec, results, |_, rows| {
+        let value = |d: Option<usize>, m: Measure| {
+            rows.iter()
+                .find(|r| r.dataset == d && r.measure == m)
+                .map(|r| r.mean)
+        };
+        let mut points: Vec<PlotPoint> = rows
+            .iter()
+            .filter_map(|r| match r.measure {
+                Measure::LooAccuracyPlace(p) => Some(PlotPoint {
+                    x: r.mean,
+                    mean: value(r.dataset, Measure::AccuracyPlace(p))?,
+                    ci95: 0.0,
+                }),
+                _ => None,
+            })
+            .collect();
+        points.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.mean.total_cmp(&b.mean)));
+        points
+    });
     CurvePlot {
         title: spec.title.clone(),
         x_title:
