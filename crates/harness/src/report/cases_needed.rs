@@ -34,6 +34,28 @@ fn places_vary(results: &StudyResults) -> bool {
     !conditions.is_empty() && k(0) != k(conditions.len() - 1)
 }
 
+/// A contrast's two conditions' mean `measure` and their paired difference, compactly:
+/// `59.7% → 43.5% | +16.2 ± 4.8 (8 of 8 higher)`, or `None` when they cannot be paired.
+fn compact_contrast(
+    results: &StudyResults,
+    spec: &crate::experiment::file::ContrastSpec,
+    measure: Measure,
+) -> Option<String> {
+    let a = contrast_values(results, &spec.a, measure);
+    let b = contrast_values(results, &spec.b, measure);
+    (a.len() == b.len() && a.len() >= 2).then(|| {
+        let d = PairedDifference::of(&a, &b);
+        format!(
+            "{} → {} | {} ({} of {} higher)",
+            pct(Estimate::of(&a).mean),
+            pct(Estimate::of(&b).mean),
+            points_short(&d),
+            d.positive,
+            d.estimate.n
+        )
+    })
+}
+
 /// For a study at one number of places whose contrasts compare distinctiveness
 /// (`loo_accuracy`): a table row per such contrast, what making its factor alike (`a` as
 /// drawn, `b` alike) does to distinctiveness and to accuracy after the last case, paired by
@@ -42,21 +64,6 @@ fn likeness_rows(exp: &Experiment, results: &StudyResults) -> Vec<String> {
     if places_vary(results) {
         return Vec::new();
     }
-    let cell = |spec: &crate::experiment::file::ContrastSpec, measure| {
-        let a = contrast_values(results, &spec.a, measure);
-        let b = contrast_values(results, &spec.b, measure);
-        (a.len() == b.len() && a.len() >= 2).then(|| {
-            let d = PairedDifference::of(&a, &b);
-            format!(
-                "{} → {} | {} ({} of {} higher)",
-                pct(Estimate::of(&a).mean),
-                pct(Estimate::of(&b).mean),
-                points_short(&d),
-                d.positive,
-                d.estimate.n
-            )
-        })
-    };
     exp.file
         .contrasts
         .iter()
@@ -65,17 +72,52 @@ fn likeness_rows(exp: &Experiment, results: &StudyResults) -> Vec<String> {
             Some(format!(
                 "| {} | {} | {} |",
                 c.name,
-                cell(c, Measure::LooAccuracy)?,
-                cell(c, Measure::Accuracy)?
+                compact_contrast(results, c, Measure::LooAccuracy)?,
+                compact_contrast(results, c, Measure::Accuracy)?
             ))
         })
         .collect()
 }
 
+/// The sweep key of the paper's first open factor, grid resolution.
+const CELL_SIZE_KEY: &str = "grid.cell_m";
+
+/// For a study that sweeps the cell size: each of its contrasts, compactly, in its own
+/// measure; `None` for any other study.
+fn resolution_line(exp: &Experiment, results: &StudyResults) -> Option<String> {
+    if !exp.sweep_keys().iter().any(|k| k == CELL_SIZE_KEY) {
+        return None;
+    }
+    let parts: Vec<String> = exp
+        .file
+        .contrasts
+        .iter()
+        .filter_map(|c| {
+            let cell = compact_contrast(results, c, c.measure)?
+                .replace(" | ", ": ")
+                .replacen(" (", " points (", 1);
+            Some(format!("{} {cell}", c.name))
+        })
+        .collect();
+    (!parts.is_empty()).then(|| {
+        format!(
+            "*{}* ({}): {}",
+            exp.file.title,
+            match exp.file.contrasts.first().map(|c| c.measure) {
+                Some(Measure::AccuracyArea) => "mean accuracy over the curve",
+                _ => "accuracy after the last case",
+            },
+            parts.join("; ")
+        )
+    })
+}
+
 /// Whether the section cites a study's contrasts itself (a study of what makes rooms alike), so
 /// that *Beyond the paper* need not repeat them.
 pub(crate) fn cites_in_section(exp: &Experiment, results: &StudyResults) -> bool {
-    !exp.file.predicts && records_coverage(results) && !likeness_rows(exp, results).is_empty()
+    !exp.file.predicts
+        && ((records_coverage(results) && !likeness_rows(exp, results).is_empty())
+            || resolution_line(exp, results).is_some())
 }
 
 /// Whether a study's places have one fixed extent (`protocol.place_radius_m`).
@@ -324,7 +366,7 @@ pub(crate) fn cases_needed_section(md: &mut String, outcomes: &[(Experiment, Stu
     let _ = writeln!(md, "## What sets the cases a place needs\n");
     let _ = writeln!(
         md,
-        "The paper predicts a fixed number of cases per place and leaves open three factors: grid resolution, the distinctiveness of places and their complexity. The table has rows for the fewest, the middle and the most places of each study, one-position grids where a study has both, after the last case (8 cases per place); cases to {} on the pooled curve; the nearest same-place case is the mean distance from a test grid to the closest stored case of its own place; the margin is the best own-place score minus the best other-place score.\n",
+        "The paper predicts a fixed number of cases per place and leaves open three factors: grid resolution (*Grid resolution* below), the distinctiveness of places (*What makes rooms alike* and the model's D below) and their complexity, the separate grids a place needs, which grows with its area (the table's area and nearest same-place case, and *Area held fixed*). The table has rows for the fewest, the middle and the most places of each study, one-position grids where a study has both, after the last case (8 cases per place); cases to {} on the pooled curve; the nearest same-place case is the mean distance from a test grid to the closest stored case of its own place; the margin is the best own-place score minus the best other-place score.\n",
         pct(LEVEL)
     );
     let _ = writeln!(
@@ -407,6 +449,14 @@ pub(crate) fn cases_needed_section(md: &mut String, outcomes: &[(Experiment, Stu
         decision(&fixed_verdicts, &close_differences, &capped_falls)
     );
     likeness_table(md, outcomes);
+    for (exp, o) in outcomes.iter().filter(|(e, _)| !e.file.predicts) {
+        if let Some(line) = resolution_line(exp, &o.results) {
+            let _ = writeln!(
+                md,
+                "**Grid resolution**, the paper's first open factor (the registration window the same in metres): {line}.\n"
+            );
+        }
+    }
     model_paragraph(md, outcomes);
 }
 
@@ -464,7 +514,7 @@ fn model_paragraph(md: &mut String, outcomes: &[(Experiment, StudyOutcome)]) {
     }
     let _ = writeln!(
         md,
-        "The model takes D per world and number of places; each place's own accuracy against its own D is drawn in the distinctiveness figures (e.g. [scaling-distinctiveness](scaling-distinctiveness.png)); grid resolution is in *Beyond the paper*.\n"
+        "The model takes D per world and number of places; each place's own accuracy against its own D is drawn in the distinctiveness figures (e.g. [scaling-distinctiveness](scaling-distinctiveness.png)).\n"
     );
 }
 
