@@ -80,13 +80,32 @@ impl DatasetKey {
     /// every scan position of the dataset's grids on that day clear, so it depends on the
     /// dataset's places.
     pub fn is_prefix_of(&self, other: &DatasetKey) -> bool {
-        !self.changes_world
-            && self.places.len() <= other.places.len()
-            && other.places.starts_with(&self.places)
-            && DatasetKey {
-                places: other.places.clone(),
-                ..self.clone()
-            } == *other
+        let DatasetKey {
+            environment,
+            grid_making,
+            places,
+            grids_per_place,
+            place_shape_bits,
+            seed,
+            changes_world,
+        } = self;
+        !changes_world
+            && other.places.starts_with(places)
+            && (
+                environment,
+                grid_making,
+                grids_per_place,
+                place_shape_bits,
+                seed,
+                changes_world,
+            ) == (
+                &other.environment,
+                &other.grid_making,
+                &other.grids_per_place,
+                &other.place_shape_bits,
+                &other.seed,
+                &other.changes_world,
+            )
     }
 }
 
