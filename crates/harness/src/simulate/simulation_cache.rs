@@ -18,6 +18,7 @@ use placelearn_sim::{Environment, RayHit};
 use rand_chacha::ChaCha8Rng;
 use sha2::{Digest, Sha256};
 use std::collections::HashMap;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 
 type Key = [u8; 32];
@@ -35,6 +36,12 @@ pub struct SimulationCache {
     ranges: Mutex<HashMap<Key, Arc<Vec<Option<f64>>>>>,
     hits: Mutex<HitStore>,
     evidence: Mutex<HashMap<Key, Arc<Evidence>>>,
+    /// Whether first-position evidence is summed for nothing but its own grid (no grid still to
+    /// come can start from it: see [`SimulationCache::keep_first_evidence`]).
+    evidence_unshared: AtomicBool,
+    /// Whether ray hits are cast for their own ranges only (no other critical angle to come:
+    /// see [`SimulationCache::hold_ray_hits`]).
+    hits_unshared: AtomicBool,
 }
 
 /// SHA-256 of a sequence of 64-bit words.
@@ -134,6 +141,9 @@ impl SimulationCache {
             return h.clone();
         }
         let hits = Arc::new(settings.sonar().ray_hits(env, settings.robot(), poses));
+        if self.hits_unshared.load(Ordering::Relaxed) {
+            return hits;
+        }
         let mut store = self.hits.lock().expect("cache lock");
         if store.1 + hits.len() <= HITS_HELD {
             store.1 += hits.len();
@@ -167,8 +177,10 @@ impl SimulationCache {
         );
         let first = per_position * settings.robot().sonar_count;
         let believed = plan.believed(&readings)?;
-        let evidence = self.first_evidence(settings, plan, &believed[..first])?;
-        let mut evidence = (*evidence).clone();
+        let mut evidence = match self.evidence_unshared.load(Ordering::Relaxed) {
+            true => first_position_evidence(settings, plan, &believed[..first])?,
+            false => (*self.first_evidence(settings, plan, &believed[..first])?).clone(),
+        };
         evidence.add(settings.sensor_model(), &believed[first..])?;
         let grid = settings.grid_of(&evidence)?;
         Ok((readings, grid))
@@ -206,14 +218,30 @@ impl SimulationCache {
         if let Some(e) = self.evidence.lock().expect("cache lock").get(&key) {
             return Ok(e.clone());
         }
-        let mut evidence = Evidence::new(g, plan.positions[0])?;
-        evidence.add(model, readings)?;
-        let evidence = Arc::new(evidence);
+        let evidence = Arc::new(first_position_evidence(settings, plan, readings)?);
         self.evidence
             .lock()
             .expect("cache lock")
             .insert(key, evidence.clone());
         Ok(evidence)
+    }
+
+    /// Whether to keep first-position evidence for grids still to come: when `keep` is false
+    /// the cache forgets what it holds and sums each grid's evidence for that grid alone (the
+    /// same sums in the same order, so the same grid), sparing the memory and the hashing.
+    pub fn keep_first_evidence(&self, keep: bool) {
+        self.evidence_unshared.store(!keep, Ordering::Relaxed);
+        if !keep {
+            self.evidence.lock().expect("cache lock").clear();
+        }
+    }
+
+    /// Forgets the ray hits, and holds those cast from now on (up to [`HITS_HELD`]) only when
+    /// `hold`: a study whose conditions share one critical angle reads each scan's hits once,
+    /// into its ranges, and never again.
+    pub fn hold_ray_hits(&self, hold: bool) {
+        self.forget_ray_hits();
+        self.hits_unshared.store(!hold, Ordering::Relaxed);
     }
 
     /// Forgets the ray hits: they serve the critical angles of one study's sweep, while the
@@ -228,6 +256,17 @@ impl SimulationCache {
         self.forget_ray_hits();
         self.evidence.lock().expect("cache lock").clear();
     }
+}
+
+/// The evidence of a plan's first-position readings (as the robot records them), summed.
+fn first_position_evidence(
+    settings: &SimulationSettings,
+    plan: &ScanPlan,
+    readings: &[SonarReading],
+) -> Result<Evidence> {
+    let mut evidence = Evidence::new(settings.geometry(), plan.positions[0])?;
+    evidence.add(settings.sensor_model(), readings)?;
+    Ok(evidence)
 }
 
 #[cfg(test)]
@@ -279,6 +318,37 @@ mod tests {
         }
         // Ray casts were shared between noise levels and strategies.
         assert!(cache.ranges.lock().unwrap().len() < 2 * 2 * 3 * 3);
+    }
+
+    /// Without kept first-position evidence a grid is still bit for bit the direct path's, for
+    /// one and two positions, and the cache holds no evidence.
+    #[test]
+    fn unshared_evidence_gives_the_same_grids() {
+        let env = office();
+        let cache = SimulationCache::new();
+        cache.keep_first_evidence(false);
+        for positions in [1, 2] {
+            let mut raw = Settings::default();
+            raw.strategy.positions = positions;
+            raw.strategy.scans_per_position = 9;
+            raw.sonar.error = 0.15;
+            let s = raw.check_simulation().unwrap();
+            for (place, index) in [(0, 0), (3, 2)] {
+                let plan = ScanPlan::for_grid(&env, &s, 11, place, index).unwrap();
+                let mut noise = ScanPlan::noise_for_grid(11, place, index);
+                let direct = plan.grid(&s, &plan.readings(&env, &s, &mut noise)).unwrap();
+                let mut noise = ScanPlan::noise_for_grid(11, place, index);
+                let (_, grid) = cache.simulate((1, &env), &s, &plan, &mut noise).unwrap();
+                assert_eq!(grid, direct, "{positions} {place} {index}");
+            }
+        }
+        assert!(cache.evidence.lock().unwrap().is_empty());
+        cache.keep_first_evidence(true);
+        let s = Settings::default().check_simulation().unwrap();
+        let plan = ScanPlan::for_grid(&env, &s, 11, 0, 0).unwrap();
+        let mut noise = ScanPlan::noise_for_grid(11, 0, 0);
+        cache.simulate((1, &env), &s, &plan, &mut noise).unwrap();
+        assert_eq!(cache.evidence.lock().unwrap().len(), 1);
     }
 
     /// Without smoothing (absent, or σ = 0 written out) a grid is bit for bit the fused,
@@ -361,6 +431,19 @@ mod tests {
         );
         assert_eq!(cache.ranges.lock().unwrap().len(), 3);
         assert_eq!(cache.hits.lock().unwrap().0.len(), 1);
+        // Not held, the hits are cast again for a new angle, and the grid is the same.
+        cache.hold_ray_hits(false);
+        let mut raw = Settings::default();
+        raw.strategy.scans_per_position = 9;
+        raw.sonar.critical_grazing_deg = 45.0;
+        let s = raw.check_simulation().unwrap();
+        let plan = ScanPlan::for_grid(&env, &s, 11, 2, 1).unwrap();
+        let mut noise = ScanPlan::noise_for_grid(11, 2, 1);
+        let direct = plan.grid(&s, &plan.readings(&env, &s, &mut noise)).unwrap();
+        let mut noise = ScanPlan::noise_for_grid(11, 2, 1);
+        let (_, grid) = cache.simulate((1, &env), &s, &plan, &mut noise).unwrap();
+        assert_eq!(grid, direct);
+        assert!(cache.hits.lock().unwrap().0.is_empty());
     }
 
     /// Under compass error the cached grid is still the direct path's, the error is drawn per
