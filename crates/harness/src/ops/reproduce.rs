@@ -6,6 +6,7 @@ use crate::experiment::file::{Experiment, Scale};
 use crate::progress::Progress;
 use crate::study::results::StudyOutcome;
 use crate::study::runner::{RunOptions, StudyRunner};
+use crate::study::wanted::Wanted;
 use std::path::{Path, PathBuf};
 
 /// The experiment files of a folder, sorted by name.
@@ -79,8 +80,17 @@ pub fn reproduce(
     for exp in &experiments {
         runner.check_places(exp)?;
     }
+    // What the studies after each one ask for, so the runner keeps only what they share.
+    let mut later = vec![Wanted::default()];
+    for exp in experiments.iter().skip(1).rev() {
+        let mut w = Wanted::of_experiment(exp);
+        w.extend(later.last().expect("one entry"));
+        later.push(w);
+    }
+    later.reverse();
     let mut outcomes = Vec::new();
-    for exp in experiments {
+    for (exp, later) in experiments.into_iter().zip(later) {
+        runner.expect_later(later);
         if let Some(o) = run_experiment(&mut runner, &exp, out_dir, options, progress)? {
             progress.note(&format!(
                 "{}: done in {:.1} s",

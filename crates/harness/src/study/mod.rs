@@ -7,6 +7,7 @@ pub(crate) mod results;
 pub(crate) mod runner;
 pub(crate) mod shards;
 pub(crate) mod unsupervised;
+pub(crate) mod wanted;
 
 pub use cache_keys::{DatasetKey, MatrixKey, MetricKey, condition_fingerprint};
 pub use results::{StudyOutcome, StudyResults};
@@ -20,3 +21,4 @@ pub use unsupervised::{
     LEARNING_TOUR, TEST_TOUR, learn_stops, learn_tour, second_tour_accuracy, unsupervised_learner,
     unsupervised_rows,
 };
+pub use wanted::Wanted;

@@ -22,9 +22,10 @@ use crate::simulate::dataset::{Dataset, build_dataset_sharing};
 use crate::simulate::sensed_dataset::{SensedDataset, build_sensed_dataset_sharing};
 use crate::simulate::simulation_cache::SimulationCache;
 use crate::simulate::tour::{Tour, simulate_tour};
-use crate::study::cache_keys::{DatasetKey, MatrixKey, condition_fingerprint, rotation_bits};
+use crate::study::cache_keys::{DatasetKey, MatrixKey, condition_fingerprint};
 use crate::study::results::{StudyOutcome, StudyResults};
 use crate::study::unsupervised::{LEARNING_TOUR, TEST_TOUR, unsupervised_rows};
+use crate::study::wanted::{Wanted, condition_registrar, dataset_key, matrix_key};
 use placelearn_learner::{Metric, RecognizerSpec, RotationWindow};
 use placelearn_sim::Environment;
 use std::collections::HashMap;
@@ -60,6 +61,8 @@ pub struct StudyRunner {
     /// Tours of unsupervised studies, by environment, grid-making settings, places, stops and
     /// seed.
     tours: HashMap<String, Arc<(Tour, Tour)>>,
+    /// What the studies after the one running will ask for ([`StudyRunner::expect_later`]).
+    later: Wanted,
 }
 
 impl std::fmt::Debug for StudyRunner {
@@ -95,14 +98,6 @@ pub(crate) fn read_saved_rows(file: &Path) -> Result<Vec<CurveRow>> {
         .next()
         .map(|c| c.rows)
         .unwrap_or_default())
-}
-
-/// Dataset `d` of a condition: its seed, its environment's identity and its cache key.
-fn dataset_key(exp: &Experiment, c: &Condition, d: usize) -> (u64, String, DatasetKey) {
-    let seed = dataset_seed(exp.file.seed, d);
-    let identity = exp.environment.identity(exp.file.seed, d);
-    let key = DatasetKey::new(&identity, &c.settings, seed);
-    (seed, identity, key)
 }
 
 /// The simulation cache's key of an environment, from its identity
@@ -150,6 +145,22 @@ impl StudyRunner {
     /// A runner with empty caches.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// Tells the runner what the studies to run after the next ones will ask for, so that what
+    /// they share with it is kept while the rest is forgotten ([`Wanted`]).
+    pub fn expect_later(&mut self, later: Wanted) {
+        self.later = later;
+    }
+
+    /// Forgets every cached dataset, sensed dataset and matrix that nothing `wanted` can use,
+    /// and first-position evidence when no wanted grid can start from it.
+    fn forget_unwanted(&mut self, wanted: &Wanted) {
+        self.datasets.retain(|k, _| wanted.keeps_dataset(k));
+        self.sensed.retain(|k, _| wanted.keeps_dataset(k));
+        self.matrices.retain(|k, _| wanted.keeps_matrix(k));
+        self.generalised.retain(|k, _| wanted.keeps_matrix(k));
+        self.simulation.keep_first_evidence(wanted.first_evidence());
     }
 
     /// Dataset `d`'s environment of a study, loaded (or generated) once.
@@ -328,11 +339,7 @@ impl StudyRunner {
         progress: &dyn Progress,
     ) -> Result<(Arc<Dataset>, Arc<ScoreMatrix>)> {
         let (dataset_key, dataset) = self.dataset(exp, c, d, progress)?;
-        let key = MatrixKey {
-            metric: metric.into(),
-            rotation_bits: rotation_bits(rotations),
-            ..MatrixKey::new(dataset_key, &c.settings)
-        };
+        let key = matrix_key(dataset_key, c, (metric, rotations));
         if let Some(m) = self.matrices.get(&key) {
             return Ok((dataset, m.clone()));
         }
@@ -408,11 +415,8 @@ impl StudyRunner {
         })?;
         let seed = dataset_seed(exp.file.seed, d);
         let protocol = c.settings.protocol();
-        let curve = match method.spec {
-            RecognizerSpec::EvidenceGrid { metric, tau, .. } => {
-                // The method's own rotation window, or the study's.
-                let rotations = method.spec.rotations().unwrap_or(c.settings.rotations());
-                let registrar = (Metric::new(metric, tau), rotations);
+        let curve = match (condition_registrar(exp, c), method.spec) {
+            (Some(registrar), RecognizerSpec::EvidenceGrid { .. }) => {
                 let (dataset, matrix) = self.matrix_with(exp, c, d, registrar, &Silent)?;
                 let heading = |t, s| matrix.heading_correction_deg(t, s);
                 run_protocol_with_heading(
@@ -425,7 +429,7 @@ impl StudyRunner {
                         .then_some(&heading as &(dyn Fn(usize, usize) -> f64 + Sync)),
                 )
             }
-            spec => {
+            (_, spec) => {
                 let (_, dataset) = self.dataset(exp, c, d, &Silent)?;
                 let cases = self.sensed_dataset(exp, c, d, &Silent)?;
                 let answers = MethodAnswers::new(&spec, c.settings.window(), cases)?;
@@ -538,13 +542,35 @@ impl StudyRunner {
     ) -> Result<Option<StudyOutcome>> {
         let start = Instant::now();
         self.check_places(exp)?;
-        self.simulation.forget_ray_hits();
+        // Ray hits serve a sweep over the critical angle, and only the study's own.
+        let angles: std::collections::HashSet<u64> = exp
+            .conditions
+            .iter()
+            .map(|c| {
+                c.settings
+                    .simulation()
+                    .sonar()
+                    .critical_grazing_deg
+                    .to_bits()
+            })
+            .collect();
+        self.simulation.hold_ray_hits(angles.len() > 1);
         let keys = exp.sweep_keys();
         let partial = partial_dir(out_dir, exp.name());
         if options.force && partial.exists() {
             std::fs::remove_dir_all(&partial).map_err(|e| HarnessError::io(&partial, e))?;
         }
         let fingerprints = condition_fingerprints(exp)?;
+        // What each condition asks for; before a condition runs, the runner forgets what neither
+        // it, the conditions after it, the study's figures nor the later studies can use.
+        let mut wanted_from: Vec<Wanted> = vec![self.later.clone()];
+        wanted_from[0].extend(&Wanted::of_figures(exp));
+        for c in exp.conditions.iter().rev() {
+            let mut w = Wanted::of_condition(exp, c);
+            w.extend(wanted_from.last().expect("one entry"));
+            wanted_from.push(w);
+        }
+        wanted_from.reverse();
         let mut conditions = Vec::with_capacity(exp.conditions.len());
         let (mut resumed, mut computed) = (0, 0);
         for ((i, c), fingerprint) in exp.conditions.iter().enumerate().zip(&fingerprints) {
@@ -563,6 +589,7 @@ impl StudyRunner {
                     exp.conditions.len(),
                     c.label()
                 ));
+                self.forget_unwanted(&wanted_from[i]);
                 let rows = self.run_condition(exp, c, progress)?;
                 let one = StudyResults {
                     name: exp.name().to_string(),

@@ -1,0 +1,77 @@
+//! The runner forgets cached datasets and matrices that no condition still to run wants
+//! (`Wanted`): what it forgets is recomputed exactly, so a study's CSV is the same whether its
+//! grids and matrices were computed afresh, kept from an earlier study, or forgotten in between.
+
+mod common;
+
+use placelearn_harness::progress::Silent;
+use placelearn_harness::{
+    experiment::{Experiment, Scale},
+    study::{RunOptions, StudyRunner, Wanted},
+};
+use std::path::Path;
+
+fn csv(runner: &mut StudyRunner, exp: &Experiment, out: &Path) -> String {
+    let options = RunOptions {
+        force: true,
+        stop_after: None,
+    };
+    runner
+        .run_study(exp, out, options, &Silent)
+        .unwrap()
+        .unwrap()
+        .results
+        .to_csv()
+}
+
+/// A sweep over places (a smaller set is a prefix of the larger: its matrix is sliced) and
+/// positions (two-position grids start from the one-position grids' evidence).
+const PREFIX_STUDY: &str = r#"
+[settings.protocol]
+places = ["lower-left-room", "upper-left-room", "left-of-table"]
+place_count = 3
+datasets = 2
+grids_per_place = 4
+runs = 10
+train_per_place = 2
+n_test = 2
+
+[settings.strategy]
+scans_per_position = 9
+
+[[sweep]]
+key = "strategy.positions"
+values = [1, 2]
+
+[[sweep]]
+key = "protocol.place_count"
+values = [3, 2]
+"#;
+
+#[test]
+fn forgotten_and_kept_caches_give_the_same_csv() {
+    let dir = common::scratch("forgotten-caches");
+    let tiny = Experiment::load(
+        &common::write_experiment(&dir, "tiny", common::TINY_STUDY),
+        Scale::Full,
+    )
+    .unwrap();
+    let prefix = Experiment::load(
+        &common::write_experiment(&dir, "prefix", PREFIX_STUDY),
+        Scale::Full,
+    )
+    .unwrap();
+    let fresh = |exp: &Experiment| csv(&mut StudyRunner::new(), exp, &dir.join("fresh"));
+    let (tiny_fresh, prefix_fresh) = (fresh(&tiny), fresh(&prefix));
+
+    // One runner: tiny kept for a later rerun of itself, then prefix (which forgets tiny's
+    // caches, as nothing later wants them), then tiny again from nothing.
+    let mut runner = StudyRunner::new();
+    runner.expect_later(Wanted::of_experiment(&tiny));
+    assert_eq!(csv(&mut runner, &tiny, &dir.join("a")), tiny_fresh);
+    assert_eq!(csv(&mut runner, &tiny, &dir.join("b")), tiny_fresh);
+    runner.expect_later(Wanted::default());
+    assert_eq!(csv(&mut runner, &prefix, &dir.join("c")), prefix_fresh);
+    assert_eq!(csv(&mut runner, &tiny, &dir.join("d")), tiny_fresh);
+    let _ = std::fs::remove_dir_all(dir);
+}
