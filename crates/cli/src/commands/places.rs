@@ -99,7 +99,7 @@ pub struct PlacesArgs {
     /// `placelearn tour` plans its paths on
     #[arg(long)]
     pub keep_unreachable: bool,
-    /// Settings file whose [robot] (radius_m) and [tour] (raster_cell_m) tables are those of
+    /// Settings file whose `[robot]` (radius_m) and `[tour]` (raster_cell_m) tables are those of
     /// the tours that will run on the rooms, as `placelearn tour --settings` reads them
     /// [default: the Nomad 200, radius 0.229 m; a raster of 0.1 m]
     #[arg(long, value_name = "FILE")]

@@ -291,7 +291,7 @@ pub fn run_protocol(
 /// or a fresh computation).
 ///
 /// After each stored case every test grid is recognised by [`recognition_trace`] among the
-/// stored cases that compete ([`competing_offers`]: all, unless `protocol.competing_cases`
+/// stored cases that compete (`competing_offers`: all, unless `protocol.competing_cases`
 /// caps the other places' cases); the estimated
 /// position is the learner's [`estimated_position`]; the true-place estimate is the same rule
 /// restricted to the test grid's own place's stored cases. With `heading = Some(h)`,

@@ -236,7 +236,7 @@ impl SimulationCache {
         }
     }
 
-    /// Forgets the ray hits, and holds those cast from now on (up to [`HITS_HELD`]) only when
+    /// Forgets the ray hits, and holds those cast from now on (up to `HITS_HELD`) only when
     /// `hold`: a study whose conditions share one critical angle reads each scan's hits once,
     /// into its ranges, and never again.
     pub fn hold_ray_hits(&self, hold: bool) {
