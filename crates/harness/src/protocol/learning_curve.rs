@@ -509,6 +509,16 @@ pub fn run_protocol_answers<E: Send>(
 mod tests {
     use super::*;
 
+    /// A registration of `score` at no shift.
+    fn reg(score: f64) -> Registration {
+        Registration {
+            score,
+            shift_rows: 0,
+            shift_cols: 0,
+            overlap_cells: 1,
+        }
+    }
+
     #[test]
     fn subsets_are_lexicographic_and_complete() {
         assert_eq!(
@@ -528,12 +538,6 @@ mod tests {
 
     #[test]
     fn margins_follow_the_best_own_and_other_scores() {
-        let reg = |score| Registration {
-            score,
-            shift_rows: 0,
-            shift_cols: 0,
-            overlap_cells: 1,
-        };
         // Cases 0 and 2 are of the own place.
         let offers = [(1, reg(5.0)), (0, reg(3.0)), (3, reg(4.0)), (2, reg(9.0))];
         assert_eq!(
@@ -545,12 +549,6 @@ mod tests {
 
     #[test]
     fn a_cap_on_competing_cases_keeps_the_own_place_and_the_first_others() {
-        let reg = |score| Registration {
-            score,
-            shift_rows: 0,
-            shift_cols: 0,
-            overlap_cells: 1,
-        };
         // Even cases are of the own place; the later others score higher than the own place.
         let offers = [(1, reg(2.0)), (0, reg(3.0)), (3, reg(9.0)), (2, reg(4.0))];
         let own = |c: usize| c.is_multiple_of(2);

@@ -189,13 +189,10 @@ fn close_case_line(exp: &Experiment, results: &StudyResults) -> Option<(String, 
     if kf == km {
         return None;
     }
-    let (a, b) = (close_accuracy(few.0, few.1), close_accuracy(many.0, many.1));
-    let paired: Vec<(f64, f64)> = a
-        .iter()
-        .filter_map(|(d, x)| b.iter().find(|(e, _)| e == d).map(|(_, y)| (*x, *y)))
-        .collect();
-    let (x, y): (Vec<f64>, Vec<f64>) = paired.into_iter().unzip();
-    let diff = PairedDifference::of(&x, &y);
+    let diff = paired(
+        &close_accuracy(few.0, few.1),
+        &close_accuracy(many.0, many.1),
+    );
     let line = format!(
         "*{}*: with the nearest same-place case within 0.5 m, accuracy is {} at {kf} places and {} at {km}: {:+.1} ± {:.1} points ({kf} − {km}), higher in {} of {} datasets",
         exp.file.title,
@@ -227,16 +224,11 @@ fn extent_line(
     if few_d.0.settings.protocol().places_per_run() != k {
         return None;
     }
-    let at_last = |(c, rows): &(&Condition, &[CurveRow])| {
-        dataset_values(rows, Measure::Accuracy, c.settings.protocol().n_train)
-    };
-    let (a, b) = (at_last(few_d), at_last(few_r));
+    let (a, b) = (final_accuracy(*few_d), final_accuracy(*few_r));
     if a.len() != b.len() || a.iter().zip(&b).any(|(x, y)| x.0 != y.0) {
         return None;
     }
-    let x: Vec<f64> = a.iter().map(|v| v.1).collect();
-    let y: Vec<f64> = b.iter().map(|v| v.1).collect();
-    let diff = PairedDifference::of(&x, &y);
+    let diff = paired(&a, &b);
     Some(format!(
         "*{}* at {k} places: places of {} m² (nearest same-place case {} m away) reach {} after the last case; cut to 1 m discs ({} m², {} m) in the same worlds, {}: {:+.1} ± {:.1} points, higher in {} of {} datasets",
         rooms.0.file.title,
