@@ -26,6 +26,9 @@
 //! - Two levels of grid (docs/DECISIONS.md §14): a place's [`generalised_grid`] averages its
 //!   cases registered into one frame; [`two_level_winner`] recognises with it as an extra case,
 //!   as a prior over places, or as attention ([`attended_case`]), by [`TwoLevelMode`].
+//! - Recent places as context (docs/DECISIONS.md §15): a [`PlaceFilter`] over places along a
+//!   tour, its moves [`PlaceTransitions`] counted on a training tour, its likelihood a softmax
+//!   of each place's best score ([`ScoreLikelihood`], temperature fitted on training grids).
 //! - [`PlaceLibrary`] learns by storing cases and recognises by registered score; it saves to and
 //!   loads from a versioned binary format ([`library_format`]).
 //! - [`baselines`]: the methods it is compared with (ELDEN-style means and variances of raw
@@ -79,12 +82,16 @@ mod metric;
 mod moravec_blackwell;
 mod nearest_case;
 pub mod normalised_score;
+mod place_filter;
 mod place_positions;
+mod place_transitions;
+mod recognition_context;
 mod registration;
 mod rotated_grids;
 mod rotated_registration;
 mod rotation_search;
 mod rotation_window;
+mod score_likelihood;
 mod shift_tree;
 mod ternary;
 mod ternary_search;
@@ -111,11 +118,17 @@ pub use mb_log_base::{
 pub use metric::{Metric, MetricKind, PreparedGrid};
 pub use moravec_blackwell::{MB_MAX_CERTAINTY, MoravecBlackwellMatch, mb_certainty, mb_term};
 pub use nearest_case::{NearestCase, estimated_position};
+pub use place_filter::{PlaceBest, PlaceFilter};
 pub use place_positions::dead_reckoned_places;
+pub use place_transitions::{
+    PSEUDO_COUNT_GRID, PlaceTransitions, fit_pseudo_count, pseudo_count_grid,
+};
+pub use recognition_context::RecognitionContext;
 pub use registration::{Registration, RegistrationWindow, check_same_geometry, register_naive};
 pub use rotated_grids::RotatedGrids;
 pub use rotated_registration::{RotatedRegistration, register_rotated_naive};
 pub use rotation_window::{MAX_ROTATION_STEPS, RotationCandidate, RotationWindow};
+pub use score_likelihood::{LooExample, ScoreLikelihood};
 pub use ternary::{
     DEFAULT_TAU, TernaryMatch, classify, classify_with_threshold, log_odds_threshold, validate_tau,
 };

@@ -145,6 +145,10 @@ pub enum StudyKind {
     /// Places learned without labels on a tour (the `tour` and `unsupervised` tables), with a
     /// topological map and expectations, judged against the hidden true places.
     Unsupervised,
+    /// Recent places as context (docs/DECISIONS.md §15): the stops of one tour stored as
+    /// labelled cases, the stops of a second tour recognised in order with or without the
+    /// recent places (`learner.context`).
+    TourContext,
 }
 
 /// The condition column of a baselines study that names its method.
@@ -392,7 +396,7 @@ impl Experiment {
             return Err(HarnessError::config(
                 path,
                 format!(
-                    "condition [{}]: [settings.change] is not supported by unsupervised studies (their tours are simulated in the environment as written)",
+                    "condition [{}]: [settings.change] is not supported by unsupervised studies (tours under change are measured by kind = \"tour-context\")",
                     c.label()
                 ),
             ));
@@ -412,6 +416,9 @@ impl Experiment {
                 StudyKind::LearningCurves => None,
                 StudyKind::Baselines => Some("baselines studies (name the learner as a method)"),
                 StudyKind::Unsupervised => Some("unsupervised studies"),
+                StudyKind::TourContext => Some(
+                    "tour-context studies (a stop is recognised by nearest case or the filter over places)",
+                ),
             };
             if let Some(why) = why {
                 return Err(HarnessError::config(
@@ -424,6 +431,7 @@ impl Experiment {
                 ));
             }
         }
+        check_context(path, &file, &conditions)?;
         let keys = condition_keys(&file);
         let is_key = |key: &str| keys.iter().any(|k| k == key);
         for (i, f) in file.figures.iter().enumerate() {
@@ -543,11 +551,50 @@ impl Experiment {
         self.conditions.iter().any(|c| c.settings.has_heading())
     }
 
+    /// The number of stored cases at which a condition's final rows are: the protocol's
+    /// `n_train`, or in a tour-context study the first tour's stops (each stored as a case).
+    pub fn final_cases(&self, c: &Condition) -> usize {
+        match self.file.kind {
+            StudyKind::TourContext => c.settings.tour().stops,
+            StudyKind::LearningCurves | StudyKind::Baselines | StudyKind::Unsupervised => {
+                c.settings.protocol().n_train
+            }
+        }
+    }
+
     /// The condition keys (the CSV's condition columns): a baselines study's [`METHOD_KEY`],
     /// then the sweep keys in axis order.
     pub fn sweep_keys(&self) -> Vec<String> {
         condition_keys(&self.file)
     }
+}
+
+/// `learner.context` belongs to tour-context studies, and those register translation only.
+fn check_context(path: &Path, file: &ExperimentFile, conditions: &[Condition]) -> Result<()> {
+    let tour = file.kind == StudyKind::TourContext;
+    for c in conditions {
+        let context = c.settings.learner().context;
+        if !tour && !context.is_none() {
+            return Err(HarnessError::config(
+                path,
+                format!(
+                    "condition [{}]: learner.context = {:?} needs kind = \"tour-context\" (allowed here: \"none\")",
+                    c.label(),
+                    context.name()
+                ),
+            ));
+        }
+        if tour && c.settings.has_heading() {
+            return Err(HarnessError::config(
+                path,
+                format!(
+                    "condition [{}]: tour-context studies register translation only: robot.compass_error_deg and learner.rotation_window_deg must be 0",
+                    c.label()
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// A baselines study's [`METHOD_KEY`], then the sweep keys in axis order.
@@ -574,13 +621,17 @@ fn study_methods(path: &Path, text: &str, file: &ExperimentFile) -> Result<Vec<M
             }
             parse_methods(path, text, &file.methods)
         }
-        StudyKind::LearningCurves | StudyKind::Unsupervised if !file.methods.is_empty() => {
+        StudyKind::LearningCurves | StudyKind::Unsupervised | StudyKind::TourContext
+            if !file.methods.is_empty() =>
+        {
             Err(HarnessError::config(
                 path,
                 "[[methods]] tables belong to a study of kind = \"baselines\"",
             ))
         }
-        StudyKind::LearningCurves | StudyKind::Unsupervised => Ok(Vec::new()),
+        StudyKind::LearningCurves | StudyKind::Unsupervised | StudyKind::TourContext => {
+            Ok(Vec::new())
+        }
     }
 }
 

@@ -89,6 +89,15 @@ pub enum Measure {
     ShiftsPerStop,
     /// Unsupervised learning: shifts searched per stop with expectations.
     ShiftsPerStopExpected,
+    /// Recent places as context (`kind = "tour-context"`, with context): the pseudo-count of
+    /// the moves between places, fitted on the first tour (docs/DECISIONS.md §15).
+    ContextPseudoCount,
+    /// Recent places as context: the temperature of the softmax of the places' best scores,
+    /// fitted on the first tour, in score units.
+    ContextTemperature,
+    /// Recent places as context: the fraction of the second tour's moves between places that
+    /// the first tour made too (how much of the test tour the learned moves can predict).
+    ContextMovesSeen,
 }
 
 impl Measure {
@@ -118,6 +127,16 @@ impl Measure {
         Measure::ShiftsPerStopExpected,
     ];
 
+    /// The measures of a study of `kind = "tour-context"`, in CSV order: accuracy on the second
+    /// tour, then (with context only) the fitted pseudo-count and temperature, and the fraction
+    /// of the second tour's moves the first made.
+    pub const TOUR_CONTEXT: [Measure; 4] = [
+        Measure::Accuracy,
+        Measure::ContextPseudoCount,
+        Measure::ContextTemperature,
+        Measure::ContextMovesSeen,
+    ];
+
     /// Every measure but the per-place ones ([`Measure::AccuracyPlace`],
     /// [`Measure::LooAccuracyPlace`]), which [`Measure::from_name`] reads by their prefix.
     pub fn all() -> impl Iterator<Item = Measure> {
@@ -127,6 +146,11 @@ impl Measure {
             .chain((0..NEAREST_BINS as u8).map(Measure::AccuracyNearest))
             .chain(Self::UNSUPERVISED)
             .chain([Measure::PlaceAreaM2, Measure::LooAccuracy])
+            .chain([
+                Measure::ContextPseudoCount,
+                Measure::ContextTemperature,
+                Measure::ContextMovesSeen,
+            ])
     }
 
     /// The name used in CSV and experiment files.
@@ -162,6 +186,9 @@ impl Measure {
             Measure::RegistrationsPerStopExpected => "registrations_per_stop_expected".into(),
             Measure::ShiftsPerStop => "shifts_per_stop".into(),
             Measure::ShiftsPerStopExpected => "shifts_per_stop_expected".into(),
+            Measure::ContextPseudoCount => "context_pseudo_count".into(),
+            Measure::ContextTemperature => "context_temperature".into(),
+            Measure::ContextMovesSeen => "context_moves_seen".into(),
         }
     }
 
@@ -216,6 +243,7 @@ impl Measure {
                 | Measure::AdjustedRand
                 | Measure::AdjustedRandExpected
                 | Measure::SecondTourAccuracy
+                | Measure::ContextMovesSeen
         )
     }
 
@@ -251,6 +279,9 @@ impl Measure {
             }
             Measure::ShiftsPerStop => "shifts searched per stop".into(),
             Measure::ShiftsPerStopExpected => "shifts searched per stop, with expectations".into(),
+            Measure::ContextPseudoCount => "fitted pseudo-count of the moves".into(),
+            Measure::ContextTemperature => "fitted temperature of the scores".into(),
+            Measure::ContextMovesSeen => "second tour's moves the first made".into(),
         }
     }
 }

@@ -43,8 +43,8 @@ fn likeness_rows(exp: &Experiment, results: &StudyResults) -> Vec<String> {
         return Vec::new();
     }
     let cell = |spec: &crate::experiment::file::ContrastSpec, measure| {
-        let a = contrast_values(results, &spec.a, measure);
-        let b = contrast_values(results, &spec.b, measure);
+        let a = contrast_values(exp, results, &spec.a, measure);
+        let b = contrast_values(exp, results, &spec.b, measure);
         (a.len() == b.len() && a.len() >= 2).then(|| {
             let d = PairedDifference::of(&a, &b);
             format!(

@@ -167,7 +167,10 @@ fn section(
         .collect();
     let _ = writeln!(md, "{}\n", plots.join(" "));
     for (exp, o) in &studies {
-        if exp.file.kind != StudyKind::Unsupervised {
+        if matches!(
+            exp.file.kind,
+            StudyKind::LearningCurves | StudyKind::Baselines
+        ) {
             md.push_str(&section_table(exp, &o.results));
             md.push('\n');
         }

@@ -8,16 +8,16 @@ pub(crate) mod cases_needed;
 pub(crate) mod coverage_model;
 pub mod evidence;
 pub(crate) mod markdown;
+pub(crate) mod measures_table;
 pub(crate) mod run_summary;
 pub(crate) mod section_table;
 pub(crate) mod setup;
 pub mod shape;
 pub(crate) mod studies;
 pub(crate) mod summary;
-pub(crate) mod unsupervised_table;
 
 pub use markdown::{check_claims, report_text, write_report, write_timings};
+pub use measures_table::{measures_table, tour_context_table, unsupervised_table};
 pub use run_summary::run_summary;
 pub use studies::studies_text;
 pub use summary::{ConditionSummary, summarise};
-pub use unsupervised_table::unsupervised_table;

@@ -5,8 +5,8 @@
 
 use crate::claims::rules::pct_ci;
 use crate::experiment::file::{Experiment, StudyKind};
+use crate::report::measures_table::{tour_context_table, unsupervised_table};
 use crate::report::summary::{contrasts, summarise};
-use crate::report::unsupervised_table::unsupervised_table;
 use crate::study::results::StudyResults;
 use std::fmt::Write as _;
 
@@ -30,12 +30,19 @@ fn aligned(rows: &[[String; 3]]) -> String {
 }
 
 /// The text `placelearn run` prints after a study: a table per condition, then the contrasts
-/// (or, for an unsupervised study, its measures per condition).
+/// (or, for an unsupervised or tour-context study, its measures per condition, then the
+/// contrasts).
 pub fn run_summary(exp: &Experiment, results: &StudyResults) -> String {
     let mut out = String::new();
-    if exp.file.kind == StudyKind::Unsupervised {
+    let table = match exp.file.kind {
+        StudyKind::Unsupervised => Some(unsupervised_table(results)),
+        StudyKind::TourContext => Some(tour_context_table(results)),
+        StudyKind::LearningCurves | StudyKind::Baselines => None,
+    };
+    if let Some(table) = table {
         out.push_str("Summary (pooled mean ± 95% CI over datasets):\n");
-        out.push_str(&unsupervised_table(results));
+        out.push_str(&table);
+        contrast_lines(&mut out, exp, results);
         return out;
     }
     let summaries = summarise(exp, results);
@@ -55,6 +62,12 @@ pub fn run_summary(exp: &Experiment, results: &StudyResults) -> String {
             .map(|s| [s.label.clone(), pct_ci(&s.final_accuracy), pct_ci(&s.area)]),
     );
     out.push_str(&aligned(&rows));
+    contrast_lines(&mut out, exp, results);
+    out
+}
+
+/// The study's contrasts, if it declares any, and how many could not be computed.
+fn contrast_lines(out: &mut String, exp: &Experiment, results: &StudyResults) {
     let lines = contrasts(exp, results);
     if !exp.file.contrasts.is_empty() {
         let _ = writeln!(
@@ -73,7 +86,6 @@ pub fn run_summary(exp: &Experiment, results: &StudyResults) -> String {
             );
         }
     }
-    out
 }
 
 #[cfg(test)]

@@ -6,8 +6,8 @@
 use crate::claims::rules::{fmt_cases, pct_ci, points};
 use crate::experiment::file::{Experiment, StudyKind};
 use crate::experiment::words::condition_words;
+use crate::report::measures_table::{tour_context_table, unsupervised_table};
 use crate::report::summary::{ConditionSummary, baseline_index, headline, summarise};
-use crate::report::unsupervised_table::unsupervised_table;
 use crate::study::results::{StudyOutcome, StudyResults};
 use std::fmt::Write as _;
 
@@ -112,6 +112,7 @@ pub fn studies_text(outcomes: &[(Experiment, StudyOutcome)]) -> String {
         md.push_str(&match exp.file.kind {
             StudyKind::LearningCurves | StudyKind::Baselines => table(exp, &o.results, &mut seen),
             StudyKind::Unsupervised => unsupervised_table(&o.results),
+            StudyKind::TourContext => tour_context_table(&o.results),
         });
         md.push('\n');
         let comparisons = headline(exp, &o.results);

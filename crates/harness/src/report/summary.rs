@@ -57,7 +57,7 @@ pub fn baseline_index(exp: &Experiment, results: &StudyResults) -> usize {
 pub fn summarise(exp: &Experiment, results: &StudyResults) -> Vec<ConditionSummary> {
     let base = baseline_index(exp, results);
     let values = |(c, rows): &(Condition, Vec<CurveRow>)| {
-        let n = c.settings.protocol().n_train;
+        let n = exp.final_cases(c);
         (
             per_dataset(rows, Measure::Accuracy, n),
             per_dataset(rows, Measure::AccuracyArea, n),
@@ -89,7 +89,7 @@ pub fn summarise(exp: &Experiment, results: &StudyResults) -> Vec<ConditionSumma
 /// the study recorded it: `< 0.5 m: 99.1% ± 0.4%, …`.
 pub fn by_distance(exp: &Experiment, results: &StudyResults) -> Option<String> {
     let (c, rows) = results.conditions.get(baseline_index(exp, results))?;
-    let n = c.settings.protocol().n_train;
+    let n = exp.final_cases(c);
     let parts: Vec<String> = (0..NEAREST_BINS)
         .filter_map(|b| {
             let m = Measure::AccuracyNearest(b as u8);
@@ -102,6 +102,7 @@ pub fn by_distance(exp: &Experiment, results: &StudyResults) -> Option<String> {
 
 /// The per-dataset values of the contrast's measure for the condition `filter` picks.
 pub(crate) fn contrast_values(
+    exp: &Experiment,
     results: &StudyResults,
     filter: &toml::Table,
     measure: Measure,
@@ -110,7 +111,7 @@ pub(crate) fn contrast_values(
         .conditions
         .iter()
         .find(|(c, _)| c.matches(filter))
-        .map(|(c, rows)| per_dataset(rows, measure, c.settings.protocol().n_train))
+        .map(|(c, rows)| per_dataset(rows, measure, exp.final_cases(c)))
         .unwrap_or_default()
 }
 
@@ -120,8 +121,8 @@ pub fn contrasts(exp: &Experiment, results: &StudyResults) -> Vec<String> {
         .contrasts
         .iter()
         .filter_map(|spec| {
-            let a = contrast_values(results, &spec.a, spec.measure);
-            let b = contrast_values(results, &spec.b, spec.measure);
+            let a = contrast_values(exp, results, &spec.a, spec.measure);
+            let b = contrast_values(exp, results, &spec.b, spec.measure);
             if !pairable(&a, &b) {
                 return None;
             }

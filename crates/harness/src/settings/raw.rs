@@ -4,7 +4,7 @@
 
 use placelearn_grid::{DEFAULT_CLAMP_LOG_ODDS, GridGeometry, SensingStrategy, SensorModel};
 use placelearn_learner::{
-    DEFAULT_PRIOR_PLACES, MbLogBase, MetricKind, RotationWindow, TwoLevelMode,
+    DEFAULT_PRIOR_PLACES, MbLogBase, MetricKind, RecognitionContext, RotationWindow, TwoLevelMode,
 };
 use placelearn_sim::{RobotSpec, SonarParams};
 use serde::{Deserialize, Serialize};
@@ -84,6 +84,12 @@ pub struct LearnerSettings {
     /// out of the canonical text at its default.
     #[serde(skip_serializing_if = "is_default_prior_places")]
     pub prior_places: usize,
+    /// What a tour's recognition knows besides the stop's grid (docs/DECISIONS.md §15):
+    /// `"none"` (the default: nearest case) or `"recent-places"` (a forward filter over places
+    /// with the training tour's moves); only studies of `kind = "tour-context"` take another
+    /// value than the default. Left out of the canonical text when none.
+    #[serde(skip_serializing_if = "RecognitionContext::is_none")]
+    pub context: RecognitionContext,
 }
 
 /// Whether `prior_places` is its default (serde's test for leaving it out).
@@ -102,6 +108,7 @@ impl Default for LearnerSettings {
             rotation_step_deg: RotationWindow::off().rotation_step_deg,
             two_level: TwoLevelMode::Off,
             prior_places: DEFAULT_PRIOR_PLACES,
+            context: RecognitionContext::None,
         }
     }
 }

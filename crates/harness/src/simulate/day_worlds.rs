@@ -70,21 +70,9 @@ impl<'a> DayWorlds<'a> {
                 .or_default()
                 .extend(plan.positions.iter().copied());
         }
-        let amounts = change.amounts();
-        let radius = settings.robot().radius_m;
         let built = clear
             .into_par_iter()
-            .map(|(day, positions)| {
-                let streams = |s: ChangeStream| {
-                    let path = match s {
-                        ChangeStream::Object(j) => [STREAM_CHANGE, day as u64, 0, j as u64],
-                        ChangeStream::Addition(p) => [STREAM_CHANGE, day as u64, 1, p as u64],
-                    };
-                    rng_for(seed, &path)
-                };
-                let r = env.1.rearranged(&amounts, &positions, radius, &streams)?;
-                Ok((day, (!r.is_unchanged()).then_some(r.environment)))
-            })
+            .map(|(day, positions)| Ok((day, day_world(env.1, settings, seed, day, &positions)?)))
             .collect::<Result<Vec<_>>>()?;
         for (day, world) in built {
             if let Some(world) = world {
@@ -108,6 +96,36 @@ impl<'a> DayWorlds<'a> {
     pub fn changed(&self) -> impl Iterator<Item = (usize, &Environment)> {
         self.days.iter().map(|(day, (_, world))| (*day, world))
     }
+}
+
+/// The world of day `day` of a dataset (or tour) seeded `seed`: `env` rearranged by the
+/// condition's change, keeping the robot's disc clear at `positions` (the scan positions of
+/// that day's grids); `None` when the day's draws change nothing (or there is no change).
+pub(crate) fn day_world(
+    env: &Environment,
+    settings: &SimulationSettings,
+    seed: u64,
+    day: usize,
+    positions: &[placelearn_grid::Point2],
+) -> Result<Option<Environment>> {
+    let change = settings.change();
+    if change.is_none() {
+        return Ok(None);
+    }
+    let streams = |s: ChangeStream| {
+        let path = match s {
+            ChangeStream::Object(j) => [STREAM_CHANGE, day as u64, 0, j as u64],
+            ChangeStream::Addition(p) => [STREAM_CHANGE, day as u64, 1, p as u64],
+        };
+        rng_for(seed, &path)
+    };
+    let r = env.rearranged(
+        &change.amounts(),
+        positions,
+        settings.robot().radius_m,
+        &streams,
+    )?;
+    Ok((!r.is_unchanged()).then_some(r.environment))
 }
 
 /// The cache id of a rearranged world: the environment's id and every obstacle's outline.

@@ -21,17 +21,25 @@
 //!   leg's path length. The standard normal deviates are drawn whatever the drift, so tours
 //!   that differ only in drift share them (and zero drift is the true displacement exactly).
 //!
+//! - **Change** (`[settings.change]`, docs/DECISIONS.md §15): tour `k` is taken on day
+//!   `change.day_of(k)`: its route, stops and paths are drawn in the environment as written, as
+//!   without change, and its readings are taken in that day's world (the environment rearranged
+//!   with the robot's disc clear at the tour's stops, as a dataset's day). Without change, the
+//!   environment itself.
+//!
 //! The true place and pose of every stop are kept for evaluation only.
 
 use crate::error::{HarnessError, Result};
 use crate::seeds::{STREAM_TOUR, STREAM_TOUR_NOISE, STREAM_TOUR_ODOMETRY, rng_for};
 use crate::settings::checked::SimulationSettings;
 use crate::settings::tour::TourSettings;
+use crate::simulate::day_worlds::day_world;
 use crate::simulate::scan_plan::ScanPlan;
 use placelearn_grid::{EvidenceGrid, Point2, SonarReading};
 use placelearn_sim::{Environment, FreeSpace, Reach, RobotSpec, sample_position, standard_normal};
 use rand::RngExt;
 use rayon::prelude::*;
+use std::sync::Arc;
 
 /// How many positions a stop draws in its place before a tour gives up for want of a
 /// collision-free path from the previous stop (a place split by furniture, or a room whose
@@ -70,6 +78,9 @@ pub struct Tour {
     /// The seed and tour index it was simulated under (the readings' noise streams).
     seed: u64,
     tour_index: u64,
+    /// The world the readings were taken in when it is not the environment as written (the
+    /// tour's day under change).
+    world: Option<Arc<Environment>>,
 }
 
 /// The noise generator of stop `i` of tour `tour_index` under `seed`.
@@ -107,12 +118,14 @@ impl Tour {
 
     /// The readings of each stop, in scan order: drawn again from the stops' noise streams, so
     /// they are the readings its grids were built from, bit for bit (`env` and `settings` must
-    /// be those the tour was simulated with).
+    /// be those the tour was simulated with; under change the readings are taken in the tour's
+    /// day's world, which the tour keeps).
     pub fn readings(
         &self,
         env: &Environment,
         settings: &SimulationSettings,
     ) -> Vec<Vec<SonarReading>> {
+        let env = self.world.as_deref().unwrap_or(env);
         self.stops
             .par_iter()
             .enumerate()
@@ -234,12 +247,16 @@ pub fn simulate_tour(
             ]
         })
         .collect();
+    let positions: Vec<Point2> = plans.iter().flat_map(|p| p.1.positions.clone()).collect();
+    let day = settings.change().day_of(tour_index as usize);
+    let world = day_world(env, settings, seed, day, &positions)?.map(Arc::new);
+    let reading_env = world.as_deref().unwrap_or(env);
     let stops = plans
         .into_par_iter()
         .enumerate()
         .map(|(i, (place, plan, path_m))| {
             let mut noise = stop_noise(seed, tour_index, i);
-            let readings = plan.readings(env, settings, &mut noise);
+            let readings = plan.readings(reading_env, settings, &mut noise);
             let grid = plan.grid(settings, &readings)?;
             Ok(TourStop {
                 place,
@@ -254,5 +271,6 @@ pub fn simulate_tour(
         deviates,
         seed,
         tour_index,
+        world,
     })
 }

@@ -1,11 +1,13 @@
 //! Running studies: the runner with its typed caches and resumable partial results (`runner`),
-//! the results of a study (`results`), the cache keys, unsupervised studies, and shards with
+//! the results of a study (`results`), the cache keys, unsupervised studies, tours recognised
+//! with and without the recent places as context (`tour_context`), and shards with
 //! their merge. May import: `experiment` and below.
 
 pub(crate) mod cache_keys;
 pub(crate) mod results;
 pub(crate) mod runner;
 pub(crate) mod shards;
+pub(crate) mod tour_context;
 pub(crate) mod unsupervised;
 
 pub use cache_keys::{DatasetKey, MatrixKey, MetricKey, condition_fingerprint};
@@ -16,6 +18,7 @@ pub use runner::{
 pub use shards::{
     Shard, ShardOutcome, Unit, merge_parts, part_count, part_files, study_fingerprint, study_units,
 };
+pub use tour_context::{filtered_places, fitted_filter, moves_seen, tour_context_rows};
 pub use unsupervised::{
     LEARNING_TOUR, TEST_TOUR, learn_stops, learn_tour, second_tour_accuracy, unsupervised_learner,
     unsupervised_rows,

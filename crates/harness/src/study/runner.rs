@@ -25,6 +25,7 @@ use crate::simulate::simulation_cache::SimulationCache;
 use crate::simulate::tour::{Tour, simulate_tour};
 use crate::study::cache_keys::{DatasetKey, MatrixKey, condition_fingerprint, rotation_bits};
 use crate::study::results::{StudyOutcome, StudyResults};
+use crate::study::tour_context::tour_context_rows;
 use crate::study::unsupervised::{LEARNING_TOUR, TEST_TOUR, unsupervised_rows};
 use placelearn_learner::{Metric, RecognizerSpec, RotationWindow};
 use placelearn_sim::{BuildingVariation, Environment};
@@ -404,6 +405,10 @@ impl StudyRunner {
             StudyKind::LearningCurves => self.learning_curve_rows(exp, c, d),
             StudyKind::Baselines => self.baseline_rows(exp, c, d),
             StudyKind::Unsupervised => self.unsupervised_rows(exp, c, d),
+            StudyKind::TourContext => {
+                let tours = self.tours(exp, c, d)?;
+                tour_context_rows(&c.settings, &tours.0, &tours.1, d)
+            }
         }
     }
 
