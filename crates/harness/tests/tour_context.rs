@@ -167,7 +167,7 @@ fn the_study_is_the_same_on_one_and_two_threads_and_reports_its_contrast() {
     }
     let lines = placelearn_harness::report::run_summary(&exp, &o.results);
     assert!(
-        lines.contains("context, no change: accuracy after the last case"),
+        lines.contains("context, no change: accuracy on the second tour"),
         "{lines}"
     );
 }

@@ -4,7 +4,7 @@
 //! effect, which the report cites under the claims the study explains.
 
 use crate::claims::rules::{pct_ci, points};
-use crate::experiment::file::{Condition, Experiment};
+use crate::experiment::file::{Condition, Experiment, StudyKind};
 use crate::experiment::words::condition_words;
 use crate::protocol::measure::{Measure, NEAREST_BINS};
 use crate::protocol::rows::cases_to;
@@ -137,6 +137,9 @@ pub fn contrasts(exp: &Experiment, results: &StudyResults) -> Vec<String> {
                 "{}: {} {} ({}) against {} ({}): {}",
                 spec.name,
                 match spec.measure {
+                    Measure::Accuracy if exp.file.kind == StudyKind::TourContext => {
+                        "accuracy on the second tour".to_string()
+                    }
                     Measure::Accuracy => "accuracy after the last case".to_string(),
                     m => m.words(),
                 },
