@@ -54,7 +54,7 @@ impl SimArgs {
         }
         if !s.learner.two_level.is_off() {
             anyhow::bail!(
-                "{}: learner.two_level applies to the learning-curve studies of experiment files; the command-line tool's library stores cases only",
+                "{}: learner.two_level applies to the learning-curve studies of experiment files; on the command line use `train --two-level` and `recognize --two-level MODE`",
                 self.settings
                     .as_ref()
                     .map_or("settings".into(), |p| p.display().to_string())

@@ -36,6 +36,11 @@ pub enum LearnerError {
     /// integer to round safely).
     #[error("numerical error: {0}")]
     Numerical(String),
+    /// Two-level recognition was asked of a library that holds cases only.
+    #[error(
+        "the place library holds no generalised grids (written by a format version before 2, or trained without --two-level): retrain it with `placelearn train … --two-level`, or recognise without --two-level"
+    )]
+    NoGeneralisedGrids,
     /// Recognition was asked of a library without cases.
     #[error("the place library is empty: add at least one case before recognising")]
     EmptyLibrary,
@@ -43,7 +48,9 @@ pub enum LearnerError {
     #[error("not a place library: the file does not start with the PLACELIB header")]
     NotALibrary,
     /// The library was written in a format version this build cannot read.
-    #[error("library format version {found}, this build reads version {supported}")]
+    #[error(
+        "library format version {found}, this build reads versions 1 to {supported} (a later version was written by a newer placelearn: use that one)"
+    )]
     UnsupportedVersion {
         /// The version found in the file.
         found: u32,

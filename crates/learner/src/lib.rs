@@ -77,6 +77,7 @@ mod library;
 pub mod library_format;
 mod library_rotation;
 mod library_search;
+mod library_two_level;
 pub mod mb_log_base;
 mod metric;
 mod moravec_blackwell;
@@ -108,10 +109,11 @@ pub use fast_moravec_blackwell::{
 };
 pub use fast_ternary::TernaryGrid;
 pub use generalised_grid::{FramedCase, GeneralisedGrid, attended_case, generalised_grid};
-pub use library::{Case, PlaceLibrary, Recognition};
+pub use library::{Case, GeneralisedPlace, PlaceLibrary, Recognition};
 pub use library_format::{LIBRARY_FORMAT_VERSION, LIBRARY_MAGIC};
 pub use library_rotation::RotatedRecognition;
 pub use library_search::{nearest_case, nearest_case_exhaustive};
+pub use library_two_level::TwoLevelRecognition;
 pub use mb_log_base::{
     MbLogBase, register_moravec_blackwell_base_naive, register_moravec_blackwell_base_pair,
 };

@@ -40,19 +40,37 @@ pub struct Recognition {
     pub estimated_position: Point2,
 }
 
-/// A library of cases, learned incrementally, with each stored grid prepared once.
+/// A place's generalised grid in a library with two levels (docs/DECISIONS.md §14): its
+/// cases registered into its first case's frame, log-odds averaged.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GeneralisedPlace {
+    /// The place's name.
+    pub place: String,
+    /// The generalised grid (the frame case's geometry, centre and clamp).
+    pub grid: EvidenceGrid,
+}
+
+/// A library of cases, learned incrementally, with each stored grid prepared once; with two
+/// levels, also each place's generalised grid.
 #[derive(Debug, Clone)]
 pub struct PlaceLibrary {
     metric: Metric,
     window: RegistrationWindow,
     cases: Vec<Case>,
     prepared: Vec<PreparedGrid>,
+    /// The places' generalised grids, in the order the places were first stored; empty for a
+    /// library of cases only.
+    pub(crate) generalised: Vec<GeneralisedPlace>,
 }
 
 impl PartialEq for PlaceLibrary {
-    /// Libraries are equal when metric, window and cases are (the prepared grids follow).
+    /// Libraries are equal when metric, window, cases and generalised grids are (the prepared
+    /// grids follow).
     fn eq(&self, other: &Self) -> bool {
-        self.metric == other.metric && self.window == other.window && self.cases == other.cases
+        self.metric == other.metric
+            && self.window == other.window
+            && self.cases == other.cases
+            && self.generalised == other.generalised
     }
 }
 
@@ -67,11 +85,13 @@ impl PlaceLibrary {
             window,
             cases: Vec::new(),
             prepared: Vec::new(),
+            generalised: Vec::new(),
         })
     }
 
     /// Stores a training grid (learning). The same place may have many grids. Returns the new
-    /// case's index.
+    /// case's index. Forgets the generalised grids, if any (they no longer describe the cases;
+    /// [`build_generalised`](Self::build_generalised) makes them again).
     ///
     /// Errors when the place name is empty, the position is not finite, or the grid's geometry
     /// differs from the cases already stored.
@@ -99,6 +119,7 @@ impl PlaceLibrary {
         if let Some(first) = self.cases.first() {
             check_same_geometry(grid.geometry(), first.grid.geometry())?;
         }
+        self.generalised.clear();
         self.prepared.push(self.metric.prepare(&grid));
         self.cases.push(Case {
             place,
@@ -188,7 +209,7 @@ impl PlaceLibrary {
     }
 
     /// The recognition of case `case_index` with its registration.
-    fn recognition(&self, case_index: usize, registration: Registration) -> Recognition {
+    pub(crate) fn recognition(&self, case_index: usize, registration: Registration) -> Recognition {
         let case = &self.cases[case_index];
         Recognition {
             place: case.place.clone(),

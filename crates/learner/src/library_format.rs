@@ -1,6 +1,7 @@
 //! The versioned binary format of a [`PlaceLibrary`].
 //!
-//! All numbers are little-endian. Version 1:
+//! All numbers are little-endian. Version 2 (written since issue 25 part 5; version 1 files,
+//! which end after the cases, are still read, as libraries of cases only):
 //!
 //! | field | type |
 //! | --- | --- |
@@ -17,6 +18,9 @@
 //! | grid centre x, y | f64, f64 |
 //! | log-odds clamp | f32 |
 //! | log-odds, row-major | rows × cols f32 |
+//! | generalised grid count (version 2) | u64: 0, or one per place |
+//! | per place, in the order first stored: name length, name | u32, UTF-8 bytes |
+//! | its grid: rows, cols, cell size, centre, clamp, log-odds | as a case's grid |
 //! | checksum | u64, FNV-1a of every byte before it |
 //!
 //! Reading checks every length against the bytes that remain before allocating, so a corrupt
@@ -32,8 +36,11 @@ use placelearn_grid::{EvidenceGrid, GridGeometry, Point2};
 /// The first eight bytes of every place-library file.
 pub const LIBRARY_MAGIC: &[u8; 8] = b"PLACELIB";
 
-/// The format version this build writes and reads.
-pub const LIBRARY_FORMAT_VERSION: u32 = 1;
+/// The format version this build writes (it reads this one and every earlier one).
+pub const LIBRARY_FORMAT_VERSION: u32 = 2;
+
+/// The first version with the generalised grids' section.
+const FIRST_TWO_LEVEL_VERSION: u32 = 2;
 
 /// Smallest possible encoded case (empty name is rejected, so 1 byte of name, 1 cell).
 const MIN_CASE_BYTES: usize = 4 + 1 + 16 + 24 + 16 + 4 + 4;
@@ -77,18 +84,13 @@ impl PlaceLibrary {
             for v in [case.position.x, case.position.y] {
                 out.extend_from_slice(&v.to_le_bytes());
             }
-            let g = case.grid.geometry();
-            out.extend_from_slice(&(g.rows as u64).to_le_bytes());
-            out.extend_from_slice(&(g.cols as u64).to_le_bytes());
-            out.extend_from_slice(&g.cell_m.to_le_bytes());
-            let centre = case.grid.centre();
-            for v in [centre.x, centre.y] {
-                out.extend_from_slice(&v.to_le_bytes());
-            }
-            out.extend_from_slice(&case.grid.clamp_log_odds().to_le_bytes());
-            for l in case.grid.log_odds() {
-                out.extend_from_slice(&l.to_le_bytes());
-            }
+            write_grid(&mut out, &case.grid);
+        }
+        out.extend_from_slice(&(self.generalised().len() as u64).to_le_bytes());
+        for g in self.generalised() {
+            out.extend_from_slice(&(g.place.len() as u32).to_le_bytes());
+            out.extend_from_slice(g.place.as_bytes());
+            write_grid(&mut out, &g.grid);
         }
         let checksum = fnv1a(&out);
         out.extend_from_slice(&checksum.to_le_bytes());
@@ -108,7 +110,7 @@ impl PlaceLibrary {
         let mut r = Reader { bytes, pos: 0 };
         r.take(LIBRARY_MAGIC.len(), "magic header")?;
         let version = r.u32("format version")?;
-        if version != LIBRARY_FORMAT_VERSION {
+        if !(1..=LIBRARY_FORMAT_VERSION).contains(&version) {
             return Err(LearnerError::UnsupportedVersion {
                 found: version,
                 supported: LIBRARY_FORMAT_VERSION,
@@ -155,6 +157,9 @@ impl PlaceLibrary {
         for index in 0..count {
             read_case(&mut r, &mut library, index)?;
         }
+        if version >= FIRST_TWO_LEVEL_VERSION {
+            read_generalised(&mut r, &mut library)?;
+        }
         let body_len = r.pos;
         let stored = r.u64("checksum")?;
         if r.remaining() != 0 {
@@ -183,6 +188,63 @@ fn read_case(
         .map_err(|_| r.corrupt_at(case_at, format!("case {index}: place name is not UTF-8")))?
         .to_owned();
     let position = r.point("case position")?;
+    let grid = read_grid(r, &format!("case {index}"))?;
+    library
+        .add(place, position, grid)
+        .map_err(|e| r.corrupt_at(case_at, format!("case {index}: {e}")))?;
+    Ok(())
+}
+
+/// Writes a grid: rows, cols, cell size, centre, clamp, log-odds row-major.
+fn write_grid(out: &mut Vec<u8>, grid: &EvidenceGrid) {
+    let g = grid.geometry();
+    out.extend_from_slice(&(g.rows as u64).to_le_bytes());
+    out.extend_from_slice(&(g.cols as u64).to_le_bytes());
+    out.extend_from_slice(&g.cell_m.to_le_bytes());
+    let centre = grid.centre();
+    for v in [centre.x, centre.y] {
+        out.extend_from_slice(&v.to_le_bytes());
+    }
+    out.extend_from_slice(&grid.clamp_log_odds().to_le_bytes());
+    for l in grid.log_odds() {
+        out.extend_from_slice(&l.to_le_bytes());
+    }
+}
+
+/// Reads the generalised grids' section and sets them in the library.
+fn read_generalised(r: &mut Reader<'_>, library: &mut PlaceLibrary) -> Result<(), LearnerError> {
+    let at = r.pos;
+    let count = r.u64("generalised grid count")?;
+    let fits = (r.remaining().saturating_sub(8) / MIN_CASE_BYTES) as u64;
+    if count > fits {
+        return Err(r.corrupt_at(at, format!("{count} generalised grids cannot fit")));
+    }
+    let mut grids = Vec::new();
+    for index in 0..count {
+        let name_at = r.pos;
+        let name_len = r.u32("generalised grid's place name length")? as usize;
+        let name = r.take(name_len, "generalised grid's place name")?;
+        let place = std::str::from_utf8(name)
+            .map_err(|_| {
+                r.corrupt_at(
+                    name_at,
+                    format!("generalised grid {index}: place name is not UTF-8"),
+                )
+            })?
+            .to_owned();
+        let grid = read_grid(r, &format!("generalised grid {index}"))?;
+        grids.push(crate::library::GeneralisedPlace { place, grid });
+    }
+    if count > 0 {
+        library
+            .set_generalised(grids)
+            .map_err(|e| r.corrupt_at(at, e))?;
+    }
+    Ok(())
+}
+
+/// Reads a grid written by [`write_grid`]; errors name `what` (`case 3`).
+fn read_grid(r: &mut Reader<'_>, what: &str) -> Result<EvidenceGrid, LearnerError> {
     let geometry_at = r.pos;
     let rows = r.u64("grid rows")?;
     let cols = r.u64("grid cols")?;
@@ -194,7 +256,7 @@ fn read_case(
     };
     geometry
         .validate()
-        .map_err(|e| r.corrupt_at(geometry_at, format!("case {index}: {e}")))?;
+        .map_err(|e| r.corrupt_at(geometry_at, format!("{what}: {e}")))?;
     let centre = r.point("grid centre")?;
     let clamp = r.f32("log-odds clamp")?;
     let cells = geometry.cells();
@@ -207,17 +269,13 @@ fn read_case(
             let (row, col) = (i / geometry.cols, i % geometry.cols);
             return Err(r.corrupt_at(
                 values_at + 4 * i,
-                format!("case {index}: NaN log-odds at cell ({row}, {col})"),
+                format!("{what}: NaN log-odds at cell ({row}, {col})"),
             ));
         }
         values.push(l);
     }
-    let grid = EvidenceGrid::from_log_odds(geometry, centre, clamp, values)
-        .map_err(|e| r.corrupt_at(case_at, format!("case {index}: {e}")))?;
-    library
-        .add(place, position, grid)
-        .map_err(|e| r.corrupt_at(case_at, format!("case {index}: {e}")))?;
-    Ok(())
+    EvidenceGrid::from_log_odds(geometry, centre, clamp, values)
+        .map_err(|e| r.corrupt_at(geometry_at, format!("{what}: {e}")))
 }
 
 /// A bounds-checked little-endian cursor.

@@ -161,7 +161,9 @@ fn bad_files_are_clear_errors() {
     let msg = err(&v7).to_string();
     assert_eq!(
         msg,
-        format!("library format version 7, this build reads version {LIBRARY_FORMAT_VERSION}")
+        format!(
+            "library format version 7, this build reads versions 1 to {LIBRARY_FORMAT_VERSION} (a later version was written by a newer placelearn: use that one)"
+        )
     );
     // Every truncation is an error.
     for n in 0..good.len() {

@@ -15,7 +15,7 @@ use placelearn_harness::{
     protocol::heading_error_deg,
     settings::{Settings, SimulationSettings},
 };
-use placelearn_learner::{PlaceLibrary, Recognition};
+use placelearn_learner::{DEFAULT_PRIOR_PLACES, Decider, PlaceLibrary, Recognition, TwoLevelMode};
 use std::path::{Path, PathBuf};
 
 /// Options of `recognize`.
@@ -60,6 +60,35 @@ pub struct RecognizeArgs {
     /// [default: 1]
     #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
     pub rotation_step_deg: Option<f64>,
+    /// Recognise with the library's generalised grids too (a library trained with
+    /// `--two-level`; docs/DECISIONS.md §14): as an extra case, as a prior keeping the cases of
+    /// the best --prior-places places, or as attention
+    #[arg(long, value_enum, value_name = "MODE")]
+    pub two_level: Option<TwoLevelArg>,
+    /// Places whose cases compete under --two-level prior, 1 to 10000
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_PRIOR_PLACES, requires = "two_level")]
+    pub prior_places: usize,
+}
+
+/// A use of the generalised grids (`--two-level`).
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum TwoLevelArg {
+    /// Each place's generalised grid is one more case of its place
+    ExtraCase,
+    /// The generalised grids rank the places; only the best places' cases compete
+    Prior,
+    /// Each case's cells are weighted by its place's generalised grid's certainty
+    Attention,
+}
+
+impl From<TwoLevelArg> for TwoLevelMode {
+    fn from(a: TwoLevelArg) -> Self {
+        match a {
+            TwoLevelArg::ExtraCase => TwoLevelMode::ExtraCase,
+            TwoLevelArg::Prior => TwoLevelMode::Prior,
+            TwoLevelArg::Attention => TwoLevelMode::Attention,
+        }
+    }
 }
 
 /// One answer of the library: the recognition, and the heading correction when rotations
@@ -67,6 +96,8 @@ pub struct RecognizeArgs {
 struct Answer {
     recognition: Recognition,
     heading_correction_deg: Option<f64>,
+    /// Which level decided, in a library with two levels.
+    level: Option<String>,
 }
 
 fn line(a: &Answer) -> String {
@@ -75,8 +106,13 @@ fn line(a: &Answer) -> String {
         .heading_correction_deg
         .map(|h| format!("  heading correction {h:+.1}°"))
         .unwrap_or_default();
+    let level = a
+        .level
+        .as_ref()
+        .map(|l| format!("  decided by {l}"))
+        .unwrap_or_default();
     format!(
-        "place {}  score {:.3}  position ({:.3}, {:.3}) m{heading}  case {}",
+        "place {}  score {:.3}  position ({:.3}, {:.3}) m{heading}  case {}{level}",
         r.place, r.score, r.estimated_position.x, r.estimated_position.y, r.case_index
     )
 }
@@ -106,21 +142,46 @@ fn with_rotation_flags(mut s: Settings, args: &RecognizeArgs) -> Settings {
     s
 }
 
-/// Recognises `grid` with `library`, over the settings' rotations when they search any.
+/// Which level decided a recognition of a library with two levels, in words.
+fn level_words(library: &PlaceLibrary, decider: Decider) -> String {
+    match decider {
+        Decider::Case(i) => format!("case {i}"),
+        Decider::Generalised(p) => {
+            format!("the generalised grid of {}", library.generalised()[p].place)
+        }
+    }
+}
+
+/// Recognises `grid` with `library`: with its generalised grids by `two_level` (mode and
+/// prior places), or over the settings' rotations when they search any, or by nearest case.
 fn recognise(
     library: &PlaceLibrary,
     settings: &SimulationSettings,
+    two_level: Option<(TwoLevelMode, usize)>,
     grid: &EvidenceGrid,
 ) -> Result<Answer, placelearn_learner::LearnerError> {
     let rotations = settings.rotations();
+    if let Some((mode, prior_places)) = two_level {
+        let r = library.recognize_two_level(grid, mode, prior_places)?;
+        return Ok(Answer {
+            level: Some(level_words(library, r.decider)),
+            recognition: r.recognition,
+            heading_correction_deg: None,
+        });
+    }
+    let level = library
+        .has_two_levels()
+        .then(|| "a case (cases only: --two-level MODE uses the generalised grids)".to_string());
     if rotations.is_off() {
         return Ok(Answer {
             recognition: library.recognize(grid)?,
             heading_correction_deg: None,
+            level,
         });
     }
     let r = library.recognize_rotated(grid, &rotations)?;
     Ok(Answer {
+        level,
         heading_correction_deg: Some(r.heading_correction_deg),
         recognition: Recognition {
             place: r.place,
@@ -193,6 +254,30 @@ fn settings_for(library: &PlaceLibrary, mut s: Settings) -> Result<SimulationSet
     })
 }
 
+/// The `--two-level` mode and prior places, checked: not with a rotation search (generalised
+/// grids are translation-only), and `--prior-places` in range.
+fn two_level_of(
+    args: &RecognizeArgs,
+    settings: &SimulationSettings,
+) -> Result<Option<(TwoLevelMode, usize)>> {
+    let Some(mode) = args.two_level else {
+        return Ok(None);
+    };
+    let max = placelearn_harness::settings::MAX_PRIOR_PLACES;
+    if !(1..=max).contains(&args.prior_places) {
+        bail!(
+            "invalid --prior-places {}: allowed range is 1 to {max}",
+            args.prior_places
+        );
+    }
+    if !settings.rotations().is_off() {
+        bail!(
+            "--two-level searches no rotation (generalised grids are translation-only): leave out --rotation-window-deg and learner.rotation_window_deg"
+        );
+    }
+    Ok(Some((mode.into(), args.prior_places)))
+}
+
 /// Runs `recognize`.
 pub fn run(args: &RecognizeArgs) -> Result<()> {
     let site_given = args.site.place.is_some() || args.site.x.is_some();
@@ -219,7 +304,9 @@ pub fn run(args: &RecognizeArgs) -> Result<()> {
     let name = library_path.display().to_string();
     let library = PlaceLibrary::from_bytes(&bytes).context(name.clone())?;
     let settings = settings_for(&library, raw)?;
-    let recognise = |g: &EvidenceGrid| recognise(&library, &settings, g).context(name.clone());
+    let two_level = two_level_of(args, &settings)?;
+    let recognise =
+        |g: &EvidenceGrid| recognise(&library, &settings, two_level, g).context(name.clone());
     if let Some(csv) = &args.readings {
         let cases = read_readings(csv, settings.robot(), settings.sonar())?;
         let (mut right, mut labelled) = (0, 0);

@@ -50,6 +50,10 @@ pub struct TrainArgs {
     /// Sensing strategy [default: one, or the settings file's strategy.positions]
     #[arg(long, value_enum)]
     pub strategy: Option<StrategyArg>,
+    /// Also store each place's generalised grid (its cases registered into its first case's
+    /// frame, log-odds averaged; docs/DECISIONS.md §14), for `recognize --two-level MODE`
+    #[arg(long)]
+    pub two_level: bool,
     #[command(flatten)]
     pub sim: SimArgs,
 }
@@ -141,12 +145,20 @@ pub fn run(args: &TrainArgs) -> Result<()> {
     for (place, position, grid) in cases {
         library.add(place, position, grid)?;
     }
+    if args.two_level {
+        library.build_generalised()?;
+    }
     write_atomic(&args.output, &library.to_bytes())?;
     println!(
-        "stored {} cases of {} places ({}) in {}",
+        "stored {} cases of {} places ({}){} in {}",
         library.len(),
         library.place_names().len(),
         library.place_names().join(", "),
+        if library.has_two_levels() {
+            " and a generalised grid per place"
+        } else {
+            ""
+        },
         args.output.display()
     );
     Ok(())
