@@ -10,6 +10,9 @@ use crate::ternary::DEFAULT_TAU;
 use crate::two_level::{CaseOffer, Decider, PlaceOffer, TwoLevelMode, two_level_winner};
 use placelearn_grid::EvidenceGrid;
 
+/// A case by index and its shift `(rows, cols)` into its place's frame.
+type FramedIndex = (usize, (i32, i32));
+
 /// A two-level recognition: the recognition and which level decided it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TwoLevelRecognition {
@@ -48,7 +51,7 @@ impl PlaceLibrary {
 
     /// Each case of a place placed in the place's frame (its first case) by its registration
     /// against it, the case as the short-term grid.
-    fn framed(&self, cases: &[usize]) -> Result<Vec<(usize, (i32, i32))>, LearnerError> {
+    fn framed(&self, cases: &[usize]) -> Result<Vec<FramedIndex>, LearnerError> {
         let frame = &self.prepared()[cases[0]];
         cases
             .iter()
