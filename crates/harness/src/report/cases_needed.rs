@@ -37,12 +37,13 @@ fn places_vary(results: &StudyResults) -> bool {
 /// A contrast's two conditions' mean `measure` and their paired difference, compactly:
 /// `59.7% → 43.5% | +16.2 ± 4.8 (8 of 8 higher)`, or `None` when they cannot be paired.
 fn compact_contrast(
+    exp: &Experiment,
     results: &StudyResults,
     spec: &crate::experiment::file::ContrastSpec,
     measure: Measure,
 ) -> Option<String> {
-    let a = contrast_values(results, &spec.a, measure);
-    let b = contrast_values(results, &spec.b, measure);
+    let a = contrast_values(exp, results, &spec.a, measure);
+    let b = contrast_values(exp, results, &spec.b, measure);
     (a.len() == b.len() && a.len() >= 2).then(|| {
         let d = PairedDifference::of(&a, &b);
         format!(
@@ -72,8 +73,8 @@ fn likeness_rows(exp: &Experiment, results: &StudyResults) -> Vec<String> {
             Some(format!(
                 "| {} | {} | {} |",
                 c.name,
-                compact_contrast(results, c, Measure::LooAccuracy)?,
-                compact_contrast(results, c, Measure::Accuracy)?
+                compact_contrast(exp, results, c, Measure::LooAccuracy)?,
+                compact_contrast(exp, results, c, Measure::Accuracy)?
             ))
         })
         .collect()
@@ -93,7 +94,7 @@ fn resolution_line(exp: &Experiment, results: &StudyResults) -> Option<String> {
         .contrasts
         .iter()
         .filter_map(|c| {
-            let cell = compact_contrast(results, c, c.measure)?
+            let cell = compact_contrast(exp, results, c, c.measure)?
                 .replace(" | ", ": ")
                 .replacen(" (", " points (", 1);
             Some(format!("{} {cell}", c.name))

@@ -26,7 +26,7 @@ pub(crate) fn condition_identity(exp: &Experiment, c: &Condition, d: usize) -> S
 }
 
 /// The registration a condition's score matrix is made with (metric and rotations), or `None`
-/// when the condition reads no score matrix (unsupervised studies, and baselines' methods other
+/// when the condition reads no score matrix (unsupervised studies, tours, and baselines' methods other
 /// than the evidence-grid library).
 pub(crate) fn condition_registrar(
     exp: &Experiment,
@@ -34,7 +34,7 @@ pub(crate) fn condition_registrar(
 ) -> Option<(Metric, RotationWindow)> {
     match exp.file.kind {
         StudyKind::LearningCurves => Some((c.settings.metric(), c.settings.rotations())),
-        StudyKind::Unsupervised => None,
+        StudyKind::Unsupervised | StudyKind::TourContext => None,
         StudyKind::Baselines => match c.method.as_ref().map(|m| &m.spec)? {
             spec @ RecognizerSpec::EvidenceGrid { metric, tau, .. } => Some((
                 Metric::new(*metric, *tau),
@@ -84,7 +84,11 @@ impl Wanted {
             first_evidence: reuses_first_evidence(c),
             ..Self::default()
         };
-        if exp.file.kind == StudyKind::Unsupervised {
+        // Unsupervised studies and tours make their own grids: no dataset or matrix.
+        if matches!(
+            exp.file.kind,
+            StudyKind::Unsupervised | StudyKind::TourContext
+        ) {
             return wanted;
         }
         for d in 0..c.settings.protocol().datasets {
