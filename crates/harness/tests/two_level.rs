@@ -18,11 +18,12 @@ use placelearn_harness::study::StudyRunner;
 use placelearn_learner::{Metric, RegistrationWindow, TwoLevelMode};
 use std::sync::Arc;
 
-const MODES: [TwoLevelMode; 4] = [
+const MODES: [TwoLevelMode; 5] = [
     TwoLevelMode::Off,
     TwoLevelMode::ExtraCase,
     TwoLevelMode::Prior,
     TwoLevelMode::Attention,
+    TwoLevelMode::GeneralisedOnly,
 ];
 
 /// The tiny study's second condition (sonar error 0.3): 3 places × 4 grids, its dataset and
@@ -129,7 +130,7 @@ fn the_modes_differ_from_off_and_repeat() {
     let (exp, dataset, matrix) = tiny();
     let s = &exp.conditions[1].settings;
     let pool: Vec<usize> = (0..dataset.grids.len()).collect();
-    let mut differs = [false; 4];
+    let mut differs = [false; 5];
     let shared = Arc::new(GeneralisedScores::new());
     for run in 0..10 {
         let (test, train) = partition(&pool, s.protocol(), exp.file.seed, 0, run);
@@ -153,7 +154,11 @@ fn the_modes_differ_from_off_and_repeat() {
             differs[m] |= answers != off;
         }
     }
-    assert_eq!(differs, [false, true, true, true], "modes against off");
+    assert_eq!(
+        differs,
+        [false, true, true, true, true],
+        "modes against off"
+    );
     assert!(!shared.is_empty());
 }
 
@@ -241,6 +246,8 @@ fn the_union_of_two_encounters_wins_as_an_extra_case() {
     assert_eq!(extra.place, Some(0));
     assert_eq!(extra.position, Some(Point2::new(0.0, 0.0)));
     assert_eq!(answer(TwoLevelMode::Prior).place, Some(0));
+    // The upper level alone: place a's generalised grid, at its frame case's position.
+    assert_eq!(answer(TwoLevelMode::GeneralisedOnly), extra);
     // Attention: the parts agree wherever both saw, so nothing is dropped and it answers as off.
     assert_eq!(answer(TwoLevelMode::Attention), answer(TwoLevelMode::Off));
 }
@@ -261,12 +268,12 @@ fn a_study_of_every_mode_runs_and_off_is_unchanged() {
         &dir,
         "modes",
         &body(
-            "\n[[sweep]]\nkey = \"learner.two_level\"\nvalues = [\"off\", \"extra-case\", \"prior\", \"attention\"]\n",
+            "\n[[sweep]]\nkey = \"learner.two_level\"\nvalues = [\"off\", \"extra-case\", \"prior\", \"attention\", \"generalised-only\"]\n",
         ),
     );
     let plain = Experiment::load(&plain, Scale::Full).unwrap();
     let modes = Experiment::load(&modes, Scale::Full).unwrap();
-    assert_eq!(modes.conditions.len(), 4);
+    assert_eq!(modes.conditions.len(), 5);
     let mut runner = StudyRunner::new();
     let rows = |runner: &mut StudyRunner, exp: &Experiment, i: usize| {
         runner
@@ -275,7 +282,7 @@ fn a_study_of_every_mode_runs_and_off_is_unchanged() {
     };
     let base = rows(&mut runner, &plain, 0);
     assert_eq!(rows(&mut runner, &modes, 0), base);
-    let all: Vec<_> = (0..4).map(|i| rows(&mut runner, &modes, i)).collect();
+    let all: Vec<_> = (0..5).map(|i| rows(&mut runner, &modes, i)).collect();
     let mut fresh = StudyRunner::new();
     for (i, r) in all.iter().enumerate() {
         assert_eq!(&rows(&mut fresh, &modes, i), r);

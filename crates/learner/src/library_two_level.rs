@@ -144,7 +144,9 @@ impl PlaceLibrary {
         let short = metric.prepare(grid);
         let by_place = self.cases_by_place();
         let mut offers = Vec::with_capacity(self.len());
-        for (p, (_, cases)) in by_place.iter().enumerate() {
+        // The upper level alone registers no case.
+        let registers_cases = mode != TwoLevelMode::GeneralisedOnly;
+        for (p, (_, cases)) in by_place.iter().enumerate().filter(|_| registers_cases) {
             let framed = match mode {
                 TwoLevelMode::Attention => self.framed(cases)?,
                 _ => cases.iter().map(|&i| (i, (0, 0))).collect(),

@@ -9,6 +9,8 @@
 //! - [`TwoLevelMode::Prior`]: the places are ranked by the registered score of their
 //!   generalised grids (ties to the place stored first) and only the cases of the best
 //!   `prior_places` places compete.
+//! - [`TwoLevelMode::GeneralisedOnly`]: only the generalised grids compete, one per place (in
+//!   the order their places were first stored); the cases serve only to make them.
 //! - [`TwoLevelMode::Attention`]: every case competes, each registered as
 //!   [`attended_case`](crate::attended_case) (its cells weighted by its place's generalised
 //!   grid's certainty); the rule is then nearest case over those scores.
@@ -36,6 +38,8 @@ pub enum TwoLevelMode {
     Prior,
     /// Each case's cells are weighted by its place's generalised grid's certainty.
     Attention,
+    /// Only the generalised grids compete (the upper level alone).
+    GeneralisedOnly,
 }
 
 impl TwoLevelMode {
@@ -51,12 +55,16 @@ impl TwoLevelMode {
             TwoLevelMode::ExtraCase => "extra-case",
             TwoLevelMode::Prior => "prior",
             TwoLevelMode::Attention => "attention",
+            TwoLevelMode::GeneralisedOnly => "generalised-only",
         }
     }
 
     /// Whether recognition registers the test grid against the generalised grids themselves.
     pub fn registers_generalised(self) -> bool {
-        matches!(self, TwoLevelMode::ExtraCase | TwoLevelMode::Prior)
+        matches!(
+            self,
+            TwoLevelMode::ExtraCase | TwoLevelMode::Prior | TwoLevelMode::GeneralisedOnly
+        )
     }
 }
 
@@ -94,8 +102,8 @@ pub enum Decider {
 
 /// The winner of a two-level recognition under `mode` (see the module docs), with its
 /// registration: `cases` in storage order, `generalised` in the order their places were first
-/// stored (ignored by [`TwoLevelMode::Off`] and [`TwoLevelMode::Attention`]). `None` when
-/// nothing competes. [`TwoLevelMode::Prior`] keeps at least one place.
+/// stored (ignored by [`TwoLevelMode::Off`] and [`TwoLevelMode::Attention`]; the cases are
+/// ignored by [`TwoLevelMode::GeneralisedOnly`]). `None` when nothing competes. [`TwoLevelMode::Prior`] keeps at least one place.
 pub fn two_level_winner(
     mode: TwoLevelMode,
     prior_places: usize,
@@ -124,6 +132,14 @@ pub fn two_level_winner(
                     Some(k) => (Decider::Generalised(generalised[k].place), *r),
                     None => as_case((i, r)),
                 })
+        }
+        TwoLevelMode::GeneralisedOnly => {
+            for (k, g) in generalised.iter().enumerate() {
+                nearest.offer(k, g.registration);
+            }
+            nearest
+                .best()
+                .map(|(k, r)| (Decider::Generalised(generalised[k].place), *r))
         }
         TwoLevelMode::Prior => {
             let mut ranked: Vec<&PlaceOffer> = generalised.iter().collect();
@@ -181,6 +197,24 @@ mod tests {
             assert_eq!((d, r.score), (Decider::Case(9), 5.0));
         }
         assert_eq!(two_level_winner(TwoLevelMode::Off, 2, &[], &[]), None);
+    }
+
+    #[test]
+    fn generalised_only_ignores_the_cases() {
+        let cases = [case(4, 0, 30.0), case(9, 1, 50.0)];
+        let generalised = [place(1, 2.0), place(0, 3.0), place(2, 3.0)];
+        let (d, r) =
+            two_level_winner(TwoLevelMode::GeneralisedOnly, 2, &cases, &generalised).unwrap();
+        assert_eq!(
+            (d, r.score),
+            (Decider::Generalised(0), 3.0),
+            "the best generalised grid, a tie to the place stored first"
+        );
+        assert_eq!(
+            two_level_winner(TwoLevelMode::GeneralisedOnly, 2, &cases, &[]),
+            None,
+            "no generalised grid, no answer"
+        );
     }
 
     #[test]

@@ -100,6 +100,12 @@ fn two_level_recognition_says_which_level_decided() {
         let r = lib.recognize_two_level(seen, mode, 1).unwrap();
         assert_eq!(r.recognition.place, "b", "{mode:?}");
     }
+    // The upper level alone: b's generalised grid (its one case) decides, at the case's place.
+    let upper = lib
+        .recognize_two_level(seen, TwoLevelMode::GeneralisedOnly, 2)
+        .unwrap();
+    assert_eq!(upper.decider, Decider::Generalised(1));
+    assert_eq!(upper.recognition.place, "b");
     // A grid matching a's generalised grid best: its level decides under extra-case.
     let general = lib.generalised()[0].grid.clone();
     let g = lib

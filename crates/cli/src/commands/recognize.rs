@@ -79,6 +79,8 @@ pub enum TwoLevelArg {
     Prior,
     /// Each case's cells are weighted by its place's generalised grid's certainty
     Attention,
+    /// Only the generalised grids compete, one per place
+    GeneralisedOnly,
 }
 
 impl From<TwoLevelArg> for TwoLevelMode {
@@ -87,6 +89,7 @@ impl From<TwoLevelArg> for TwoLevelMode {
             TwoLevelArg::ExtraCase => TwoLevelMode::ExtraCase,
             TwoLevelArg::Prior => TwoLevelMode::Prior,
             TwoLevelArg::Attention => TwoLevelMode::Attention,
+            TwoLevelArg::GeneralisedOnly => TwoLevelMode::GeneralisedOnly,
         }
     }
 }

@@ -71,7 +71,13 @@ pub(crate) fn describe(key: &str, value: &str, scans_per_position: Option<usize>
             "extra-case" => "generalised grid as an extra case".into(),
             "prior" => "generalised grids as a prior over places".into(),
             "attention" => "cases weighted by the generalised grid".into(),
+            "generalised-only" => "generalised grids only".into(),
             other => format!("two-level {other}"),
+        },
+        ("learner.context", _) => match value {
+            "none" => "nearest case, no context".into(),
+            "recent-places" => "recent places as context (a filter over places)".into(),
+            other => format!("context {other}"),
         },
         ("learner.prior_places", _) => format!("prior keeps {value} places"),
         ("change.displacement_m", Some(0)) => "furniture in place".into(),
@@ -252,6 +258,10 @@ mod tests {
         assert_eq!(
             describe("learner.two_level", "extra-case", None),
             "generalised grid as an extra case"
+        );
+        assert_eq!(
+            describe("learner.context", "recent-places", None),
+            "recent places as context (a filter over places)"
         );
         assert_eq!(
             describe("change.displacement_m", "0.0", None),

@@ -1,7 +1,8 @@
 //! The generated `REPORT.md`, a page a reader takes in at a glance: the verdict counts, the
 //! claims table (the paper's figure beside ours, the verdict of the stated rule of
 //! [`crate::claims::rules`]), the setup, the statistics, the results by figure in the paper's
-//! order, why our results differ, what lies beyond the paper, limitations and how to reproduce.
+//! order, why our results differ, what sets the cases a place needs, places that change, what
+//! lies beyond the paper, limitations and how to reproduce.
 //! Every study's full table goes to `STUDIES.md` ([`crate::report::studies`]). Both are pure
 //! functions of the code, the experiment files and their seeds: wall times go to `timings.csv`
 //! instead ([`write_timings`]).
@@ -289,6 +290,7 @@ fn beyond(md: &mut String, outcomes: &[(Experiment, StudyOutcome)]) {
         if paper
             || !exp.file.explains.is_empty()
             || crate::report::cases_needed::cites_in_section(exp, &o.results)
+            || crate::report::places_that_change::in_section(&o.results)
         {
             continue;
         }
@@ -390,6 +392,7 @@ pub fn report_text(outcomes: &[(Experiment, StudyOutcome)], scale: Scale) -> Str
     }
     why_differ(&mut md, &checks, outcomes);
     super::cases_needed::cases_needed_section(&mut md, outcomes);
+    super::places_that_change::places_that_change_section(&mut md, outcomes);
     beyond(&mut md, outcomes);
     let _ = writeln!(md, "## Limitations\n");
     for l in LIMITATIONS {

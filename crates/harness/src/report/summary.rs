@@ -29,7 +29,7 @@ pub struct ConditionSummary {
     pub area_vs_baseline: Option<PairedDifference>,
 }
 
-fn per_dataset(rows: &[CurveRow], measure: Measure, n_train: usize) -> Vec<f64> {
+pub(crate) fn per_dataset(rows: &[CurveRow], measure: Measure, n_train: usize) -> Vec<f64> {
     dataset_values(rows, measure, n_train)
         .into_iter()
         .map(|(_, v)| v)
@@ -115,6 +115,18 @@ pub(crate) fn contrast_values(
         .unwrap_or_default()
 }
 
+/// Measure `measure` of a study's conditions at their last case, in words: accuracy "after the
+/// last case", or "on the second tour" of a tour study.
+pub(crate) fn final_measure_words(exp: &Experiment, measure: Measure) -> String {
+    match measure {
+        Measure::Accuracy if exp.file.kind == StudyKind::TourContext => {
+            "accuracy on the second tour".to_string()
+        }
+        Measure::Accuracy => "accuracy after the last case".to_string(),
+        m => m.words(),
+    }
+}
+
 /// The study's declared contrasts, each `name: a X against b Y: paired difference`.
 pub fn contrasts(exp: &Experiment, results: &StudyResults) -> Vec<String> {
     exp.file
@@ -136,13 +148,7 @@ pub fn contrasts(exp: &Experiment, results: &StudyResults) -> Vec<String> {
             Some(format!(
                 "{}: {} {} ({}) against {} ({}): {}",
                 spec.name,
-                match spec.measure {
-                    Measure::Accuracy if exp.file.kind == StudyKind::TourContext => {
-                        "accuracy on the second tour".to_string()
-                    }
-                    Measure::Accuracy => "accuracy after the last case".to_string(),
-                    m => m.words(),
-                },
+                final_measure_words(exp, spec.measure),
                 pct_ci(&Estimate::of(&a)),
                 words(&spec.a),
                 pct_ci(&Estimate::of(&b)),
