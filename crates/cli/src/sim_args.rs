@@ -38,15 +38,37 @@ pub enum StrategyArg {
 }
 
 impl SimArgs {
-    /// The raw settings: the settings file (or the defaults) with the flags applied.
+    /// The raw settings: the settings file (or the defaults) with the flags applied; a
+    /// `[change]` table is refused (only `render --change-seed` draws a changed world).
     pub fn raw_settings(&self, strategy: Option<StrategyArg>) -> Result<Settings> {
+        self.load(strategy, false)
+    }
+
+    /// The settings file (or the defaults) with the flags applied, checked (every table but the
+    /// protocol, which only experiment files use); a `[change]` table is refused.
+    pub fn settings(&self, strategy: Option<StrategyArg>) -> Result<SimulationSettings> {
+        self.checked(self.load(strategy, false)?)
+    }
+
+    /// As [`settings`](Self::settings), but keeping a `[change]` table (checked by the
+    /// harness's one check of it), for the one command that draws a changed world.
+    pub fn settings_with_change(
+        &self,
+        strategy: Option<StrategyArg>,
+    ) -> Result<SimulationSettings> {
+        self.checked(self.load(strategy, true)?)
+    }
+
+    /// The settings file (or the defaults) with the flags applied; `[change]` refused unless
+    /// `allow_change`, `learner.two_level` always.
+    fn load(&self, strategy: Option<StrategyArg>, allow_change: bool) -> Result<Settings> {
         let mut s: Settings = match &self.settings {
             Some(path) => load_toml(path)?,
             None => Settings::default(),
         };
-        if !s.change.is_none() {
+        if !allow_change && !s.change.is_none() {
             anyhow::bail!(
-                "{}: [change] (change in the world between days) applies to the datasets of experiment files; the command-line tool simulates the environment as written",
+                "{}: [change] (change in the world between days) applies to the datasets of experiment files; the command-line tool simulates the environment as written (`placelearn render --change-seed N` draws a changed world)",
                 self.settings
                     .as_ref()
                     .map_or("settings".into(), |p| p.display().to_string())
@@ -71,17 +93,14 @@ impl SimArgs {
         Ok(s)
     }
 
-    /// The settings file (or the defaults) with the flags applied, checked (every table but the
-    /// protocol, which only experiment files use).
-    pub fn settings(&self, strategy: Option<StrategyArg>) -> Result<SimulationSettings> {
-        self.raw_settings(strategy)?
-            .check_simulation()
-            .map_err(|error| {
-                HarnessError::Settings {
-                    path: self.settings.clone(),
-                    error: Box::new(error),
-                }
-                .into()
-            })
+    /// `s` checked (every table but the protocol, which only experiment files use).
+    fn checked(&self, s: Settings) -> Result<SimulationSettings> {
+        s.check_simulation().map_err(|error| {
+            HarnessError::Settings {
+                path: self.settings.clone(),
+                error: Box::new(error),
+            }
+            .into()
+        })
     }
 }

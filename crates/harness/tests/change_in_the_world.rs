@@ -9,7 +9,8 @@ use placelearn_harness::files::load_environment;
 use placelearn_harness::progress::Silent;
 use placelearn_harness::settings::Settings;
 use placelearn_harness::simulate::{
-    DayWorlds, ScanPlan, SimulationCache, build_dataset, build_sensed_dataset, simulate_grid,
+    DayWorlds, ScanPlan, SimulationCache, build_dataset, build_sensed_dataset, encounter_world,
+    simulate_grid,
 };
 use placelearn_sim::Environment;
 
@@ -178,6 +179,59 @@ fn each_grid_is_simulated_in_its_days_world() {
             .unwrap();
         assert_eq!(cached, dataset.grids[k].grid);
     }
+}
+
+/// `encounter_world` (what `placelearn render --change-seed` draws) is the world the dataset's
+/// grid of that encounter is simulated in: every grid of the dataset, simulated from its scan
+/// plan in the world `encounter_world` gives for its index, is the dataset's grid.
+#[test]
+fn the_encounter_world_is_the_one_the_dataset_is_simulated_in() {
+    let env = office();
+    let mut changed = small();
+    changed.change.displacement_m = 1.0;
+    changed.change.removal = 0.25;
+    let checked = changed.check_in(&env).unwrap();
+    let simulation = checked.simulation();
+    let places: Vec<usize> = checked
+        .protocol()
+        .places
+        .iter()
+        .map(|n| env.place_index(n).unwrap())
+        .collect();
+    let dataset = build_dataset(&env, &checked, 5, &Silent).unwrap();
+    let worlds: Vec<Environment> = (0..3)
+        .map(|i| {
+            encounter_world(&env, simulation, 5, &places, 3, i)
+                .unwrap()
+                .expect("every day of this dataset is rearranged")
+        })
+        .collect();
+    let outlines = |e: &Environment| format!("{:?}", e.obstacles());
+    assert_ne!(outlines(&worlds[0]), outlines(&env));
+    assert_ne!(
+        outlines(&worlds[0]),
+        outlines(&worlds[1]),
+        "each encounter on a day of its own"
+    );
+    for (k, labelled) in dataset.grids.iter().enumerate() {
+        let (place, index) = (places[k / 3], k % 3);
+        let plan = ScanPlan::for_grid(&env, simulation, 5, place, index).unwrap();
+        let readings = plan.readings(
+            &worlds[index],
+            simulation,
+            &mut ScanPlan::noise_for_grid(5, place, index),
+        );
+        assert_eq!(plan.grid(simulation, &readings).unwrap(), labelled.grid);
+    }
+    let e = encounter_world(&env, simulation, 5, &places, 3, 3).unwrap_err();
+    assert!(e.to_string().contains("encounter = 3"), "{e}");
+    let plain = small().check_in(&env).unwrap();
+    assert!(
+        encounter_world(&env, plain.simulation(), 5, &places, 3, 1)
+            .unwrap()
+            .is_none(),
+        "no change: the environment as written"
+    );
 }
 
 /// With `days = 1` every encounter sees the same rearranged world.

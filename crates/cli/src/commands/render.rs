@@ -1,4 +1,6 @@
-//! `placelearn render`: draw an environment with its places, robot poses and sonar cones.
+//! `placelearn render`: draw an environment with its places, robot poses and sonar cones, as
+//! written or, with `--change-seed`, in the world of one encounter under the settings'
+//! `[change]` (docs/DECISIONS.md §13).
 
 use crate::place_lookup::place_index;
 use crate::sim_args::SimArgs;
@@ -6,6 +8,7 @@ use anyhow::{Result, bail};
 use clap::Args;
 use placelearn_grid::Point2;
 use placelearn_harness::figures::render_environment;
+use placelearn_harness::simulate::encounter_world;
 use placelearn_harness::{files::load_environment, seeds::rng_for};
 use placelearn_sim::sample_position;
 use rand::RngExt;
@@ -38,9 +41,25 @@ pub struct RenderArgs {
     /// the settings' `[sonar]`, ring from `[robot]`)
     #[arg(long)]
     pub cones: bool,
+    /// Draw the world the simulator uses for grid --encounter of every place in the dataset
+    /// seeded N (every place of the environment, --grids-per-place each), its moveable objects
+    /// rearranged by the `[change]` table of --settings (no table: no change, the environment
+    /// as written)
+    #[arg(long, value_name = "N")]
+    pub change_seed: Option<u64>,
+    /// With --change-seed: the encounter (grid index of a place) whose day is drawn
+    #[arg(long, default_value_t = 0, value_name = "I", requires = "change_seed")]
+    pub encounter: usize,
+    /// With --change-seed: grids per place of the dataset, 1 to 10000 (the robot's discs at
+    /// their scan positions on the day are kept clear of moved objects)
+    #[arg(long, default_value_t = 6, value_name = "P", requires = "change_seed")]
+    pub grids_per_place: usize,
     #[command(flatten)]
     pub sim: SimArgs,
 }
+
+/// Largest `--grids-per-place`, as an experiment file's `protocol.grids_per_place`.
+const MAX_GRIDS_PER_PLACE: usize = 10_000;
 
 /// Parses `X,Y,HEADING_DEG` into a position and a heading in radians.
 fn parse_pose(s: &str) -> std::result::Result<(Point2, f64), String> {
@@ -59,8 +78,35 @@ fn parse_pose(s: &str) -> std::result::Result<(Point2, f64), String> {
 
 /// Runs `render`.
 pub fn run(args: &RenderArgs) -> Result<()> {
-    let settings = args.sim.settings(None)?;
-    let env = load_environment(&args.environment)?;
+    let settings = args.sim.settings_with_change(None)?;
+    let written = load_environment(&args.environment)?;
+    if !settings.change().is_none() && args.change_seed.is_none() {
+        bail!(
+            "the settings' [change] table needs --change-seed N: the world of which dataset's day to draw"
+        );
+    }
+    if !(1..=MAX_GRIDS_PER_PLACE).contains(&args.grids_per_place) {
+        bail!(
+            "invalid --grids-per-place {}: allowed range is 1 to {MAX_GRIDS_PER_PLACE}",
+            args.grids_per_place
+        );
+    }
+    let changed;
+    let env = match args.change_seed {
+        Some(seed) => {
+            let places: Vec<usize> = (0..written.places().len()).collect();
+            changed = encounter_world(
+                &written,
+                &settings,
+                seed,
+                &places,
+                args.grids_per_place,
+                args.encounter,
+            )?;
+            changed.as_ref().unwrap_or(&written)
+        }
+        None => &written,
+    };
     if !(1..=1000).contains(&args.samples) {
         bail!(
             "invalid --samples {}: allowed range is 1 to 1000",
@@ -69,10 +115,11 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     }
     let mut poses = args.pose.clone();
     for (k, name) in args.place.iter().enumerate() {
-        let place = &env.places()[place_index(&env, &args.environment, name)?];
+        let place = &written.places()[place_index(&written, &args.environment, name)?];
         let mut rng = rng_for(args.sim.seed, &[STREAM_RENDER, k as u64]);
         for _ in 0..args.samples {
-            let p = sample_position(&env, settings.robot(), place, &mut rng)?;
+            // Drawn in the environment as written, as the simulator draws its scan positions.
+            let p = sample_position(&written, settings.robot(), place, &mut rng)?;
             poses.push((p, rng.random_range(0.0..std::f64::consts::TAU)));
         }
     }
@@ -83,9 +130,16 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             settings.robot().sonar_count,
         )
     });
-    render_environment(&env, &poses, cones, &args.output)?;
+    render_environment(env, &poses, cones, &args.output)?;
+    let world = match args.change_seed {
+        Some(seed) => format!(
+            ", the world of encounter {} of dataset seed {seed}",
+            args.encounter
+        ),
+        None => String::new(),
+    };
     println!(
-        "wrote {} ({} places, {} robot poses)",
+        "wrote {} ({} places, {} robot poses{world})",
         args.output.display(),
         env.places().len(),
         poses.len()

@@ -98,6 +98,39 @@ impl<'a> DayWorlds<'a> {
     }
 }
 
+/// The world grid `index` of every place is simulated in, in the dataset seeded `seed` of the
+/// environment's places `places` (indices, in dataset order) with `per` grids each: `None` when
+/// it is the environment as written (no change, or the day's draws changed nothing), otherwise
+/// the rearranged world of that grid's day, exactly the one
+/// [`build_dataset`](crate::simulate::build_dataset) simulates it in (the same scan plans, the
+/// same [`DayWorlds`]). Errors when `index` is not below `per` or a scan plan cannot be drawn.
+pub fn encounter_world(
+    env: &Environment,
+    settings: &SimulationSettings,
+    seed: u64,
+    places: &[usize],
+    per: usize,
+    index: usize,
+) -> Result<Option<Environment>> {
+    if index >= per {
+        return Err(crate::error::HarnessError::Settings {
+            path: None,
+            error: Box::new(crate::settings::SettingsError::invalid(
+                "encounter",
+                index,
+                format!(
+                    "0 to {} (below the grids per place, {per})",
+                    per.saturating_sub(1)
+                ),
+            )),
+        });
+    }
+    let plans = dataset_plans(env, settings, seed, places, per)?;
+    let mut worlds = DayWorlds::new((0, env), settings, seed, &plans, per)?;
+    let day = settings.change().day_of(index);
+    Ok(worlds.days.remove(&day).map(|(_, world)| world))
+}
+
 /// The world of day `day` of a dataset (or tour) seeded `seed`: `env` rearranged by the
 /// condition's change, keeping the robot's disc clear at `positions` (the scan positions of
 /// that day's grids); `None` when the day's draws change nothing (or there is no change).

@@ -13,7 +13,7 @@ pub(crate) mod tour;
 pub(crate) mod tour_csv;
 
 pub use dataset::{Dataset, LabelledGrid, build_dataset, build_dataset_sharing, dataset_places};
-pub use day_worlds::DayWorlds;
+pub use day_worlds::{DayWorlds, encounter_world};
 pub use scan_plan::{ScanPlan, simulate_grid};
 pub use sensed_dataset::{
     LabelledCase, SensedDataset, build_sensed_dataset, build_sensed_dataset_sharing,
