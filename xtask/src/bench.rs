@@ -60,6 +60,11 @@ pub struct Args {
     /// map's expectations, on the learning tours of every unsupervised study in experiments/.
     #[arg(long)]
     tour: bool,
+    /// Instead of the table: memory per place and time per recognition of cases only and of
+    /// the three uses of a generalised grid (extra case, prior, attention), on the office under
+    /// change.
+    #[arg(long)]
+    two_level: bool,
     /// With --tour: datasets (learning tours) timed per condition.
     #[arg(long, default_value_t = 8, requires = "tour")]
     tour_datasets: usize,
@@ -123,6 +128,9 @@ pub fn run(mut args: Args, root: &Path) -> anyhow::Result<()> {
     }
     if args.scaling {
         return crate::bench_scaling::run(&env, &one, args.smoke);
+    }
+    if args.two_level {
+        return crate::bench_two_level::run(&env, &one, args.reps.min(3), args.smoke);
     }
     if args.library {
         return crate::bench_library::run(&env, &one, args.reps.min(3), args.smoke);

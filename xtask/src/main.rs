@@ -8,6 +8,7 @@ mod bench_pairs;
 mod bench_scaling;
 mod bench_settings;
 mod bench_tour;
+mod bench_two_level;
 mod budget;
 mod export_grids;
 mod project;
