@@ -205,3 +205,32 @@ fn a_truth_image_of_another_size_is_refused_before_anything_is_written() {
     );
     assert!(!Path::new(&toml).exists() && !dir.0.join("rooms.png").exists());
 }
+
+#[test]
+fn the_hand_drawn_willow_rooms_score_both_methods() {
+    let dir = TempDir::new("truth-willow");
+    let toml = dir.file("rooms.toml");
+    let root = workspace();
+    let map = root.join("configs/maps/willow-full-0.10.yaml");
+    let truth = root.join("configs/maps/willow-full-rooms.png");
+    // (method, the line's figures: docs/DECISIONS.md §11).
+    for (method, figures) in [
+        (
+            "door-width",
+            "48 true rooms, 62 found, 40 matched at IoU ≥ 0.5: recall 0.833, precision 0.645",
+        ),
+        (
+            "auto",
+            "48 true rooms, 46 found, 24 matched at IoU ≥ 0.5: recall 0.500, precision 0.522",
+        ),
+    ] {
+        let out = ok(args!(
+            "places {} -o {} --method {} --truth {}",
+            map.display(),
+            toml,
+            method,
+            truth.display()
+        ));
+        assert!(out.contains(figures), "{method}: {out}");
+    }
+}

@@ -13,11 +13,13 @@
 //!    *saddle* between the two.
 //! 2. A saddle of clearance `s` is a door when it is a short constriction: on each side of its
 //!    critical line (the line through it towards its nearest solid pixel), within
-//!    [`SIDE_REACH`]` · s` of it, the free space reaches a clearance of at least
-//!    [`WIDENING`]` · s`.
+//!    [`SIDE_REACH`]` · s` of it (but at least [`MIN_SIDE_REACH_PX`] pixels), the free space
+//!    reaches a clearance of at least [`WIDENING`]` · s`.
 //!    The ratio is scale-free, so a door may be of any width: a 2 m door onto a 2 m corridor
 //!    widens by 25 % into the junction in front of it, while a corridor between two doors (a
-//!    long constriction) does not widen on both sides within that reach.
+//!    long constriction) does not widen on both sides within that reach. The least reach
+//!    makes a crack a door too: a gap of a pixel or two in a wall (the dotted walls of a real
+//!    map) or between a wall and furniture, whose reach would otherwise hold no pixel to widen.
 //! 3. A critical line must end on walls: a saddle whose nearest solid pixels include a free
 //!    standing object (a solid component of less than [`ISLAND_MAX_M2`], such as a table, not
 //!    touching the image's edge) is a gap beside furniture, not a door.
@@ -36,6 +38,13 @@ use std::collections::BTreeMap;
 pub const WIDENING: f64 = 1.12;
 /// How far from the saddle, in multiples of its clearance, each side may widen.
 pub const SIDE_REACH: f64 = 1.25;
+/// The least reach of each side, in pixels. [`SIDE_REACH`]` · s` is under one pixel for a
+/// saddle of clearance under 0.8 pixels, a crack, where no pixel lies on a side to show a
+/// widening, so without a least reach a crack in a wall was never a door and merged the rooms on
+/// both sides: 2 pixels gave, on generated buildings of seeds 101–105 (5 cm pixels), recall
+/// 1.000 and 0.987 (12 and 30 rooms) against 0.938 and 0.910 without, and any value from 1.5 to
+/// 5 gave the same figures there.
+pub const MIN_SIDE_REACH_PX: f64 = 2.0;
 /// Solid components smaller than this, square metres, are furniture, not walls.
 pub const ISLAND_MAX_M2: f64 = 2.0;
 
@@ -209,7 +218,7 @@ pub(crate) fn constriction_basins(
     let mut parent: Vec<u32> = (0..peak.len() as u32).collect();
     for (&(a, b), &p) in &saddles {
         let s = clearance_px(p).max(0.5);
-        let reach = SIDE_REACH * s;
+        let reach = (SIDE_REACH * s).max(MIN_SIDE_REACH_PX);
         let door = nearest_solid(w, h, solid, d2, p).is_some_and(|(qc, qr)| {
             let (dx, dy) = (((p % w) as i64 - qc) as f64, ((p / w) as i64 - qr) as f64);
             let norm = dx.hypot(dy).max(1e-9);

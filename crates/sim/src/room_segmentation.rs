@@ -1,6 +1,7 @@
 //! Automatic places: the free space of a map segmented into rooms, by one of two methods
-//! ([`SegmentationMethod`]): `auto` (the default, [`crate::constriction_segmentation`]: doors
-//! found as short constrictions of the clearance map, no width to tune) or `door-width`, the
+//! ([`SegmentationMethod`]): `auto` ([`crate::constriction_segmentation`]: doors found as short
+//! constrictions of the clearance map, no width to tune) or `door-width` (the default: `auto`
+//! is better on generated floors but not on the real Willow floor, docs/DECISIONS.md §11), the
 //! distance-transform segmentation surveyed by Bormann et al. (ICRA 2016, "Room segmentation:
 //! survey, implementation, and analysis"), with the door width as its explicit parameter:
 //!
@@ -83,7 +84,7 @@ impl From<SegmentationKeys> for SegmentationParams {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(from = "SegmentationKeys")]
 pub struct SegmentationParams {
-    /// How rooms are told apart (default `auto`).
+    /// How rooms are told apart (default `door-width`).
     pub method: SegmentationMethod,
     /// With `door-width` only: the widest gap, metres, that separates two rooms (0.3 to 5; default 1.0: office doors are
     /// 0.8–1.0 m and a corridor narrower than this would be cut at every constriction).

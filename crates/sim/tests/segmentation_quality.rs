@@ -1,7 +1,9 @@
 //! The `auto` room segmentation scored against the true rooms of generated buildings
 //! whose door widths (0.8–2 m) and corridor widths (1.5–3 m) vary, rasterised at 5 cm: rooms
 //! matched at IoU ≥ 0.5 ([`score_segmentation`]). The goal of issue 26 is recall ≥ 0.9 and
-//! precision ≥ 0.9 on every evaluation set; the test fails below the figures it asserts.
+//! precision ≥ 0.9 on every evaluation set; the test fails below the figures it asserts, which
+//! are at least the goal. The constants of `auto` were chosen on seeds 101–105; this test uses
+//! seeds 1–5. (The real Willow floor's hand-drawn rooms: crates/harness/tests/willow_room_truth.rs.)
 
 use placelearn_sim::{
     BuildingParams, BuildingWidths, SegmentationMethod, SegmentationParams,
@@ -55,16 +57,22 @@ fn evaluate(
     (r, p, m)
 }
 
+/// The goal of issue 26 on every evaluation set.
+const GOAL: f64 = 0.9;
+
 #[test]
 fn auto_segmentation_finds_the_rooms_of_varied_buildings() {
-    // (rooms, least recall, least precision): the goal is 0.9 and 0.9; where the method falls
-    // short, the threshold is the measured figure rounded down (12 rooms: recall 0.892).
+    // (rooms, least recall, least precision, least mean IoU): the measured figures rounded down
+    // (12 rooms: 0.969, 1.000, 0.987; 30 rooms: 0.994, 1.000, 0.998), each at least the goal.
     let mut short = Vec::new();
-    for (rooms, least_recall, least_precision) in [(12, 0.89, 0.9), (30, 0.9, 0.9)] {
-        let (recall, precision, _) = evaluate(SegmentationMethod::Auto, rooms, 1..6);
-        if recall < least_recall || precision < least_precision {
+    for (rooms, least_recall, least_precision, least_iou) in
+        [(12, 0.96, 1.0, 0.98), (30, 0.99, 1.0, 0.99)]
+    {
+        assert!(least_recall >= GOAL && least_precision >= GOAL);
+        let (recall, precision, iou) = evaluate(SegmentationMethod::Auto, rooms, 1..6);
+        if recall < least_recall || precision < least_precision || iou < least_iou {
             short.push(format!(
-                "{rooms} rooms: recall {recall:.3} (least {least_recall}), precision {precision:.3} (least {least_precision})"
+                "{rooms} rooms: recall {recall:.3} (least {least_recall}), precision {precision:.3} (least {least_precision}), mean IoU {iou:.3} (least {least_iou})"
             ));
         }
     }

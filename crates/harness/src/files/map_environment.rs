@@ -104,8 +104,8 @@ pub struct LabelsSpec {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SegmentationSpec {
-    /// How rooms are told apart; absent: `door-width` when `door_width_m` is given, else `auto`
-    /// ([`SegmentationMethod::implied`]).
+    /// How rooms are told apart; absent: `door-width` when `door_width_m` is given, else the
+    /// default method, `door-width` too ([`SegmentationMethod::implied`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub method: Option<SegmentationMethod>,
     /// The widest gap that separates two rooms, metres (`door-width` only).
