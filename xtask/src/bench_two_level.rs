@@ -1,6 +1,6 @@
 //! `cargo xtask bench --two-level`: memory per place and time per recognition of the paper's
-//! learner (cases only) and of the three uses of a place's generalised grid (extra case, prior,
-//! attention; docs/DECISIONS.md §14), on the office under change (each grid on a day of its
+//! learner (cases only) and of the four uses of a place's generalised grid (extra case, prior,
+//! attention, the generalised grids alone; docs/DECISIONS.md §14), on the office under change (each grid on a day of its
 //! own, moveable furniture moved up to 1 m and taken away with probability 0.25, as in
 //! experiments/changing-places.toml).
 //!
@@ -8,7 +8,7 @@
 //! place by place) is built and its generalised grids made (`PlaceLibrary::build_generalised`);
 //! the test grids are the next grids of each place, taken on days of their own. Memory is the
 //! library file's bytes (`PlaceLibrary::to_bytes`, format 2) over the places: cases only without
-//! the generalised grids, the three two-level modes all store the same cases plus one
+//! the generalised grids, the four two-level modes all store the same cases plus one
 //! generalised grid per place. Time is the best of `reps` passes over the test grids, one
 //! thread, through the command line's own entry points: `PlaceLibrary::recognize` (cases only)
 //! and `PlaceLibrary::recognize_two_level` (the rule `two_level_winner` of the studies). The
@@ -34,11 +34,12 @@ const DISPLACEMENT_M: f64 = 1.0;
 const REMOVAL: f64 = 0.25;
 
 /// The modes timed, in the order printed.
-const MODES: [TwoLevelMode; 4] = [
+const MODES: [TwoLevelMode; 5] = [
     TwoLevelMode::Off,
     TwoLevelMode::ExtraCase,
     TwoLevelMode::Prior,
     TwoLevelMode::Attention,
+    TwoLevelMode::GeneralisedOnly,
 ];
 
 /// Runs the bench: one table per library size.
@@ -85,7 +86,7 @@ pub fn run(env: &Environment, settings: &Settings, reps: usize, smoke: bool) -> 
             "  {n} cases per place: library file {cases_kib:.1} KiB per place with cases only, {two_kib:.1} KiB with the generalised grid; generalised grids built in {build_ms:.2} ms per place"
         );
         println!(
-            "    {:<11} {:>14} {:>16} {:>9}",
+            "    {:<16} {:>14} {:>16} {:>9}",
             "mode", "KiB per place", "ms per query", "accuracy"
         );
         for mode in MODES {
@@ -115,7 +116,7 @@ pub fn run(env: &Environment, settings: &Settings, reps: usize, smoke: bool) -> 
                 _ => two_kib,
             };
             println!(
-                "    {:<11} {kib:>14.1} {:>16.3} {:>8.1}%",
+                "    {:<16} {kib:>14.1} {:>16.3} {:>8.1}%",
                 mode.name(),
                 best * 1e3 / queries.len() as f64,
                 100.0 * correct as f64 / queries.len() as f64
