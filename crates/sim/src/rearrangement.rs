@@ -89,7 +89,35 @@ fn moved(polygon: &Polygon, angle_rad: f64, dx: f64, dy: f64) -> Vec<Point2> {
         .collect()
 }
 
+/// Refuses, by name, a moveable object that overlaps a wall or another object where the file
+/// puts it: staying there is then no valid placement either, so no day could place it without
+/// collision. (The robot's scan positions are drawn around the objects as written, so they are
+/// not part of this test.)
+fn written_placements_fit(
+    obstacles: &[Obstacle],
+    placed: &[Option<Outline>],
+    scene: &Scene<'_>,
+) -> Result<(), SimError> {
+    let written = Scene {
+        keep_clear: &[],
+        ..*scene
+    };
+    for (j, o) in obstacles.iter().enumerate() {
+        let Some(outline) = placed[j].as_ref().filter(|_| o.moveable) else {
+            continue;
+        };
+        if !written.fits(outline, placed, Some(j)) {
+            return Err(SimError::Environment {
+                item: format!("obstacle {:?} (moveable)", o.name),
+                problem: "overlaps a wall or another object where the file puts it, so no day can place it without collision: move it clear in the environment file, or drop `moveable = true`".into(),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// The world a candidate placement must fit in.
+#[derive(Clone, Copy)]
 struct Scene<'a> {
     walls: &'a [(Point2, Point2)],
     keep_clear: &'a [Point2],
@@ -152,6 +180,9 @@ impl Environment {
             .iter()
             .map(|o| Some(Outline::new(o.polygon.vertices().to_vec())))
             .collect();
+        if change.moves() {
+            written_placements_fit(obstacles, &placed, &scene)?;
+        }
         let mut rngs: Vec<Option<ChaCha8Rng>> = obstacles
             .iter()
             .enumerate()

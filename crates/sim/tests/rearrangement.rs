@@ -288,3 +288,44 @@ fn bad_amounts_are_refused_by_name() {
         "{e}"
     );
 }
+
+/// A moveable object that overlaps a wall where the file puts it can never be placed without
+/// collision (staying is no valid placement either): refused with its name.
+#[test]
+fn a_moveable_object_that_collides_as_written_is_refused_by_name() {
+    let spec = EnvironmentSpec {
+        name: "leaning".into(),
+        description: String::new(),
+        walls: vec![WallSpec {
+            points: vec![[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]],
+            closed: true,
+        }],
+        obstacles: vec![ShapeSpec {
+            name: "shelf-through-the-wall".into(),
+            rect: Some(RectSpec {
+                min: [3.5, 1.0],
+                max: [4.5, 2.0],
+            }),
+            moveable: true,
+            ..Default::default()
+        }],
+        places: vec![],
+    };
+    let env = spec.build().unwrap();
+    let change = ChangeParams {
+        displacement_m: 0.5,
+        ..Default::default()
+    };
+    let err = env
+        .rearranged(&change, &[], RADIUS, &streams(1))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("\"shelf-through-the-wall\""), "{err}");
+    assert!(err.contains("without collision"), "{err}");
+    // Removal alone places nothing, so it is not refused.
+    let removal = ChangeParams {
+        removal: 0.5,
+        ..Default::default()
+    };
+    assert!(env.rearranged(&removal, &[], RADIUS, &streams(1)).is_ok());
+}
