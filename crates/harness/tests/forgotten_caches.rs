@@ -1,13 +1,15 @@
 //! The runner forgets cached datasets and matrices that no condition still to run wants
-//! (`Wanted`): what it forgets is recomputed exactly, so a study's CSV is the same whether its
-//! grids and matrices were computed afresh, kept from an earlier study, or forgotten in between.
+//! (`Wanted`), and the simulation cache's noise-free ranges and first-position evidence of every
+//! environment no wanted dataset is still to be simulated in: what it forgets is recomputed
+//! exactly, so a study's CSV is the same whether its grids and matrices were computed afresh,
+//! kept from an earlier study, or forgotten in between.
 
 mod common;
 
 use placelearn_harness::progress::Silent;
 use placelearn_harness::{
     experiment::{Experiment, Scale},
-    study::{RunOptions, StudyRunner, Wanted},
+    study::{HeldCounts, RunOptions, StudyRunner, Wanted},
 };
 use std::path::Path;
 
@@ -73,5 +75,47 @@ fn forgotten_and_kept_caches_give_the_same_csv() {
     runner.expect_later(Wanted::default());
     assert_eq!(csv(&mut runner, &prefix, &dir.join("c")), prefix_fresh);
     assert_eq!(csv(&mut runner, &tiny, &dir.join("d")), tiny_fresh);
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+/// A finished study leaves behind only what the studies after it want: nothing at all when no
+/// later study is expected (no dataset, matrix, noise-free range or first-position evidence),
+/// and the ranges of its environment while a later study there is still to be simulated, until
+/// that study has run.
+#[test]
+fn a_finished_study_holds_only_what_later_studies_want() {
+    let dir = common::scratch("forgotten-between-studies");
+    let tiny = Experiment::load(
+        &common::write_experiment(&dir, "tiny", common::TINY_STUDY),
+        Scale::Full,
+    )
+    .unwrap();
+    let prefix = Experiment::load(
+        &common::write_experiment(&dir, "prefix", PREFIX_STUDY),
+        Scale::Full,
+    )
+    .unwrap();
+    let fresh = |exp: &Experiment| csv(&mut StudyRunner::new(), exp, &dir.join("fresh"));
+    let (tiny_fresh, prefix_fresh) = (fresh(&tiny), fresh(&prefix));
+
+    let mut runner = StudyRunner::new();
+    runner.expect_later(Wanted::default());
+    assert_eq!(csv(&mut runner, &prefix, &dir.join("a")), prefix_fresh);
+    assert_eq!(runner.held_counts(), HeldCounts::default());
+
+    // The tiny study, in the same office, is still to be simulated: the ranges stay (its grids
+    // are scanned from the same positions), the datasets and the evidence go (no grid of it
+    // starts from another's first position).
+    runner.expect_later(Wanted::of_experiment(&tiny));
+    assert_eq!(csv(&mut runner, &prefix, &dir.join("b")), prefix_fresh);
+    let held = runner.held_counts();
+    assert!(held.ranges > 0, "{held:?}");
+    assert_eq!(
+        (held.datasets, held.matrices, held.first_evidence),
+        (0, 0, 0)
+    );
+    runner.expect_later(Wanted::default());
+    assert_eq!(csv(&mut runner, &tiny, &dir.join("c")), tiny_fresh);
+    assert_eq!(runner.held_counts(), HeldCounts::default());
     let _ = std::fs::remove_dir_all(dir);
 }

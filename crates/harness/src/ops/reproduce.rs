@@ -76,10 +76,12 @@ pub fn reproduce(
     progress: &dyn Progress,
 ) -> Result<Vec<(Experiment, StudyOutcome)>> {
     let experiments = load_all(dir, scale)?;
-    let mut runner = StudyRunner::new();
+    // Every study's places are checked before any work, each by a runner of its own so that
+    // the environments of all studies are never held at once (each study loads its own again).
     for exp in &experiments {
-        runner.check_places(exp)?;
+        StudyRunner::new().check_places(exp)?;
     }
+    let mut runner = StudyRunner::new();
     // What the studies after each one ask for, so the runner keeps only what they share.
     let mut later = vec![Wanted::default()];
     for exp in experiments.iter().skip(1).rev() {

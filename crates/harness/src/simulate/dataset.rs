@@ -117,8 +117,13 @@ pub fn build_dataset_sharing(
         .map(|(i, plan)| {
             let (place, index) = (indices[i / per], i % per);
             let mut noise = ScanPlan::noise_for_grid(seed, place, index);
-            let (_, grid) =
-                cache.simulate(worlds.for_grid(index), simulation, &plan, &mut noise)?;
+            let (_, grid) = cache.simulate_in(
+                environment_id,
+                worlds.for_grid(index),
+                simulation,
+                &plan,
+                &mut noise,
+            )?;
             progress.advance(1);
             Ok(LabelledGrid {
                 place: i / per,

@@ -122,8 +122,13 @@ pub fn build_sensed_dataset_sharing(
         .map(|(i, plan)| {
             let (label, place, index) = (i / per, places[i / per], i % per);
             let mut noise = ScanPlan::noise_for_grid(seed, place, index);
-            let (readings, grid) =
-                cache.simulate(worlds.for_grid(index), simulation, &plan, &mut noise)?;
+            let (readings, grid) = cache.simulate_in(
+                environment_id,
+                worlds.for_grid(index),
+                simulation,
+                &plan,
+                &mut noise,
+            )?;
             progress.advance(1);
             Ok(LabelledCase {
                 place: label,

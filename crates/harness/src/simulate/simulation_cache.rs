@@ -6,6 +6,10 @@
 //! two-position grid starts with exactly the readings of the one-position grid of the same
 //! draws, so it only adds its second position).
 //!
+//! Ranges and evidence are held in groups, one per environment as written (the caller's
+//! `group`: a rearranged day's world falls in its environment's group), so that a runner can
+//! forget the groups no grid still to come is simulated in ([`SimulationCache::keep_groups`]).
+//!
 //! Every cache is keyed by content (SHA-256 of everything the value depends on), never by a
 //! judgement of which settings matter, and a cached grid is bit for bit the grid of the direct
 //! path ([`ScanPlan::readings`] and [`ScanPlan::grid`]; tested).
@@ -17,7 +21,7 @@ use placelearn_grid::{Evidence, EvidenceGrid, Pose, SonarReading};
 use placelearn_sim::{Environment, RayHit};
 use rand_chacha::ChaCha8Rng;
 use sha2::{Digest, Sha256};
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 
@@ -30,15 +34,24 @@ pub const HITS_HELD: usize = 1 << 23;
 /// Ray hits by scan position, and how many hits they hold in all.
 type HitStore = (HashMap<Key, Arc<Vec<Option<RayHit>>>>, usize);
 
+/// Cached values by group (an environment as written) and content key.
+type Groups<V> = HashMap<u64, HashMap<Key, Arc<V>>>;
+
+/// The groups a cache keeps and stores into: `None` = every group.
+type KeptGroups = Mutex<Option<HashSet<u64>>>;
+
 /// Shared noise-free ranges, ray hits and first-position evidence; safe to use from many threads.
 #[derive(Debug, Default)]
 pub struct SimulationCache {
-    ranges: Mutex<HashMap<Key, Arc<Vec<Option<f64>>>>>,
+    ranges: Mutex<Groups<Vec<Option<f64>>>>,
     hits: Mutex<HitStore>,
-    evidence: Mutex<HashMap<Key, Arc<Evidence>>>,
-    /// Whether first-position evidence is summed for nothing but its own grid (no grid still to
-    /// come can start from it: see [`SimulationCache::keep_first_evidence`]).
-    evidence_unshared: AtomicBool,
+    evidence: Mutex<Groups<Evidence>>,
+    /// The groups whose noise-free ranges are kept (some grid still to come is simulated in
+    /// them: see [`SimulationCache::keep_groups`]); others are cast for their own grid alone.
+    ranges_kept: KeptGroups,
+    /// The groups whose first-position evidence is kept (some grid still to come can start from
+    /// it); others sum each grid's evidence for that grid alone.
+    evidence_kept: KeptGroups,
     /// Whether ray hits are cast for their own ranges only (no other critical angle to come:
     /// see [`SimulationCache::hold_ray_hits`]).
     hits_unshared: AtomicBool,
@@ -96,16 +109,74 @@ fn reading_words(readings: &[SonarReading]) -> impl Iterator<Item = u64> + '_ {
     })
 }
 
+/// Whether `group` is among `kept` (`None` = every group).
+fn is_kept(kept: &KeptGroups, group: u64) -> bool {
+    kept.lock()
+        .expect("cache lock")
+        .as_ref()
+        .is_none_or(|k| k.contains(&group))
+}
+
+/// The value of `key` in `group`, if held.
+fn held<V>(groups: &Mutex<Groups<V>>, group: u64, key: &Key) -> Option<Arc<V>> {
+    groups
+        .lock()
+        .expect("cache lock")
+        .get(&group)
+        .and_then(|g| g.get(key))
+        .cloned()
+}
+
+/// Holds `value` under `key` in `group` when the group is kept.
+fn hold<V>(groups: &Mutex<Groups<V>>, kept: &KeptGroups, group: u64, key: Key, value: &Arc<V>) {
+    if is_kept(kept, group) {
+        groups
+            .lock()
+            .expect("cache lock")
+            .entry(group)
+            .or_default()
+            .insert(key, value.clone());
+    }
+}
+
 impl SimulationCache {
     /// An empty cache.
     pub fn new() -> Self {
         Self::default()
     }
 
+    /// How many scan positions' noise-free ranges and grids' first-position evidence the cache
+    /// holds.
+    pub fn held_counts(&self) -> (usize, usize) {
+        fn count<V>(groups: &Mutex<Groups<V>>) -> usize {
+            let groups = groups.lock().expect("cache lock");
+            groups.values().map(HashMap::len).sum()
+        }
+        (count(&self.ranges), count(&self.evidence))
+    }
+
+    /// Keeps the noise-free ranges of the groups in `ranges` and the first-position evidence of
+    /// those in `evidence`, forgets the rest, and from now on stores only into those groups
+    /// (grids of other groups are simulated for themselves alone: the same sums in the same
+    /// order, so the same grids).
+    pub fn keep_groups(&self, ranges: HashSet<u64>, evidence: HashSet<u64>) {
+        self.ranges
+            .lock()
+            .expect("cache lock")
+            .retain(|g, _| ranges.contains(g));
+        self.evidence
+            .lock()
+            .expect("cache lock")
+            .retain(|g, _| evidence.contains(g));
+        *self.ranges_kept.lock().expect("cache lock") = Some(ranges);
+        *self.evidence_kept.lock().expect("cache lock") = Some(evidence);
+    }
+
     /// The noise-free ranges of the scans at `poses` in the environment identified by
     /// `environment_id` (the caller's: equal ids must mean equal geometry), cast once.
     fn true_ranges(
         &self,
+        group: u64,
         (environment_id, env): (u64, &Environment),
         settings: &SimulationSettings,
         poses: &[Pose],
@@ -116,15 +187,12 @@ impl SimulationCache {
                 .into_iter()
                 .chain(hit_words(environment_id, settings, poses)),
         );
-        if let Some(r) = self.ranges.lock().expect("cache lock").get(&key) {
-            return r.clone();
+        if let Some(r) = held(&self.ranges, group, &key) {
+            return r;
         }
         let hits = self.ray_hits((environment_id, env), settings, poses);
         let ranges = Arc::new(sonar.true_ranges_from_hits(&hits));
-        self.ranges
-            .lock()
-            .expect("cache lock")
-            .insert(key, ranges.clone());
+        hold(&self.ranges, &self.ranges_kept, group, key, &ranges);
         ranges
     }
 
@@ -155,9 +223,22 @@ impl SimulationCache {
     /// The readings of `plan` (noise from `noise`; true, world-frame readings) and its grid in
     /// the robot's believed frame: the same as
     /// [`ScanPlan::readings`] followed by [`ScanPlan::grid`], with the ray casts and the first
-    /// position's evidence shared through the cache.
+    /// position's evidence shared through the cache (in the group of the environment's own id).
     pub fn simulate(
         &self,
+        env: (u64, &Environment),
+        settings: &SimulationSettings,
+        plan: &ScanPlan,
+        noise: &mut ChaCha8Rng,
+    ) -> Result<(Vec<SonarReading>, EvidenceGrid)> {
+        self.simulate_in(env.0, env, settings, plan, noise)
+    }
+
+    /// [`SimulationCache::simulate`] in the world `env` (with its cache id), holding what it
+    /// shares in `group`: the id of the environment as written that `env` is a day's world of.
+    pub fn simulate_in(
+        &self,
+        group: u64,
         env: (u64, &Environment),
         settings: &SimulationSettings,
         plan: &ScanPlan,
@@ -167,7 +248,11 @@ impl SimulationCache {
         let per_position = settings.strategy().scans_per_position;
         let mut true_ranges = Vec::with_capacity(poses.len() * settings.robot().sonar_count);
         for chunk in poses.chunks(per_position) {
-            true_ranges.extend(self.true_ranges(env, settings, chunk).iter().copied());
+            true_ranges.extend(
+                self.true_ranges(group, env, settings, chunk)
+                    .iter()
+                    .copied(),
+            );
         }
         let readings = settings.sonar().readings_from_true_ranges(
             settings.robot(),
@@ -177,9 +262,9 @@ impl SimulationCache {
         );
         let first = per_position * settings.robot().sonar_count;
         let believed = plan.believed(&readings)?;
-        let mut evidence = match self.evidence_unshared.load(Ordering::Relaxed) {
-            true => first_position_evidence(settings, plan, &believed[..first])?,
-            false => (*self.first_evidence(settings, plan, &believed[..first])?).clone(),
+        let mut evidence = match is_kept(&self.evidence_kept, group) {
+            false => first_position_evidence(settings, plan, &believed[..first])?,
+            true => (*self.first_evidence(group, settings, plan, &believed[..first])?).clone(),
         };
         evidence.add(settings.sensor_model(), &believed[first..])?;
         let grid = settings.grid_of(&evidence)?;
@@ -190,6 +275,7 @@ impl SimulationCache {
     /// once.
     fn first_evidence(
         &self,
+        group: u64,
         settings: &SimulationSettings,
         plan: &ScanPlan,
         readings: &[SonarReading],
@@ -215,14 +301,11 @@ impl SimulationCache {
             .into_iter()
             .chain(reading_words(readings)),
         );
-        if let Some(e) = self.evidence.lock().expect("cache lock").get(&key) {
-            return Ok(e.clone());
+        if let Some(e) = held(&self.evidence, group, &key) {
+            return Ok(e);
         }
         let evidence = Arc::new(first_position_evidence(settings, plan, readings)?);
-        self.evidence
-            .lock()
-            .expect("cache lock")
-            .insert(key, evidence.clone());
+        hold(&self.evidence, &self.evidence_kept, group, key, &evidence);
         Ok(evidence)
     }
 
@@ -230,7 +313,8 @@ impl SimulationCache {
     /// the cache forgets what it holds and sums each grid's evidence for that grid alone (the
     /// same sums in the same order, so the same grid), sparing the memory and the hashing.
     pub fn keep_first_evidence(&self, keep: bool) {
-        self.evidence_unshared.store(!keep, Ordering::Relaxed);
+        let mut kept = self.evidence_kept.lock().expect("cache lock");
+        *kept = (!keep).then(HashSet::new);
         if !keep {
             self.evidence.lock().expect("cache lock").clear();
         }
@@ -317,7 +401,7 @@ mod tests {
             }
         }
         // Ray casts were shared between noise levels and strategies.
-        assert!(cache.ranges.lock().unwrap().len() < 2 * 2 * 3 * 3);
+        assert!(cache.held_counts().0 < 2 * 2 * 3 * 3);
     }
 
     /// Without kept first-position evidence a grid is still bit for bit the direct path's, for
@@ -342,13 +426,48 @@ mod tests {
                 assert_eq!(grid, direct, "{positions} {place} {index}");
             }
         }
-        assert!(cache.evidence.lock().unwrap().is_empty());
+        assert!((cache.held_counts().1 == 0));
         cache.keep_first_evidence(true);
         let s = Settings::default().check_simulation().unwrap();
         let plan = ScanPlan::for_grid(&env, &s, 11, 0, 0).unwrap();
         let mut noise = ScanPlan::noise_for_grid(11, 0, 0);
         cache.simulate((1, &env), &s, &plan, &mut noise).unwrap();
-        assert_eq!(cache.evidence.lock().unwrap().len(), 1);
+        assert_eq!(cache.held_counts().1, 1);
+    }
+
+    /// Groups not kept hold nothing and give the direct path's grids; kept groups keep what
+    /// they hold while the others' entries are forgotten.
+    #[test]
+    fn only_kept_groups_hold_ranges_and_evidence() {
+        let env = office();
+        let cache = SimulationCache::new();
+        let mut raw = Settings::default();
+        raw.strategy.positions = 2;
+        raw.strategy.scans_per_position = 9;
+        let s = raw.check_simulation().unwrap();
+        let grid = |group: u64, index: usize| {
+            let plan = ScanPlan::for_grid(&env, &s, 11, 1, index).unwrap();
+            let mut noise = ScanPlan::noise_for_grid(11, 1, index);
+            let direct = plan.grid(&s, &plan.readings(&env, &s, &mut noise)).unwrap();
+            let mut noise = ScanPlan::noise_for_grid(11, 1, index);
+            let (_, cached) = cache
+                .simulate_in(group, (1, &env), &s, &plan, &mut noise)
+                .unwrap();
+            assert_eq!(cached, direct, "group {group}, grid {index}");
+        };
+        cache.keep_groups(HashSet::new(), HashSet::new());
+        grid(5, 0);
+        assert_eq!(cache.held_counts(), (0, 0));
+        cache.keep_groups(HashSet::from([5, 6]), HashSet::from([6]));
+        grid(5, 0);
+        grid(6, 1);
+        // Two positions of each grid; first-position evidence of group 6's grid only.
+        assert_eq!(cache.held_counts(), (4, 1));
+        grid(6, 1);
+        cache.keep_groups(HashSet::from([6]), HashSet::new());
+        assert_eq!(cache.held_counts(), (2, 0));
+        grid(6, 1);
+        assert_eq!(cache.held_counts(), (2, 0));
     }
 
     /// Without smoothing (absent, or σ = 0 written out) a grid is bit for bit the fused,
@@ -429,7 +548,7 @@ mod tests {
             echoes[0] >= echoes[1] && echoes[1] > echoes[2],
             "{echoes:?}"
         );
-        assert_eq!(cache.ranges.lock().unwrap().len(), 3);
+        assert_eq!(cache.held_counts().0, 3);
         assert_eq!(cache.hits.lock().unwrap().0.len(), 1);
         // Not held, the hits are cast again for a new angle, and the grid is the same.
         cache.hold_ray_hits(false);

@@ -218,6 +218,12 @@ pub(crate) fn hex(bytes: &[u8]) -> String {
     bytes.iter().map(|b| format!("{b:02x}")).collect()
 }
 
+/// The simulation cache's id of an environment, from its identity
+/// (`EnvironmentSource::identity`): also the group its ranges and evidence are held in.
+pub(crate) fn environment_id(identity: &str) -> u64 {
+    crate::seeds::derive_seed(0, &identity.bytes().map(u64::from).collect::<Vec<_>>())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,9 +1,10 @@
 //! Running studies: the runner with its typed caches and resumable partial results (`runner`),
-//! the results of a study (`results`), the cache keys, unsupervised studies, tours recognised
+//! the results of a study (`results`), the cache keys, what the runner holds (`held_counts`), unsupervised studies, tours recognised
 //! with and without the recent places as context (`tour_context`), and shards with
 //! their merge. May import: `experiment` and below.
 
 pub(crate) mod cache_keys;
+pub(crate) mod held_counts;
 pub(crate) mod results;
 pub(crate) mod runner;
 pub(crate) mod shards;
@@ -12,6 +13,7 @@ pub(crate) mod unsupervised;
 pub(crate) mod wanted;
 
 pub use cache_keys::{DatasetKey, MatrixKey, MetricKey, condition_fingerprint};
+pub use held_counts::HeldCounts;
 pub use results::{StudyOutcome, StudyResults};
 pub use runner::{
     RunOptions, StudyRunner, condition_fingerprints, partial_dir, study_csv, with_pooled_rows,

@@ -23,12 +23,13 @@ use crate::simulate::dataset::{Dataset, build_dataset_sharing};
 use crate::simulate::sensed_dataset::{SensedDataset, build_sensed_dataset_sharing};
 use crate::simulate::simulation_cache::SimulationCache;
 use crate::simulate::tour::{Tour, simulate_tour};
-use crate::study::cache_keys::{DatasetKey, MatrixKey, condition_fingerprint};
+use crate::study::cache_keys::{DatasetKey, MatrixKey, condition_fingerprint, environment_id};
+use crate::study::held_counts::HeldCounts;
 use crate::study::results::{StudyOutcome, StudyResults};
 use crate::study::tour_context::tour_context_rows;
 use crate::study::unsupervised::{LEARNING_TOUR, TEST_TOUR, unsupervised_rows};
 use crate::study::wanted::{
-    Wanted, condition_identity, condition_registrar, dataset_key, matrix_key,
+    EnvironmentKey, Wanted, condition_identity, condition_registrar, dataset_key, matrix_key,
 };
 use placelearn_learner::{Metric, RecognizerSpec, RotationWindow};
 use placelearn_sim::{BuildingVariation, Environment};
@@ -52,7 +53,7 @@ pub struct RunOptions {
 pub struct StudyRunner {
     /// Environments by identity (`EnvironmentSource::identity`) and place shape
     /// (`ProtocolSettings::place_shape_bits`).
-    environments: HashMap<(String, [u64; 2]), Arc<Environment>>,
+    environments: HashMap<EnvironmentKey, Arc<Environment>>,
     datasets: HashMap<DatasetKey, Arc<Dataset>>,
     /// The same datasets with each case's readings, for the baselines' methods.
     sensed: HashMap<DatasetKey, Arc<SensedDataset>>,
@@ -104,12 +105,6 @@ pub(crate) fn read_saved_rows(file: &Path) -> Result<Vec<CurveRow>> {
         .unwrap_or_default())
 }
 
-/// The simulation cache's key of an environment, from its identity
-/// (`EnvironmentSource::identity`).
-fn environment_id(identity: &str) -> u64 {
-    crate::seeds::derive_seed(0, &identity.bytes().map(u64::from).collect::<Vec<_>>())
-}
-
 /// The CSV a study writes: `<out_dir>/<study>.csv`.
 pub fn study_csv(out_dir: &Path, study: &str) -> PathBuf {
     out_dir.join(format!("{study}.csv"))
@@ -157,14 +152,34 @@ impl StudyRunner {
         self.later = later;
     }
 
-    /// Forgets every cached dataset, sensed dataset and matrix that nothing `wanted` can use,
-    /// and first-position evidence when no wanted grid can start from it.
+    /// Forgets every environment, cached dataset, sensed dataset and matrix that nothing `wanted`
+    /// can use,
+    /// and the simulation cache's ranges and first-position evidence of every environment no
+    /// wanted dataset still has to be simulated in ([`Wanted::groups_to_simulate`]).
     fn forget_unwanted(&mut self, wanted: &Wanted) {
+        self.environments.retain(|k, _| wanted.keeps_environment(k));
         self.datasets.retain(|k, _| wanted.keeps_dataset(k));
         self.sensed.retain(|k, _| wanted.keeps_dataset(k));
         self.matrices.retain(|k, _| wanted.keeps_matrix(k));
         self.generalised.retain(|k, _| wanted.keeps_matrix(k));
-        self.simulation.keep_first_evidence(wanted.first_evidence());
+        let (ranges, evidence) = wanted.groups_to_simulate(
+            |k| self.datasets.contains_key(k) || self.datasets.keys().any(|c| k.is_prefix_of(c)),
+            |k| self.sensed.contains_key(k),
+        );
+        self.simulation.keep_groups(ranges, evidence);
+    }
+
+    /// How many environments, datasets and score matrices the runner holds, and how many scan positions'
+    /// noise-free ranges and grids' first-position evidence its simulation cache holds.
+    pub fn held_counts(&self) -> HeldCounts {
+        let (ranges, first_evidence) = self.simulation.held_counts();
+        HeldCounts {
+            environments: self.environments.len(),
+            datasets: self.datasets.len() + self.sensed.len(),
+            matrices: self.matrices.len(),
+            ranges,
+            first_evidence,
+        }
     }
 
     /// Dataset `d`'s environment of a study, loaded (or generated) once.
@@ -282,9 +297,9 @@ impl StudyRunner {
         if let Some(d) = self.datasets.get(&key) {
             return Ok((key, d.clone()));
         }
+        // A prefix is sliced afresh when asked for (not held beside the dataset it is cut from).
         if let Some(bigger) = self.datasets.iter().find(|(k, _)| key.is_prefix_of(k)) {
             let d = Arc::new(bigger.1.prefix(key.places.len()));
-            self.datasets.insert(key.clone(), d.clone());
             return Ok((key, d));
         }
         let env = self.condition_environment(exp, c, d)?;
@@ -362,7 +377,6 @@ impl StudyRunner {
             .find(|(k, _)| k.same_registration(&key) && key.dataset.is_prefix_of(&k.dataset));
         if let Some((_, m)) = bigger {
             let m = Arc::new(m.prefix(dataset.grids.len()));
-            self.matrices.insert(key, m.clone());
             return Ok((dataset, m));
         }
         let m = Arc::new(ScoreMatrix::compute_rotated(
@@ -631,6 +645,8 @@ impl StudyRunner {
             };
             conditions.push((c.clone(), rows));
         }
+        // What only this study's conditions wanted goes now, before its figures are drawn.
+        self.forget_unwanted(&wanted_from[exp.conditions.len()]);
         if resumed > 0 {
             progress.note(&format!(
                 "{}: resumed {resumed} finished condition(s) of an interrupted run",

@@ -1,14 +1,18 @@
-//! What the conditions still to run will ask the study runner for: the keys of their datasets and
-//! score matrices, and whether any of them can start a grid from another grid's first-position
-//! evidence. The runner forgets every cached dataset and matrix that no wanted key can use, so a
-//! full reproduction holds one study's working set at a time instead of every study's (the
-//! results do not depend on what is cached: every cache is keyed by content and exact).
+//! What the conditions still to run will ask the study runner for: their environments, the keys
+//! of their datasets, sensed datasets and score matrices, and which of those datasets can start a grid from another
+//! grid's first-position evidence. The runner forgets every environment, cached dataset and
+//! matrix that no wanted key can use, and the simulation cache's ranges and evidence of every environment no
+//! wanted dataset still has to be simulated in, so a full reproduction holds one study's working
+//! set at a time instead of every study's (the results do not depend on what is cached: every
+//! cache is keyed by content and exact).
 
 use crate::experiment::file::{Condition, Experiment, FigureKind, StudyKind};
 use crate::seeds::dataset_seed;
-use crate::study::cache_keys::{DatasetKey, MatrixKey, rotation_bits};
+use crate::settings::raw::ProtocolSettings;
+use crate::study::cache_keys::{DatasetKey, MatrixKey, environment_id, rotation_bits};
 use placelearn_learner::{Metric, RecognizerSpec, RotationWindow};
 use std::collections::HashSet;
+use std::sync::Arc;
 
 /// Dataset `d` of a condition: its seed, its environment's identity and its cache key.
 pub(crate) fn dataset_key(exp: &Experiment, c: &Condition, d: usize) -> (u64, String, DatasetKey) {
@@ -69,21 +73,43 @@ fn reuses_first_evidence(c: &Condition) -> bool {
         || s.clamp_log_odds() != placelearn_grid::DEFAULT_CLAMP_LOG_ODDS
 }
 
-/// The datasets and matrices some conditions still to run will ask for.
+/// An environment as the runner holds it: its identity and its place shape
+/// (`ProtocolSettings::place_shape_bits`).
+pub(crate) type EnvironmentKey = (String, [u64; 2]);
+
+/// The environment dataset `d` of a condition is drawn in, and the one as written it is shaped
+/// from.
+fn environment_keys(exp: &Experiment, c: &Condition, d: usize) -> [Arc<EnvironmentKey>; 2] {
+    let identity = condition_identity(exp, c, d);
+    let written = ProtocolSettings::default().place_shape_bits();
+    let shape = c.settings.protocol().place_shape_bits();
+    [
+        Arc::new((identity.clone(), shape)),
+        Arc::new((identity, written)),
+    ]
+}
+
+/// The environments, datasets and matrices some conditions still to run will ask for. The keys
+/// are shared (`Arc`), so that the union of what every later condition and study wants, built
+/// once per condition of a reproduction, costs a pointer per key rather than a copy.
 #[derive(Debug, Clone, Default)]
 pub struct Wanted {
-    datasets: HashSet<DatasetKey>,
-    matrices: HashSet<MatrixKey>,
-    first_evidence: bool,
+    environments: HashSet<Arc<EnvironmentKey>>,
+    datasets: HashSet<Arc<DatasetKey>>,
+    /// The datasets whose cases (grids with readings) are asked for too (baselines' methods).
+    sensed: HashSet<Arc<DatasetKey>>,
+    matrices: HashSet<Arc<MatrixKey>>,
+    /// The datasets whose grids can start from another grid's first-position evidence.
+    evidence_users: HashSet<Arc<DatasetKey>>,
 }
 
 impl Wanted {
     /// What condition `c` of `exp` asks for, over all its datasets.
     pub(crate) fn of_condition(exp: &Experiment, c: &Condition) -> Self {
-        let mut wanted = Self {
-            first_evidence: reuses_first_evidence(c),
-            ..Self::default()
-        };
+        let mut wanted = Self::default();
+        for d in 0..c.settings.protocol().datasets {
+            wanted.environments.extend(environment_keys(exp, c, d));
+        }
         // Unsupervised studies and tours make their own grids: no dataset or matrix.
         if matches!(
             exp.file.kind,
@@ -92,15 +118,22 @@ impl Wanted {
             return wanted;
         }
         for d in 0..c.settings.protocol().datasets {
-            let key = dataset_key(exp, c, d).2;
+            let key = Arc::new(dataset_key(exp, c, d).2);
             // The two-level learner's generalised scores are keyed by the settings' matrix key.
             wanted
                 .matrices
-                .insert(MatrixKey::new(key.clone(), &c.settings));
+                .insert(Arc::new(MatrixKey::new((*key).clone(), &c.settings)));
             if let Some(registrar) = condition_registrar(exp, c) {
                 wanted
                     .matrices
-                    .insert(matrix_key(key.clone(), c, registrar));
+                    .insert(Arc::new(matrix_key((*key).clone(), c, registrar)));
+            }
+            if reuses_first_evidence(c) {
+                wanted.evidence_users.insert(key.clone());
+            }
+            // Baselines' methods other than the evidence-grid library read the cases.
+            if exp.file.kind == StudyKind::Baselines && condition_registrar(exp, c).is_none() {
+                wanted.sensed.insert(key.clone());
             }
             wanted.datasets.insert(key);
         }
@@ -108,9 +141,20 @@ impl Wanted {
     }
 
     /// What the figures of `exp` drawn after its conditions ask for (the confusion figures'
-    /// conditions' matrices).
+    /// conditions' matrices, of the figure's one dataset when it names one; the learned maps'
+    /// environments of dataset 0).
     pub(crate) fn of_figures(exp: &Experiment) -> Self {
         let mut wanted = Self::default();
+        for spec in exp
+            .file
+            .figures
+            .iter()
+            .filter(|f| f.kind == FigureKind::LearnedMap)
+        {
+            if let Some(c) = exp.conditions.iter().find(|c| c.matches(&spec.filter)) {
+                wanted.environments.extend(environment_keys(exp, c, 0));
+            }
+        }
         for spec in exp
             .file
             .figures
@@ -118,7 +162,16 @@ impl Wanted {
             .filter(|f| f.kind == FigureKind::Confusion)
         {
             if let Some(c) = exp.conditions.iter().find(|c| c.matches(&spec.filter)) {
-                wanted.extend(&Self::of_condition(exp, c));
+                let mut one = Self::of_condition(exp, c);
+                if let Some(d) = spec.dataset {
+                    let key = dataset_key(exp, c, d).2;
+                    one.environments = environment_keys(exp, c, d).into();
+                    one.datasets.retain(|k| **k == key);
+                    one.sensed.retain(|k| **k == key);
+                    one.evidence_users.retain(|k| **k == key);
+                    one.matrices.retain(|k| k.dataset == key);
+                }
+                wanted.extend(&one);
             }
         }
         wanted
@@ -135,9 +188,17 @@ impl Wanted {
 
     /// Adds what `other` wants.
     pub fn extend(&mut self, other: &Wanted) {
+        self.environments.extend(other.environments.iter().cloned());
         self.datasets.extend(other.datasets.iter().cloned());
+        self.sensed.extend(other.sensed.iter().cloned());
         self.matrices.extend(other.matrices.iter().cloned());
-        self.first_evidence |= other.first_evidence;
+        self.evidence_users
+            .extend(other.evidence_users.iter().cloned());
+    }
+
+    /// Whether a held environment of key `key` is asked for.
+    pub(crate) fn keeps_environment(&self, key: &EnvironmentKey) -> bool {
+        self.environments.contains(key)
     }
 
     /// Whether a cached dataset of key `key` can serve a wanted one (itself, or a wanted
@@ -156,8 +217,31 @@ impl Wanted {
                 .any(|w| w.same_registration(key) && w.dataset.is_prefix_of(&key.dataset))
     }
 
-    /// Whether some wanted grid can start from cached first-position evidence.
-    pub(crate) fn first_evidence(&self) -> bool {
-        self.first_evidence
+    /// The simulation cache's groups (environment ids) worth keeping: those whose noise-free
+    /// ranges a wanted dataset still to be simulated can read (one neither `cached` nor served
+    /// by a cached bigger one, or whose cases are asked for and not `sensed_cached`), and those
+    /// whose first-position evidence such a dataset's grids can start from.
+    pub(crate) fn groups_to_simulate(
+        &self,
+        cached: impl Fn(&DatasetKey) -> bool,
+        sensed_cached: impl Fn(&DatasetKey) -> bool,
+    ) -> (HashSet<u64>, HashSet<u64>) {
+        let pending = |k: &DatasetKey| !cached(k) || (self.sensed.contains(k) && !sensed_cached(k));
+        let (mut ranges, mut evidence) = (HashSet::new(), HashSet::new());
+        for k in &self.datasets {
+            let group = environment_id(&k.environment);
+            let user = self.evidence_users.contains(k);
+            // A group already kept for what this dataset could add needs no look at the cache.
+            if ranges.contains(&group) && (!user || evidence.contains(&group)) {
+                continue;
+            }
+            if pending(k) {
+                ranges.insert(group);
+                if user {
+                    evidence.insert(group);
+                }
+            }
+        }
+        (ranges, evidence)
     }
 }
