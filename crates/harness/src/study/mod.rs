@@ -1,9 +1,11 @@
 //! Running studies: the runner with its typed caches and resumable partial results (`runner`),
-//! the results of a study (`results`), the cache keys, what the runner holds (`held_counts`), unsupervised studies, tours recognised
+//! the results of a study (`results`), the cache keys, what the runner holds (`held_counts`),
+//! freed memory handed back to the system (`freed_memory`), unsupervised studies, tours recognised
 //! with and without the recent places as context (`tour_context`), and shards with
 //! their merge. May import: `experiment` and below.
 
 pub(crate) mod cache_keys;
+pub(crate) mod freed_memory;
 pub(crate) mod held_counts;
 pub(crate) mod results;
 pub(crate) mod runner;

@@ -155,7 +155,8 @@ impl StudyRunner {
     /// Forgets every environment, cached dataset, sensed dataset and matrix that nothing `wanted`
     /// can use,
     /// and the simulation cache's ranges and first-position evidence of every environment no
-    /// wanted dataset still has to be simulated in ([`Wanted::groups_to_simulate`]).
+    /// wanted dataset still has to be simulated in ([`Wanted::groups_to_simulate`]); the freed
+    /// memory goes back to the operating system.
     fn forget_unwanted(&mut self, wanted: &Wanted) {
         self.environments.retain(|k, _| wanted.keeps_environment(k));
         self.datasets.retain(|k, _| wanted.keeps_dataset(k));
@@ -167,6 +168,7 @@ impl StudyRunner {
             |k| self.sensed.contains_key(k),
         );
         self.simulation.keep_groups(ranges, evidence);
+        super::freed_memory::return_freed_memory();
     }
 
     /// How many environments, datasets and score matrices the runner holds, and how many scan positions'
