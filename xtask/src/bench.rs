@@ -61,8 +61,8 @@ pub struct Args {
     #[arg(long)]
     tour: bool,
     /// Instead of the table: memory per place and time per recognition of cases only and of
-    /// the three uses of a generalised grid (extra case, prior, attention), on the office under
-    /// change.
+    /// the four uses of a generalised grid (extra case, prior, attention, the generalised grids
+    /// alone), on the office under change.
     #[arg(long)]
     two_level: bool,
     /// With --tour: datasets (learning tours) timed per condition.
