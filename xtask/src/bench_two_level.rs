@@ -33,15 +33,6 @@ const SMOKE_TESTS_PER_PLACE: usize = 1;
 const DISPLACEMENT_M: f64 = 1.0;
 const REMOVAL: f64 = 0.25;
 
-/// The modes timed, in the order printed.
-const MODES: [TwoLevelMode; 5] = [
-    TwoLevelMode::Off,
-    TwoLevelMode::ExtraCase,
-    TwoLevelMode::Prior,
-    TwoLevelMode::Attention,
-    TwoLevelMode::GeneralisedOnly,
-];
-
 /// Runs the bench: one table per library size.
 pub fn run(env: &Environment, settings: &Settings, reps: usize, smoke: bool) -> anyhow::Result<()> {
     let (sizes, tests): (&[usize], usize) = match smoke {
@@ -89,7 +80,7 @@ pub fn run(env: &Environment, settings: &Settings, reps: usize, smoke: bool) -> 
             "    {:<16} {:>14} {:>16} {:>9}",
             "mode", "KiB per place", "ms per query", "accuracy"
         );
-        for mode in MODES {
+        for mode in TwoLevelMode::ALL {
             let recognise = |grid| -> anyhow::Result<String> {
                 Ok(match mode {
                     TwoLevelMode::Off => cases_only.recognize(grid)?.place,

@@ -18,14 +18,6 @@ use placelearn_harness::study::StudyRunner;
 use placelearn_learner::{Metric, RegistrationWindow, TwoLevelMode};
 use std::sync::Arc;
 
-const MODES: [TwoLevelMode; 5] = [
-    TwoLevelMode::Off,
-    TwoLevelMode::ExtraCase,
-    TwoLevelMode::Prior,
-    TwoLevelMode::Attention,
-    TwoLevelMode::GeneralisedOnly,
-];
-
 /// The tiny study's second condition (sonar error 0.3): 3 places × 4 grids, its dataset and
 /// score matrix.
 fn tiny() -> (Experiment, Dataset, ScoreMatrix) {
@@ -137,7 +129,7 @@ fn the_modes_differ_from_off_and_repeat() {
         let off = learner(&exp, &dataset, &matrix, TwoLevelMode::Off, 1)
             .answers(&test, &train)
             .unwrap();
-        for (m, mode) in MODES.into_iter().enumerate() {
+        for (m, mode) in TwoLevelMode::ALL.into_iter().enumerate() {
             let two = learner(&exp, &dataset, &matrix, mode, 1);
             let answers = two.answers(&test, &train).unwrap();
             assert_eq!(answers, two.answers(&test, &train).unwrap());

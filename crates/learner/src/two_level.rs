@@ -43,6 +43,15 @@ pub enum TwoLevelMode {
 }
 
 impl TwoLevelMode {
+    /// Every mode, the paper's learner first (the order studies and benches list them in).
+    pub const ALL: [TwoLevelMode; 5] = [
+        TwoLevelMode::Off,
+        TwoLevelMode::ExtraCase,
+        TwoLevelMode::Prior,
+        TwoLevelMode::Attention,
+        TwoLevelMode::GeneralisedOnly,
+    ];
+
     /// True for the paper's learner (serde's test for leaving the key out).
     pub fn is_off(&self) -> bool {
         *self == TwoLevelMode::Off

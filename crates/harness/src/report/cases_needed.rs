@@ -14,7 +14,7 @@ use crate::report::coverage_model::{
     Terms, capped_conditions, coverage_conditions, fit_on, prediction_rows,
 };
 use crate::report::evidence::cases_per_place_judgement;
-use crate::report::summary::contrast_values;
+use crate::report::summary::{contrast_values, pairable};
 use crate::study::results::{StudyOutcome, StudyResults};
 use std::fmt::Write;
 
@@ -44,7 +44,7 @@ fn compact_contrast(
 ) -> Option<String> {
     let a = contrast_values(exp, results, &spec.a, measure);
     let b = contrast_values(exp, results, &spec.b, measure);
-    (a.len() == b.len() && a.len() >= 2).then(|| {
+    pairable(&a, &b).then(|| {
         let d = PairedDifference::of(&a, &b);
         format!(
             "{} → {} | {} ({} of {} higher)",

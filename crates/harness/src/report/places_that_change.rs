@@ -11,7 +11,7 @@ use crate::experiment::words::{describe_in, values_in_words};
 use crate::protocol::measure::Measure;
 use crate::protocol::rows::CurveRow;
 use crate::protocol::statistics::{Estimate, PairedDifference};
-use crate::report::summary::{final_measure_words, per_dataset};
+use crate::report::summary::{final_measure_words, pairable, per_dataset};
 use crate::study::results::{StudyOutcome, StudyResults};
 use std::fmt::Write;
 
@@ -77,7 +77,7 @@ fn levels(exp: &Experiment, results: &StudyResults, (key, base): (&str, &str)) -
                 .filter(|(c, _)| c.value(key) != Some(base) && others(c, key) == others(&b.0, key))
                 .filter_map(|a| {
                     let a_values = values(a);
-                    (a_values.len() == b_values.len() && a_values.len() >= 2).then(|| {
+                    pairable(&a_values, &b_values).then(|| {
                         let v = a.0.value(key).unwrap_or_default();
                         (
                             describe_in(&a.0, key, v),

@@ -37,7 +37,7 @@ pub(crate) fn per_dataset(rows: &[CurveRow], measure: Measure, n_train: usize) -
 }
 
 /// Whether the two conditions' per-dataset values can be paired (same datasets).
-fn pairable(a: &[f64], b: &[f64]) -> bool {
+pub(crate) fn pairable(a: &[f64], b: &[f64]) -> bool {
     a.len() == b.len() && a.len() >= 2
 }
 

@@ -145,33 +145,25 @@ impl Wanted {
     /// environments of dataset 0).
     pub(crate) fn of_figures(exp: &Experiment) -> Self {
         let mut wanted = Self::default();
-        for spec in exp
-            .file
-            .figures
-            .iter()
-            .filter(|f| f.kind == FigureKind::LearnedMap)
-        {
-            if let Some(c) = exp.conditions.iter().find(|c| c.matches(&spec.filter)) {
-                wanted.environments.extend(environment_keys(exp, c, 0));
-            }
-        }
-        for spec in exp
-            .file
-            .figures
-            .iter()
-            .filter(|f| f.kind == FigureKind::Confusion)
-        {
-            if let Some(c) = exp.conditions.iter().find(|c| c.matches(&spec.filter)) {
-                let mut one = Self::of_condition(exp, c);
-                if let Some(d) = spec.dataset {
-                    let key = dataset_key(exp, c, d).2;
-                    one.environments = environment_keys(exp, c, d).into();
-                    one.datasets.retain(|k| **k == key);
-                    one.sensed.retain(|k| **k == key);
-                    one.evidence_users.retain(|k| **k == key);
-                    one.matrices.retain(|k| k.dataset == key);
+        for spec in &exp.file.figures {
+            let Some(c) = exp.conditions.iter().find(|c| c.matches(&spec.filter)) else {
+                continue;
+            };
+            match spec.kind {
+                FigureKind::LearnedMap => wanted.environments.extend(environment_keys(exp, c, 0)),
+                FigureKind::Confusion => {
+                    let mut one = Self::of_condition(exp, c);
+                    if let Some(d) = spec.dataset {
+                        let key = dataset_key(exp, c, d).2;
+                        one.environments = environment_keys(exp, c, d).into();
+                        one.datasets.retain(|k| **k == key);
+                        one.sensed.retain(|k| **k == key);
+                        one.evidence_users.retain(|k| **k == key);
+                        one.matrices.retain(|k| k.dataset == key);
+                    }
+                    wanted.extend(&one);
                 }
-                wanted.extend(&one);
+                _ => {}
             }
         }
         wanted
