@@ -53,9 +53,9 @@ fn csv_is_identical_for_one_and_two_threads_and_reruns() {
     let _ = std::fs::remove_dir_all(dir);
 }
 
-/// Runs `exp` in a fresh workbench and stops it after one freshly computed condition, as an
-/// interruption would.
-fn interrupt_after_first_condition(
+/// Runs `exp` in a fresh workbench and stops it after one freshly computed unit (the first
+/// dataset of the first condition), as an interruption would.
+fn interrupt_after_first_unit(
     exp: &Experiment,
     out: &Path,
 ) -> Option<placelearn_harness::study::StudyOutcome> {
@@ -76,8 +76,8 @@ fn interrupted_sweep_resumes_to_the_same_csv() {
     let reference = run_csv(&exp, &dir.join("whole"), 2);
 
     let out = dir.join("interrupted");
-    let stopped = interrupt_after_first_condition(&exp, &out);
-    assert!(stopped.is_none(), "the run should stop after one condition");
+    let stopped = interrupt_after_first_unit(&exp, &out);
+    assert!(stopped.is_none(), "the run should stop after one unit");
     let partial = partial_dir(&out, "tiny");
     let finished: Vec<_> = std::fs::read_dir(&partial)
         .unwrap()
@@ -91,7 +91,7 @@ fn interrupted_sweep_resumes_to_the_same_csv() {
     let first_part = std::fs::read_to_string(&finished[0]).unwrap();
     assert!(reference.contains(first_part.lines().nth(1).unwrap()));
 
-    // A fresh process (new workbench) resumes: one condition read back, one computed.
+    // A fresh process (new workbench) resumes: one unit read back, the other three computed.
     let mut runner = StudyRunner::new();
     let o = runner
         .run_study(&exp, &out, RunOptions::default(), &Silent)
@@ -108,7 +108,7 @@ fn interrupted_sweep_resumes_to_the_same_csv() {
     );
 
     // --force ignores leftovers of an interrupted run.
-    interrupt_after_first_condition(&exp, &out);
+    interrupt_after_first_unit(&exp, &out);
     let mut runner = StudyRunner::new();
     let o = runner
         .run_study(

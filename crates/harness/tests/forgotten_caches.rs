@@ -119,3 +119,45 @@ fn a_finished_study_holds_only_what_later_studies_want() {
     assert_eq!(runner.held_counts(), HeldCounts::default());
     let _ = std::fs::remove_dir_all(dir);
 }
+
+/// A study runs dataset by dataset, and what one dataset's conditions shared (its grids and the
+/// matrix the smaller set of places is sliced from) is forgotten before the next dataset: stopped
+/// just before its second dataset, the runner holds no dataset and no matrix. (Condition by
+/// condition, the same two units done would be the first condition's two datasets, both still
+/// held for the second condition's slices.)
+#[test]
+fn a_datasets_working_set_goes_before_the_next_dataset() {
+    let dir = common::scratch("forgotten-between-datasets");
+    let positions = "[[sweep]]\nkey = \"strategy.positions\"\nvalues = [1, 2]\n";
+    assert!(PREFIX_STUDY.contains(positions));
+    let places_only = PREFIX_STUDY.replace(positions, "");
+    let exp = Experiment::load(
+        &common::write_experiment(&dir, "places", &places_only),
+        Scale::Full,
+    )
+    .unwrap();
+    let conditions = exp.conditions.len();
+    assert_eq!(conditions, 2, "places 3, 2");
+    let mut runner = StudyRunner::new();
+    runner.expect_later(Wanted::default());
+    let options = RunOptions {
+        force: true,
+        stop_after: Some(conditions),
+    };
+    let out = dir.join("stopped");
+    let stopped = runner.run_study(&exp, &out, options, &Silent).unwrap();
+    assert!(stopped.is_none(), "stopped before the second dataset");
+    let held = runner.held_counts();
+    assert_eq!((held.datasets, held.matrices), (0, 0), "{held:?}");
+    // The second dataset is still to be simulated in the same office: its ranges stay.
+    assert!(held.ranges > 0, "{held:?}");
+    // The run resumes from the first dataset's saved units to the whole study's CSV.
+    let resumed = StudyRunner::new()
+        .run_study(&exp, &out, RunOptions::default(), &Silent)
+        .unwrap()
+        .unwrap();
+    assert_eq!(resumed.resumed, conditions);
+    let fresh = csv(&mut StudyRunner::new(), &exp, &dir.join("fresh"));
+    assert_eq!(resumed.results.to_csv(), fresh);
+    let _ = std::fs::remove_dir_all(dir);
+}

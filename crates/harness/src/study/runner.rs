@@ -26,6 +26,7 @@ use crate::simulate::tour::{Tour, simulate_tour};
 use crate::study::cache_keys::{DatasetKey, MatrixKey, condition_fingerprint, environment_id};
 use crate::study::held_counts::HeldCounts;
 use crate::study::results::{StudyOutcome, StudyResults};
+use crate::study::shards::{Unit, study_units, units_table};
 use crate::study::tour_context::tour_context_rows;
 use crate::study::unsupervised::{LEARNING_TOUR, TEST_TOUR, unsupervised_rows};
 use crate::study::wanted::{
@@ -43,7 +44,8 @@ use std::time::Instant;
 pub struct RunOptions {
     /// Recompute every condition even if an interrupted run left it finished.
     pub force: bool,
-    /// Stop after this many freshly computed conditions (to test interruption); `None` = all.
+    /// Stop after this many freshly computed units (one dataset of one condition each; to test
+    /// interruption); `None` = all.
     pub stop_after: Option<usize>,
 }
 
@@ -573,10 +575,13 @@ impl StudyRunner {
         Ok(rows)
     }
 
-    /// Runs every condition of a study. Finished conditions are written to
-    /// `<out_dir>/.partial/<study>/` as they finish; a rerun reuses them (unless `force`), and
-    /// the folder is removed when the study completes. Returns `Ok(None)` when stopped early by
-    /// `options.stop_after`.
+    /// Runs every condition of a study, dataset by dataset: all conditions of dataset 0, then
+    /// of dataset 1, … ([`study_units`]), so that what one dataset's conditions share (its
+    /// grids, the matrix a smaller set of places is sliced from) is held for one dataset at a
+    /// time and forgotten before the next. Each finished unit (one dataset of one condition) is
+    /// written to `<out_dir>/.partial/<study>/` at once; a rerun reuses them (unless `force`),
+    /// and the folder is removed when the study completes. Returns `Ok(None)` when stopped
+    /// early by `options.stop_after`.
     pub fn run_study(
         &mut self,
         exp: &Experiment,
@@ -599,67 +604,98 @@ impl StudyRunner {
             })
             .collect();
         self.simulation.hold_ray_hits(angles.len() > 1);
-        let keys = exp.sweep_keys();
         let partial = partial_dir(out_dir, exp.name());
         if options.force && partial.exists() {
             std::fs::remove_dir_all(&partial).map_err(|e| HarnessError::io(&partial, e))?;
         }
         let fingerprints = condition_fingerprints(exp)?;
-        // What each condition asks for; before a condition runs, the runner forgets what neither
-        // it, the conditions after it, the study's figures nor the later studies can use.
-        let mut wanted_from: Vec<Wanted> = vec![self.later.clone()];
-        wanted_from[0].extend(&Wanted::of_figures(exp));
-        for c in exp.conditions.iter().rev() {
-            let mut w = Wanted::of_condition(exp, c);
-            w.extend(wanted_from.last().expect("one entry"));
-            wanted_from.push(w);
-        }
-        wanted_from.reverse();
-        let mut conditions = Vec::with_capacity(exp.conditions.len());
+        let units = study_units(exp);
+        let file_of = |u: &Unit| {
+            partial.join(format!(
+                "{:03}-{}-{}.csv",
+                u.condition, u.dataset, fingerprints[u.condition]
+            ))
+        };
+        let done: Vec<bool> = units.iter().map(|u| file_of(u).exists()).collect();
+        // What each unit still to compute asks for; before a unit runs, the runner forgets what
+        // neither it, the units after it, the study's figures nor the later studies can use.
+        let wants: Vec<Option<Wanted>> = units
+            .iter()
+            .zip(&done)
+            .map(|(u, &done)| {
+                (!done).then(|| Wanted::of_unit(exp, &exp.conditions[u.condition], u.dataset))
+            })
+            .collect();
+        let mut after_study = self.later.clone();
+        after_study.extend(&Wanted::of_figures(exp));
+        let wanted_from = |i: usize| {
+            let mut w = after_study.clone();
+            for want in wants[i..].iter().flatten() {
+                w.extend(want);
+            }
+            w
+        };
+        let mut rows: Vec<Vec<CurveRow>> = vec![Vec::new(); exp.conditions.len()];
         let (mut resumed, mut computed) = (0, 0);
-        for ((i, c), fingerprint) in exp.conditions.iter().enumerate().zip(&fingerprints) {
-            let file = partial.join(format!("{i:03}-{fingerprint}.csv"));
-            let rows = if file.exists() {
+        let datasets = units.last().map_or(0, |u| u.dataset + 1);
+        for (i, u) in units.iter().enumerate() {
+            let file = file_of(u);
+            if i == 0 || units[i - 1].dataset != u.dataset {
+                if i > 0 {
+                    progress.end();
+                }
+                let wave = units.iter().filter(|v| v.dataset == u.dataset).count();
+                progress.begin(
+                    &format!(
+                        "{}: dataset {}/{datasets} ({wave} conditions)",
+                        exp.name(),
+                        u.dataset + 1
+                    ),
+                    wave as u64,
+                );
+            }
+            let unit_rows = if done[i] {
                 resumed += 1;
                 read_saved_rows(&file)?
             } else {
+                self.forget_unwanted(&wanted_from(i));
                 if options.stop_after == Some(computed) {
+                    progress.end();
                     return Ok(None);
                 }
-                progress.note(&format!(
-                    "{}: condition {}/{} [{}]",
-                    exp.name(),
-                    i + 1,
-                    exp.conditions.len(),
-                    c.label()
-                ));
-                self.forget_unwanted(&wanted_from[i]);
-                let rows = self.run_condition(exp, c, progress)?;
-                let one = StudyResults {
-                    name: exp.name().to_string(),
-                    keys: keys.clone(),
-                    seed: exp.file.seed,
-                    conditions: vec![(c.clone(), rows.clone())],
-                };
-                write_atomic(&file, one.to_csv().as_bytes())?;
+                let c = &exp.conditions[u.condition];
+                let r = self.dataset_rows(exp, c, u.dataset)?;
+                write_atomic(
+                    &file,
+                    units_table(exp, &[(*u, r.clone())]).to_csv().as_bytes(),
+                )?;
                 computed += 1;
-                rows
+                r
             };
-            conditions.push((c.clone(), rows));
+            rows[u.condition].extend(unit_rows);
+            progress.advance(1);
         }
-        // What only this study's conditions wanted goes now, before its figures are drawn.
-        self.forget_unwanted(&wanted_from[exp.conditions.len()]);
+        if !units.is_empty() {
+            progress.end();
+        }
+        // What only this study's units wanted goes now, before its figures are drawn.
+        self.forget_unwanted(&after_study);
         if resumed > 0 {
             progress.note(&format!(
-                "{}: resumed {resumed} finished condition(s) of an interrupted run",
+                "{}: resumed {resumed} finished unit(s) (a dataset of a condition each) of an interrupted run",
                 exp.name()
             ));
         }
         let results = StudyResults {
             name: exp.name().to_string(),
-            keys,
+            keys: exp.sweep_keys(),
             seed: exp.file.seed,
-            conditions,
+            conditions: exp
+                .conditions
+                .iter()
+                .cloned()
+                .zip(rows.into_iter().map(with_pooled_rows))
+                .collect(),
         };
         write_atomic(&study_csv(out_dir, exp.name()), results.to_csv().as_bytes())?;
         remove_partial(&partial)?;

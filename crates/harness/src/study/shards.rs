@@ -166,7 +166,7 @@ pub struct ShardOutcome {
 }
 
 /// The rows of units, grouped by condition in unit order (the table a part's CSV holds).
-fn units_table(exp: &Experiment, rows: &[(Unit, Vec<CurveRow>)]) -> StudyTable {
+pub(crate) fn units_table(exp: &Experiment, rows: &[(Unit, Vec<CurveRow>)]) -> StudyTable {
     let mut results = StudyResults {
         name: exp.name().to_string(),
         keys: exp.sweep_keys(),

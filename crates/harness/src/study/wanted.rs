@@ -108,8 +108,15 @@ impl Wanted {
     pub(crate) fn of_condition(exp: &Experiment, c: &Condition) -> Self {
         let mut wanted = Self::default();
         for d in 0..c.settings.protocol().datasets {
-            wanted.environments.extend(environment_keys(exp, c, d));
+            wanted.extend(&Self::of_unit(exp, c, d));
         }
+        wanted
+    }
+
+    /// What dataset `d` of condition `c` of `exp` asks for (one unit of a study's work).
+    pub(crate) fn of_unit(exp: &Experiment, c: &Condition, d: usize) -> Self {
+        let mut wanted = Self::default();
+        wanted.environments.extend(environment_keys(exp, c, d));
         // Unsupervised studies and tours make their own grids: no dataset or matrix.
         if matches!(
             exp.file.kind,
@@ -117,26 +124,24 @@ impl Wanted {
         ) {
             return wanted;
         }
-        for d in 0..c.settings.protocol().datasets {
-            let key = Arc::new(dataset_key(exp, c, d).2);
-            // The two-level learner's generalised scores are keyed by the settings' matrix key.
+        let key = Arc::new(dataset_key(exp, c, d).2);
+        // The two-level learner's generalised scores are keyed by the settings' matrix key.
+        wanted
+            .matrices
+            .insert(Arc::new(MatrixKey::new((*key).clone(), &c.settings)));
+        if let Some(registrar) = condition_registrar(exp, c) {
             wanted
                 .matrices
-                .insert(Arc::new(MatrixKey::new((*key).clone(), &c.settings)));
-            if let Some(registrar) = condition_registrar(exp, c) {
-                wanted
-                    .matrices
-                    .insert(Arc::new(matrix_key((*key).clone(), c, registrar)));
-            }
-            if reuses_first_evidence(c) {
-                wanted.evidence_users.insert(key.clone());
-            }
-            // Baselines' methods other than the evidence-grid library read the cases.
-            if exp.file.kind == StudyKind::Baselines && condition_registrar(exp, c).is_none() {
-                wanted.sensed.insert(key.clone());
-            }
-            wanted.datasets.insert(key);
+                .insert(Arc::new(matrix_key((*key).clone(), c, registrar)));
         }
+        if reuses_first_evidence(c) {
+            wanted.evidence_users.insert(key.clone());
+        }
+        // Baselines' methods other than the evidence-grid library read the cases.
+        if exp.file.kind == StudyKind::Baselines && condition_registrar(exp, c).is_none() {
+            wanted.sensed.insert(key.clone());
+        }
+        wanted.datasets.insert(key);
         wanted
     }
 
@@ -151,18 +156,10 @@ impl Wanted {
             };
             match spec.kind {
                 FigureKind::LearnedMap => wanted.environments.extend(environment_keys(exp, c, 0)),
-                FigureKind::Confusion => {
-                    let mut one = Self::of_condition(exp, c);
-                    if let Some(d) = spec.dataset {
-                        let key = dataset_key(exp, c, d).2;
-                        one.environments = environment_keys(exp, c, d).into();
-                        one.datasets.retain(|k| **k == key);
-                        one.sensed.retain(|k| **k == key);
-                        one.evidence_users.retain(|k| **k == key);
-                        one.matrices.retain(|k| k.dataset == key);
-                    }
-                    wanted.extend(&one);
-                }
+                FigureKind::Confusion => wanted.extend(&match spec.dataset {
+                    Some(d) => Self::of_unit(exp, c, d),
+                    None => Self::of_condition(exp, c),
+                }),
                 _ => {}
             }
         }
