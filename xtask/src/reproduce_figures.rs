@@ -123,7 +123,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             exp.name(),
             o.elapsed.as_secs_f64(),
             if o.resumed > 0 {
-                format!(" ({} conditions resumed)", o.resumed)
+                format!(" ({} units resumed)", o.resumed)
             } else {
                 String::new()
             }

@@ -95,7 +95,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
                 .map(|f| format!("{0}.png, {0}.svg", f.file)),
         );
         println!(
-            "{}: {} condition(s) in {:.1} s ({} resumed); wrote {} in {}",
+            "{}: {} condition(s) in {:.1} s ({} unit(s) resumed); wrote {} in {}",
             exp.name(),
             o.results.conditions.len(),
             o.elapsed.as_secs_f64(),

@@ -67,7 +67,7 @@ pub fn merge_experiment(
 }
 
 /// Runs every experiment of `dir` into `out_dir`, then draws the office and example grids and
-/// writes `REPORT.md`. Returns the outcomes in file order.
+/// writes `REPORT.md`. Returns the outcomes in file order (the studies run in `run_order`).
 pub fn reproduce(
     dir: &Path,
     out_dir: &Path,
@@ -82,28 +82,35 @@ pub fn reproduce(
         StudyRunner::new().check_places(exp)?;
     }
     let mut runner = StudyRunner::new();
+    // A study whose grids can be cut from another's runs after it (`run_order`); the outcomes
+    // go back to file order.
+    let order = crate::study::run_order(&experiments);
     // What the studies after each one ask for, so the runner keeps only what they share.
     let mut later = vec![Wanted::default()];
-    for exp in experiments.iter().skip(1).rev() {
-        let mut w = Wanted::of_experiment(exp);
+    for &i in order.iter().skip(1).rev() {
+        let mut w = Wanted::of_experiment(&experiments[i]);
         w.extend(later.last().expect("one entry"));
         later.push(w);
     }
     later.reverse();
+    let mut slots: Vec<Option<Experiment>> = experiments.into_iter().map(Some).collect();
     let mut outcomes = Vec::new();
-    for (exp, later) in experiments.into_iter().zip(later) {
+    for (&i, later) in order.iter().zip(later) {
+        let exp = slots[i].take().expect("each study runs once");
         runner.expect_later(later);
-        if let Some(o) = run_experiment(&mut runner, &exp, out_dir, options, progress)? {
-            progress.note(&format!(
-                "{}: done in {:.1} s",
-                exp.name(),
-                o.elapsed.as_secs_f64()
-            ));
-            outcomes.push((exp, o));
-        } else {
-            return Ok(outcomes);
-        }
+        let Some(o) = run_experiment(&mut runner, &exp, out_dir, options, progress)? else {
+            outcomes.sort_by_key(|(i, _)| *i);
+            return Ok(outcomes.into_iter().map(|(_, o)| o).collect());
+        };
+        progress.note(&format!(
+            "{}: done in {:.1} s",
+            exp.name(),
+            o.elapsed.as_secs_f64()
+        ));
+        outcomes.push((i, (exp, o)));
     }
+    outcomes.sort_by_key(|(i, _)| *i);
+    let outcomes: Vec<_> = outcomes.into_iter().map(|(_, o)| o).collect();
     write_overview(&mut runner, &outcomes, scale, out_dir)?;
     Ok(outcomes)
 }

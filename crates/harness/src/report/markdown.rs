@@ -438,7 +438,7 @@ pub fn write_report(
     )
 }
 
-/// Writes `<out_dir>/timings.csv`: each study's wall time and resumed conditions, and the
+/// Writes `<out_dir>/timings.csv`: each study's wall time and resumed units, and the
 /// machine's parallelism (these vary from run to run, so they stay out of `REPORT.md`; the file is
 /// untracked, listed in `.gitignore`, and `docs/speed.md` is its curated copy).
 pub fn write_timings(outcomes: &[(Experiment, StudyOutcome)], out_dir: &Path) -> Result<()> {

@@ -1,6 +1,7 @@
 //! Running studies: the runner with its typed caches and resumable partial results (`runner`),
 //! the results of a study (`results`), the cache keys, what the runner holds (`held_counts`),
-//! freed memory handed back to the system (`freed_memory`), unsupervised studies, tours recognised
+//! freed memory handed back to the system (`freed_memory`), the order a reproduction runs its
+//! studies in (`run_order`), unsupervised studies, tours recognised
 //! with and without the recent places as context (`tour_context`), and shards with
 //! their merge. May import: `experiment` and below.
 
@@ -8,6 +9,7 @@ pub(crate) mod cache_keys;
 pub(crate) mod freed_memory;
 pub(crate) mod held_counts;
 pub(crate) mod results;
+pub(crate) mod run_order;
 pub(crate) mod runner;
 pub(crate) mod shards;
 pub(crate) mod tour_context;
@@ -17,6 +19,7 @@ pub(crate) mod wanted;
 pub use cache_keys::{DatasetKey, MatrixKey, MetricKey, condition_fingerprint};
 pub use held_counts::HeldCounts;
 pub use results::{StudyOutcome, StudyResults};
+pub use run_order::run_order;
 pub use runner::{
     RunOptions, StudyRunner, condition_fingerprints, partial_dir, study_csv, with_pooled_rows,
 };

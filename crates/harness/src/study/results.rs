@@ -88,6 +88,7 @@ pub struct StudyOutcome {
     pub results: StudyResults,
     /// Wall time.
     pub elapsed: Duration,
-    /// Conditions taken from an interrupted earlier run instead of recomputed.
+    /// Units (a dataset of a condition each) taken from an interrupted earlier run instead of
+    /// recomputed.
     pub resumed: usize,
 }

@@ -185,6 +185,11 @@ impl Wanted {
             .extend(other.evidence_users.iter().cloned());
     }
 
+    /// The datasets asked for.
+    pub(crate) fn datasets(&self) -> impl Iterator<Item = &DatasetKey> {
+        self.datasets.iter().map(|k| &**k)
+    }
+
     /// Whether a held environment of key `key` is asked for.
     pub(crate) fn keeps_environment(&self, key: &EnvironmentKey) -> bool {
         self.environments.contains(key)
