@@ -207,7 +207,7 @@ fn a_truth_image_of_another_size_is_refused_before_anything_is_written() {
 }
 
 #[test]
-fn the_hand_drawn_willow_rooms_score_both_methods() {
+fn the_hand_drawn_willow_rooms_score_every_method() {
     let dir = TempDir::new("truth-willow");
     let toml = dir.file("rooms.toml");
     let root = workspace();
@@ -222,6 +222,10 @@ fn the_hand_drawn_willow_rooms_score_both_methods() {
         (
             "auto",
             "48 true rooms, 46 found, 24 matched at IoU ≥ 0.5: recall 0.500, precision 0.522",
+        ),
+        (
+            "two-scale",
+            "48 true rooms, 68 found, 42 matched at IoU ≥ 0.5: recall 0.875, precision 0.618",
         ),
     ] {
         let out = ok(args!(

@@ -1,9 +1,9 @@
-//! Both room segmentations scored against the hand-drawn true rooms of the real Willow Garage
+//! The room segmentations scored against the hand-drawn true rooms of the real Willow Garage
 //! floor (`configs/maps/willow-full-rooms.png`, drawn from `willow-full-rooms.toml`; the rule
 //! and provenance are in configs/maps/README.md), with their default parameters: rooms matched
 //! one-to-one at IoU ≥ 0.5. The figures are in docs/DECISIONS.md §11; each test fails below
-//! them (rounded down). Neither method reaches the goal of issue 26 (recall and precision
-//! ≥ 0.9) on this map.
+//! them (rounded down). No method reaches the goal of issue 26 (recall and precision ≥ 0.9) on
+//! this map.
 
 mod common;
 
@@ -68,4 +68,15 @@ fn door_width_segmentation_on_the_hand_drawn_willow_rooms() {
 fn auto_segmentation_on_the_hand_drawn_willow_rooms() {
     // Measured: 46 found, 24 matched: recall 0.500, precision 0.522, mean IoU 0.838.
     assert_at_least(&willow_score(SegmentationMethod::Auto), 0.5, 0.52, 0.83);
+}
+
+#[test]
+fn two_scale_segmentation_on_the_hand_drawn_willow_rooms() {
+    // Measured: 68 found, 42 matched: recall 0.875, precision 0.618, mean IoU 0.862.
+    assert_at_least(
+        &willow_score(SegmentationMethod::TwoScale),
+        0.87,
+        0.61,
+        0.86,
+    );
 }

@@ -173,6 +173,130 @@ fn touches_island(w: usize, h: usize, island: &[bool], d2: &[f64], p: usize) -> 
     false
 }
 
+/// Step 1 of the module docs: the basins of the clearance map and the saddle between each
+/// pair of touching basins.
+#[derive(Debug)]
+pub(crate) struct MergeTree {
+    /// The basin of each pixel (1, 2, …; 0 = solid).
+    pub basin: Vec<u32>,
+    /// The peak squared distance of each basin (index 0 unused).
+    pub peak: Vec<f64>,
+    /// The saddle pixel of each pair of touching basins `(smaller, larger)`.
+    pub saddles: BTreeMap<(u32, u32), usize>,
+}
+
+impl MergeTree {
+    /// The basins and saddles of the free pixels, `d2` the squared distance to the nearest solid.
+    pub(crate) fn of(w: usize, h: usize, solid: &[bool], d2: &[f64]) -> Self {
+        let n = w * h;
+        let mut order: Vec<usize> = (0..n).filter(|&i| !solid[i]).collect();
+        order.sort_unstable_by(|&a, &b| d2[b].total_cmp(&d2[a]).then(a.cmp(&b)));
+        let mut basin = vec![0u32; n];
+        let mut peak: Vec<f64> = vec![0.0];
+        let mut saddles: BTreeMap<(u32, u32), usize> = BTreeMap::new();
+        for &p in &order {
+            let mut touching: Vec<u32> = neighbours(p, w, h)
+                .map(|q| basin[q])
+                .filter(|&b| b != 0)
+                .collect();
+            touching.sort_unstable();
+            touching.dedup();
+            let Some(&joined) = touching.iter().max_by(|&&a, &&b| {
+                peak[a as usize]
+                    .total_cmp(&peak[b as usize])
+                    .then(b.cmp(&a))
+            }) else {
+                basin[p] = peak.len() as u32;
+                peak.push(d2[p]);
+                continue;
+            };
+            basin[p] = joined;
+            for &other in touching.iter().filter(|&&b| b != joined) {
+                saddles
+                    .entry((joined.min(other), joined.max(other)))
+                    .or_insert(p);
+            }
+        }
+        Self {
+            basin,
+            peak,
+            saddles,
+        }
+    }
+
+    /// Rooms: the basins joined across every saddle for which `joins` holds, numbered 1, 2, …
+    /// by their smallest basin; the room of each pixel (0 = solid) and the number of rooms.
+    pub(crate) fn rooms(&self, mut joins: impl FnMut(u32, u32, usize) -> bool) -> (Vec<u32>, u32) {
+        let mut parent: Vec<u32> = (0..self.peak.len() as u32).collect();
+        for (&(a, b), &p) in &self.saddles {
+            if joins(a, b, p) {
+                let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
+                parent[ra.max(rb) as usize] = ra.min(rb);
+            }
+        }
+        let mut room_of_root = vec![0u32; self.peak.len()];
+        let mut rooms = 0u32;
+        for b in 1..self.peak.len() as u32 {
+            let r = root(&mut parent, b);
+            if room_of_root[r as usize] == 0 {
+                rooms += 1;
+                room_of_root[r as usize] = rooms;
+            }
+        }
+        let mut room_of_basin = vec![0u32; self.peak.len()];
+        for b in 1..self.peak.len() as u32 {
+            room_of_basin[b as usize] = room_of_root[root(&mut parent, b) as usize];
+        }
+        (
+            self.basin
+                .iter()
+                .map(|&b| room_of_basin[b as usize])
+                .collect(),
+            rooms,
+        )
+    }
+}
+
+/// Steps 2–3 of the module docs: whether the saddle pixel `p` is a door.
+#[derive(Debug)]
+pub(crate) struct DoorTest<'a> {
+    w: usize,
+    h: usize,
+    solid: &'a [bool],
+    d2: &'a [f64],
+    island: Vec<bool>,
+}
+
+impl<'a> DoorTest<'a> {
+    /// The test on a map of `w × h` pixels of `res` metres.
+    pub(crate) fn new(w: usize, h: usize, solid: &'a [bool], d2: &'a [f64], res: f64) -> Self {
+        let island = island_mask(w, h, solid, ISLAND_MAX_M2 / (res * res));
+        Self {
+            w,
+            h,
+            solid,
+            d2,
+            island,
+        }
+    }
+
+    /// True when the saddle pixel `p` is a short constriction between walls.
+    pub(crate) fn is_door(&self, p: usize) -> bool {
+        let (w, h, solid, d2) = (self.w, self.h, self.solid, self.d2);
+        let s = (d2[p].sqrt() - 0.5).max(0.5);
+        let reach = (SIDE_REACH * s).max(MIN_SIDE_REACH_PX);
+        nearest_solid(w, h, solid, d2, p).is_some_and(|(qc, qr)| {
+            let (dx, dy) = (((p % w) as i64 - qc) as f64, ((p / w) as i64 - qr) as f64);
+            let norm = dx.hypot(dy).max(1e-9);
+            let across = (dx / norm, dy / norm);
+            let widens = |sign: f64| {
+                peak_on_side(w, h, solid, d2, p, across, sign, reach).sqrt() - 0.5 >= WIDENING * s
+            };
+            widens(1.0) && widens(-1.0)
+        }) && !touches_island(w, h, &self.island, d2, p)
+    }
+}
+
 /// Steps 1–4 of the module docs: the room of each free pixel (1, 2, …) and the number of rooms.
 /// `d2` holds the squared distance to the nearest solid pixel, `res` the metres per pixel.
 pub(crate) fn constriction_basins(
@@ -182,73 +306,7 @@ pub(crate) fn constriction_basins(
     d2: &[f64],
     res: f64,
 ) -> (Vec<u32>, u32) {
-    let n = w * h;
-    let mut order: Vec<usize> = (0..n).filter(|&i| !solid[i]).collect();
-    order.sort_unstable_by(|&a, &b| d2[b].total_cmp(&d2[a]).then(a.cmp(&b)));
-    // 1. Basins and their saddles.
-    let mut basin = vec![0u32; n];
-    let mut peak: Vec<f64> = vec![0.0];
-    let mut saddles: BTreeMap<(u32, u32), usize> = BTreeMap::new();
-    for &p in &order {
-        let mut touching: Vec<u32> = neighbours(p, w, h)
-            .map(|q| basin[q])
-            .filter(|&b| b != 0)
-            .collect();
-        touching.sort_unstable();
-        touching.dedup();
-        let Some(&joined) = touching.iter().max_by(|&&a, &&b| {
-            peak[a as usize]
-                .total_cmp(&peak[b as usize])
-                .then(b.cmp(&a))
-        }) else {
-            basin[p] = peak.len() as u32;
-            peak.push(d2[p]);
-            continue;
-        };
-        basin[p] = joined;
-        for &other in touching.iter().filter(|&&b| b != joined) {
-            saddles
-                .entry((joined.min(other), joined.max(other)))
-                .or_insert(p);
-        }
-    }
-    // 2–3. Doors; 4. basins joined across every other saddle.
-    let island = island_mask(w, h, solid, ISLAND_MAX_M2 / (res * res));
-    let clearance_px = |i: usize| d2[i].sqrt() - 0.5;
-    let mut parent: Vec<u32> = (0..peak.len() as u32).collect();
-    for (&(a, b), &p) in &saddles {
-        let s = clearance_px(p).max(0.5);
-        let reach = (SIDE_REACH * s).max(MIN_SIDE_REACH_PX);
-        let door = nearest_solid(w, h, solid, d2, p).is_some_and(|(qc, qr)| {
-            let (dx, dy) = (((p % w) as i64 - qc) as f64, ((p / w) as i64 - qr) as f64);
-            let norm = dx.hypot(dy).max(1e-9);
-            let across = (dx / norm, dy / norm);
-            let widens = |sign: f64| {
-                peak_on_side(w, h, solid, d2, p, across, sign, reach).sqrt() - 0.5 >= WIDENING * s
-            };
-            widens(1.0) && widens(-1.0)
-        }) && !touches_island(w, h, &island, d2, p);
-        if !door {
-            let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
-            parent[ra.max(rb) as usize] = ra.min(rb);
-        }
-    }
-    // Rooms numbered by their smallest basin; the shared step renumbers them.
-    let mut room_of_root = vec![0u32; peak.len()];
-    let mut rooms = 0u32;
-    for b in 1..peak.len() as u32 {
-        let r = root(&mut parent, b);
-        if room_of_root[r as usize] == 0 {
-            rooms += 1;
-            room_of_root[r as usize] = rooms;
-        }
-    }
-    let mut room_of_basin = vec![0u32; peak.len()];
-    for b in 1..peak.len() as u32 {
-        room_of_basin[b as usize] = room_of_root[root(&mut parent, b) as usize];
-    }
-    (
-        basin.iter().map(|&b| room_of_basin[b as usize]).collect(),
-        rooms,
-    )
+    let tree = MergeTree::of(w, h, solid, d2);
+    let doors = DoorTest::new(w, h, solid, d2, res);
+    tree.rooms(|_, _, p| !doors.is_door(p))
 }

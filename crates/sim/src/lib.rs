@@ -38,6 +38,7 @@ mod compass;
 pub mod constriction_segmentation;
 mod contour;
 mod convex_overlap;
+pub mod corridor_merge;
 mod environment;
 mod environment_spec;
 mod error;
@@ -56,6 +57,7 @@ mod room_shape;
 mod sampling;
 mod segmentation_score;
 mod sonar;
+mod two_scale_segmentation;
 
 pub use building::{
     BuildingLayout, BuildingParams, BuildingVariation, BuildingWidths, generate_building,

@@ -1,7 +1,9 @@
-//! Automatic places: the free space of a map segmented into rooms, by one of two methods
+//! Automatic places: the free space of a map segmented into rooms, by one of three methods
 //! ([`SegmentationMethod`]): `auto` ([`crate::constriction_segmentation`]: doors found as short
-//! constrictions of the clearance map, no width to tune) or `door-width` (the default: `auto`
-//! is better on generated floors but not on the real Willow floor, docs/DECISIONS.md §11), the
+//! constrictions of the clearance map, no width to tune), `two-scale` (narrow doors by the door
+//! width, wide ones as `auto` finds them, corridor pieces joined: [`crate::corridor_merge`]) or
+//! `door-width` (the default: neither other method meets the goal on the real Willow floor,
+//! docs/DECISIONS.md §11), the
 //! distance-transform segmentation surveyed by Bormann et al. (ICRA 2016, "Room segmentation:
 //! survey, implementation, and analysis"), with the door width as its explicit parameter:
 //!
@@ -14,7 +16,7 @@
 //! 3. The seeds grow back over all free pixels by a priority flood in decreasing clearance
 //!    (ties by pixel index), so two rooms meet where the free space is narrowest: in the door.
 //!
-//! Both methods then share the last steps:
+//! Every method then shares the last steps:
 //!
 //! 4. Rooms smaller than `min_room_area_m2` merge into the neighbouring room they share the
 //!    longest border with (smallest first), or are dropped when they touch no room. Free pixels
@@ -29,6 +31,7 @@ use crate::error::{SimError, invalid};
 use crate::occupancy_map::{OccupancyMap, UnknownCells};
 use crate::pixel_neighbours::neighbours;
 use crate::place_labels::{LabelImage, places_from_labels};
+use crate::two_scale_segmentation::two_scale_rooms;
 use serde::{Deserialize, Serialize};
 use std::cmp::Reverse;
 use std::collections::{BTreeMap, BinaryHeap};
@@ -43,6 +46,9 @@ pub enum SegmentationMethod {
     /// Doors are the gaps at most `door_width_m` wide (the module docs' steps 1–3).
     #[default]
     DoorWidth,
+    /// Doors narrower than `door_width_m` as `door-width` finds them, wider ones as `auto` does,
+    /// then the pieces of one corridor joined ([`crate::corridor_merge`]).
+    TwoScale,
 }
 
 impl SegmentationMethod {
@@ -86,7 +92,8 @@ impl From<SegmentationKeys> for SegmentationParams {
 pub struct SegmentationParams {
     /// How rooms are told apart (default `door-width`).
     pub method: SegmentationMethod,
-    /// With `door-width` only: the widest gap, metres, that separates two rooms (0.3 to 5; default 1.0: office doors are
+    /// With `door-width` and `two-scale`: the widest gap, metres, that separates two rooms by
+    /// its width alone (0.3 to 5; default 1.0: office doors are
     /// 0.8–1.0 m and a corridor narrower than this would be cut at every constriction).
     pub door_width_m: f64,
     /// Rooms smaller than this, square metres, merge into a neighbour (0 to 10 000; default 4,
@@ -114,6 +121,9 @@ impl SegmentationParams {
         let doors = match self.method {
             SegmentationMethod::Auto => "auto doors (constrictions)".to_string(),
             SegmentationMethod::DoorWidth => format!("door width {} m", self.door_width_m),
+            SegmentationMethod::TwoScale => {
+                format!("two-scale doors (door width {} m)", self.door_width_m)
+            }
         };
         format!("{doors}, minimum room {} m²", self.min_room_area_m2)
     }
@@ -257,6 +267,9 @@ pub fn segment_rooms(
     let (label, rooms) = match params.method {
         SegmentationMethod::DoorWidth => door_width_seeds_grown(w, h, &solid, &d2, res, params),
         SegmentationMethod::Auto => constriction_basins(w, h, &solid, &d2, res),
+        SegmentationMethod::TwoScale => {
+            two_scale_rooms(w, h, &solid, &d2, res, params.door_width_m)
+        }
     };
     Ok(merged_and_numbered(w, h, &d2, res, params, label, rooms))
 }
@@ -524,6 +537,11 @@ mod settings_tests {
         );
         let named = parse(r#"{"door_width_m": 1.5, "method": "auto"}"#);
         assert_eq!(named.method, SegmentationMethod::Auto);
+        let two = parse(r#"{"door_width_m": 0.9, "method": "two-scale"}"#);
+        assert_eq!(
+            (two.method, two.door_width_m),
+            (SegmentationMethod::TwoScale, 0.9)
+        );
         assert!(serde_json::from_str::<SegmentationParams>(r#"{"door_width": 1}"#).is_err());
     }
 }

@@ -1,9 +1,9 @@
-//! The `auto` room segmentation scored against the true rooms of generated buildings
+//! The `auto` and `two-scale` room segmentations scored against the true rooms of generated buildings
 //! whose door widths (0.8–2 m) and corridor widths (1.5–3 m) vary, rasterised at 5 cm: rooms
 //! matched at IoU ≥ 0.5 ([`score_segmentation`]). The goal of issue 26 is recall ≥ 0.9 and
 //! precision ≥ 0.9 on every evaluation set; the test fails below the figures it asserts, which
-//! are at least the goal. The constants of `auto` were chosen on seeds 101–105; this test uses
-//! seeds 1–5. (The real Willow floor's hand-drawn rooms: crates/harness/tests/willow_room_truth.rs.)
+//! are at least the goal. The constants of `auto` and `two-scale` were chosen on seeds 101–105;
+//! this test uses seeds 1–5. (The real Willow floor's hand-drawn rooms: crates/harness/tests/willow_room_truth.rs.)
 
 use placelearn_sim::{
     BuildingParams, BuildingWidths, SegmentationMethod, SegmentationParams,
@@ -60,23 +60,40 @@ fn evaluate(
 /// The goal of issue 26 on every evaluation set.
 const GOAL: f64 = 0.9;
 
-#[test]
-fn auto_segmentation_finds_the_rooms_of_varied_buildings() {
-    // (rooms, least recall, least precision, least mean IoU): the measured figures rounded down
-    // (12 rooms: 0.969, 1.000, 0.987; 30 rooms: 0.994, 1.000, 0.998), each at least the goal.
+/// Fails unless `method` reaches, on 12 and 30 rooms, the least (recall, precision, mean IoU)
+/// given, each at least the goal.
+fn assert_figures(method: SegmentationMethod, least: [(usize, [f64; 3]); 2]) {
     let mut short = Vec::new();
-    for (rooms, least_recall, least_precision, least_iou) in
-        [(12, 0.96, 1.0, 0.98), (30, 0.99, 1.0, 0.99)]
-    {
+    for (rooms, [least_recall, least_precision, least_iou]) in least {
         assert!(least_recall >= GOAL && least_precision >= GOAL);
-        let (recall, precision, iou) = evaluate(SegmentationMethod::Auto, rooms, 1..6);
+        let (recall, precision, iou) = evaluate(method, rooms, 1..6);
         if recall < least_recall || precision < least_precision || iou < least_iou {
             short.push(format!(
                 "{rooms} rooms: recall {recall:.3} (least {least_recall}), precision {precision:.3} (least {least_precision}), mean IoU {iou:.3} (least {least_iou})"
             ));
         }
     }
-    assert!(short.is_empty(), "{}", short.join("; "));
+    assert!(short.is_empty(), "{method:?}: {}", short.join("; "));
+}
+
+#[test]
+fn auto_segmentation_finds_the_rooms_of_varied_buildings() {
+    // The measured figures rounded down (12 rooms: 0.969, 1.000, 0.987; 30 rooms: 0.994,
+    // 1.000, 0.998).
+    assert_figures(
+        SegmentationMethod::Auto,
+        [(12, [0.96, 1.0, 0.98]), (30, [0.99, 1.0, 0.99])],
+    );
+}
+
+#[test]
+fn two_scale_segmentation_finds_the_rooms_of_varied_buildings() {
+    // The measured figures rounded down (12 rooms: 0.985, 1.000, 0.992; 30 rooms: 0.994,
+    // 1.000, 0.998).
+    assert_figures(
+        SegmentationMethod::TwoScale,
+        [(12, [0.98, 1.0, 0.99]), (30, [0.99, 1.0, 0.99])],
+    );
 }
 
 #[test]

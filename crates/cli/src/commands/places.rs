@@ -41,6 +41,9 @@ pub enum MethodArg {
     Auto,
     /// Doors are the gaps at most --door-width-m wide
     DoorWidth,
+    /// Gaps at most --door-width-m wide as door-width finds them, wider openings as auto does,
+    /// then the pieces of one corridor joined
+    TwoScale,
 }
 
 impl From<MethodArg> for SegmentationMethod {
@@ -48,6 +51,7 @@ impl From<MethodArg> for SegmentationMethod {
         match m {
             MethodArg::Auto => SegmentationMethod::Auto,
             MethodArg::DoorWidth => SegmentationMethod::DoorWidth,
+            MethodArg::TwoScale => SegmentationMethod::TwoScale,
         }
     }
 }
@@ -67,12 +71,13 @@ pub struct PlacesArgs {
     /// the extension .png]
     #[arg(long, value_name = "FILE.png")]
     pub overlay: Option<PathBuf>,
-    /// How rooms are told apart: door-width (gaps at most --door-width-m wide) or auto (short
-    /// constrictions of the free space, of any width; better on generated floors, not yet on
-    /// real maps: docs/DECISIONS.md) [default: door-width]
+    /// How rooms are told apart: door-width (gaps at most --door-width-m wide), auto (short
+    /// constrictions of the free space, of any width) or two-scale (door-width's doors, auto's
+    /// wider ones, corridor pieces joined); none meets recall and precision 0.9 on the real
+    /// Willow floor yet (docs/DECISIONS.md §11) [default: door-width]
     #[arg(long, value_enum)]
     pub method: Option<MethodArg>,
-    /// With the door-width method: the widest gap that separates two rooms, metres, 0.3 to 5
+    /// With door-width and two-scale: the widest gap that separates two rooms, metres, 0.3 to 5
     /// (free space narrower than this, a door, splits the rooms it joins) [default: 1]
     #[arg(long, value_name = "W", allow_negative_numbers = true)]
     pub door_width_m: Option<f64>,

@@ -108,7 +108,8 @@ pub struct SegmentationSpec {
     /// default method, `door-width` too ([`SegmentationMethod::implied`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub method: Option<SegmentationMethod>,
-    /// The widest gap that separates two rooms, metres (`door-width` only).
+    /// The widest gap that separates two rooms by its width alone, metres (`door-width` and
+    /// `two-scale`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub door_width_m: Option<f64>,
     /// Rooms smaller than this merge into a neighbour, square metres.
