@@ -232,6 +232,18 @@ fn figure_naming_a_key_that_is_not_swept() {
 }
 
 #[test]
+fn a_log_scale_needs_a_sweep_figure_over_positive_values() {
+    expect(
+        "[[sweep]]\nkey = \"sonar.error\"\nvalues = [0.0, 0.1]\n[[figures]]\nfile = \"f\"\ntitle = \"t\"\nkind = \"sweep\"\nx = \"sonar.error\"\nlog2_x = true\n",
+        &["figures[0] (f)", "log2_x = true", "above 0"],
+    );
+    expect(
+        "[[sweep]]\nkey = \"sonar.error\"\nvalues = [0.1, 0.2]\n[[figures]]\nfile = \"f\"\ntitle = \"t\"\nseries = \"sonar.error\"\nlog2_x = true\n",
+        &["figures[0] (f)", "kind = \"sweep\""],
+    );
+}
+
+#[test]
 fn subset_size_larger_than_places() {
     expect(
         "[settings.protocol]\nsubset_size = 9\n",

@@ -109,6 +109,10 @@ pub struct FigureSpec {
     /// Draw 95% confidence intervals as error bars.
     #[serde(default = "default_true")]
     pub error_bars: bool,
+    /// Sweep figures: the x axis in doublings (log₂ scale, labelled with the values 2, 4, 8, …),
+    /// where a growth by a constant step per doubling is a straight line.
+    #[serde(default)]
+    pub log2_x: bool,
     /// Confusion figures: only this dataset (from 0). Places are pooled by name over the
     /// datasets otherwise, which means something only when every dataset is drawn in one world;
     /// a generated building per dataset names different rooms alike, so there a confusion figure
@@ -469,6 +473,23 @@ impl Experiment {
                         datasets.saturating_sub(1)
                     ),
                 ));
+            }
+            if f.log2_x {
+                let x = f.x.as_deref().unwrap_or_default();
+                let positive = conditions.iter().all(|c| {
+                    c.value(x)
+                        .and_then(|v| v.parse::<f64>().ok())
+                        .is_some_and(|v| v > 0.0)
+                });
+                if f.kind != FigureKind::Sweep || !positive {
+                    return Err(HarnessError::config(
+                        path,
+                        format!(
+                            "figures[{i}] ({}): log2_x = true needs kind = \"sweep\" and an `x` whose every value is a number above 0",
+                            f.file
+                        ),
+                    ));
+                }
             }
             if matches!(f.kind, FigureKind::Crossover | FigureKind::Sweep) && f.x.is_none() {
                 return Err(HarnessError::config(

@@ -47,5 +47,6 @@ pub(crate) fn curves_from_table(path: &Path, table: &StudyTable, measure: Measur
         lines,
         error_bars: true,
         scatter: false,
+        log2_x: false,
     }
 }

@@ -82,6 +82,8 @@ pub(crate) struct CurvePlot {
     pub error_bars: bool,
     /// Draw each line's points as markers only, unjoined (a scatter of unordered points).
     pub scatter: bool,
+    /// The points' x are log₂ of the values: label the whole doublings with their values.
+    pub log2_x: bool,
 }
 
 /// The y-axis label of a measure.
@@ -170,7 +172,12 @@ impl Figure for CurvePlot {
             .build_cartesian_2d(x_start..x_end, 0.0..y_max)
             .map_err(msg)?;
         let x_fmt = |x: &f64| {
-            if learning_curve || (x - x.round()).abs() < 1e-9 {
+            if self.log2_x {
+                match (x - x.round()).abs() < 1e-9 {
+                    true => format!("{:.0}", x.round().exp2()),
+                    false => String::new(),
+                }
+            } else if learning_curve || (x - x.round()).abs() < 1e-9 {
                 format!("{x:.0}")
             } else {
                 format!("{x:.2}")

@@ -52,6 +52,7 @@ fn learning_curve(spec: &FigureSpec, results: &StudyResults) -> CurvePlot {
         lines,
         error_bars: spec.error_bars,
         scatter: false,
+        log2_x: false,
     }
 }
 

@@ -36,6 +36,7 @@ pub(crate) fn sweep_plot(spec: &FigureSpec, results: &StudyResults) -> CurvePlot
     for (identity, c, rows) in selected(&results.conditions, &spec.filter, &excluded) {
         let n_train = c.settings.protocol().n_train;
         let x = c.value(&x_key).and_then(|v| v.parse::<f64>().ok());
+        let x = x.map(|x| if spec.log2_x { x.log2() } else { x });
         let (Some(x), Some(row)) = (x, pooled(rows, spec.measure, n_train)) else {
             continue;
         };
@@ -60,13 +61,15 @@ pub(crate) fn sweep_plot(spec: &FigureSpec, results: &StudyResults) -> CurvePlot
     for l in &mut lines {
         l.points.sort_by(|a, b| a.x.total_cmp(&b.x));
     }
+    let scale = if spec.log2_x { " (log scale)" } else { "" };
     CurvePlot {
         title: spec.title.clone(),
-        x_title: axis_title(&x_key),
+        x_title: format!("{}{scale}", axis_title(&x_key)),
         measure: spec.measure,
         lines,
         error_bars: spec.error_bars,
         scatter: false,
+        log2_x: spec.log2_x,
     }
 }
 
@@ -118,6 +121,7 @@ pub(crate) fn by_distance_plot(spec: &FigureSpec, results: &StudyResults) -> Cur
         lines,
         error_bars: spec.error_bars,
         scatter: false,
+        log2_x: false,
     }
 }
 
@@ -146,6 +150,7 @@ pub(crate) fn by_density_plot(spec: &FigureSpec, results: &StudyResults) -> Curv
         lines,
         error_bars: spec.error_bars,
         scatter: false,
+        log2_x: false,
     }
 }
 
@@ -182,5 +187,6 @@ pub(crate) fn by_distinctiveness_plot(spec: &FigureSpec, results: &StudyResults)
         lines,
         error_bars: false,
         scatter: true,
+        log2_x: false,
     }
 }

@@ -78,4 +78,4 @@ pub const LIMITATIONS: [&str; 4] = [
 ];
 
 /// How to reproduce, as Markdown.
-pub const REPRODUCE: &str = "```sh\ncargo xtask reproduce-figures           # every study at full scale into results/\ncargo xtask reproduce-figures --quick   # the quick version into results/quick/\ncargo xtask reproduce-figures --check   # reruns the quick version and compares it with results/quick/\n```\n\nThe experiment files are in `experiments/`; the decisions behind Setup are in `docs/DECISIONS.md`.";
+pub const REPRODUCE: &str = "`cargo xtask reproduce-figures` runs every study at full scale into `results/`, `--quick` the quick version into `results/quick/`, and `--check` reruns the quick version and compares it with `results/quick/` byte for byte. The experiment files are in `experiments/`; the decisions behind Setup are in `docs/DECISIONS.md`.";
