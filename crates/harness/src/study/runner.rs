@@ -157,9 +157,10 @@ impl StudyRunner {
     /// Forgets every environment, cached dataset, sensed dataset and matrix that nothing `wanted`
     /// can use,
     /// and the simulation cache's ranges and first-position evidence of every environment no
-    /// wanted dataset still has to be simulated in ([`Wanted::groups_to_simulate`]); the freed
-    /// memory goes back to the operating system.
-    fn forget_unwanted(&mut self, wanted: &Wanted) {
+    /// wanted dataset still has to be simulated in ([`Wanted::groups_to_simulate`]); with
+    /// `hand_back`, the freed memory goes back to the operating system (`malloc_trim` walks the
+    /// whole heap, so it is done once per dataset, not before every unit).
+    fn forget_unwanted(&mut self, wanted: &Wanted, hand_back: bool) {
         self.environments.retain(|k, _| wanted.keeps_environment(k));
         self.datasets.retain(|k, _| wanted.keeps_dataset(k));
         self.sensed.retain(|k, _| wanted.keeps_dataset(k));
@@ -170,7 +171,9 @@ impl StudyRunner {
             |k| self.sensed.contains_key(k),
         );
         self.simulation.keep_groups(ranges, evidence);
-        super::freed_memory::return_freed_memory();
+        if hand_back {
+            super::freed_memory::return_freed_memory();
+        }
     }
 
     /// How many environments, datasets and score matrices the runner holds, and how many scan positions'
@@ -637,6 +640,7 @@ impl StudyRunner {
         };
         let mut rows: Vec<Vec<CurveRow>> = vec![Vec::new(); exp.conditions.len()];
         let (mut resumed, mut computed) = (0, 0);
+        let mut handed_back = None;
         let datasets = units.last().map_or(0, |u| u.dataset + 1);
         for (i, u) in units.iter().enumerate() {
             let file = file_of(u);
@@ -658,7 +662,10 @@ impl StudyRunner {
                 resumed += 1;
                 read_saved_rows(&file)?
             } else {
-                self.forget_unwanted(&wanted_from(i));
+                // The freed memory goes back before the first unit computed of each dataset.
+                let hand_back = handed_back != Some(u.dataset);
+                handed_back = Some(u.dataset);
+                self.forget_unwanted(&wanted_from(i), hand_back);
                 if options.stop_after == Some(computed) {
                     progress.end();
                     return Ok(None);
@@ -679,7 +686,7 @@ impl StudyRunner {
             progress.end();
         }
         // What only this study's units wanted goes now, before its figures are drawn.
-        self.forget_unwanted(&after_study);
+        self.forget_unwanted(&after_study, true);
         if resumed > 0 {
             progress.note(&format!(
                 "{}: resumed {resumed} finished unit(s) (a dataset of a condition each) of an interrupted run",
