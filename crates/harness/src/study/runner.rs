@@ -157,10 +157,9 @@ impl StudyRunner {
     /// Forgets every environment, cached dataset, sensed dataset and matrix that nothing `wanted`
     /// can use,
     /// and the simulation cache's ranges and first-position evidence of every environment no
-    /// wanted dataset still has to be simulated in ([`Wanted::groups_to_simulate`]); with
-    /// `hand_back`, the freed memory goes back to the operating system (`malloc_trim` walks the
-    /// whole heap, so it is done once per dataset, not before every unit).
-    fn forget_unwanted(&mut self, wanted: &Wanted, hand_back: bool) {
+    /// wanted dataset still has to be simulated in ([`Wanted::groups_to_simulate`]); the freed
+    /// memory goes back to the operating system.
+    fn forget_unwanted(&mut self, wanted: &Wanted) {
         self.environments.retain(|k, _| wanted.keeps_environment(k));
         self.datasets.retain(|k, _| wanted.keeps_dataset(k));
         self.sensed.retain(|k, _| wanted.keeps_dataset(k));
@@ -171,9 +170,7 @@ impl StudyRunner {
             |k| self.sensed.contains_key(k),
         );
         self.simulation.keep_groups(ranges, evidence);
-        if hand_back {
-            super::freed_memory::return_freed_memory();
-        }
+        super::freed_memory::return_freed_memory();
     }
 
     /// How many environments, datasets and score matrices the runner holds, and how many scan positions'
@@ -581,7 +578,8 @@ impl StudyRunner {
     /// Runs every condition of a study, dataset by dataset: all conditions of dataset 0, then
     /// of dataset 1, … ([`study_units`]), so that what one dataset's conditions share (its
     /// grids, the matrix a smaller set of places is sliced from) is held for one dataset at a
-    /// time and forgotten before the next. Each finished unit (one dataset of one condition) is
+    /// time and forgotten before the next (what the units after it, the figures and the later
+    /// studies cannot use goes before each dataset's first unit to compute). Each finished unit (one dataset of one condition) is
     /// written to `<out_dir>/.partial/<study>/` at once; a rerun reuses them (unless `force`),
     /// and the folder is removed when the study completes. Returns `Ok(None)` when stopped
     /// early by `options.stop_after`.
@@ -620,8 +618,9 @@ impl StudyRunner {
             ))
         };
         let done: Vec<bool> = units.iter().map(|u| file_of(u).exists()).collect();
-        // What each unit still to compute asks for; before a unit runs, the runner forgets what
-        // neither it, the units after it, the study's figures nor the later studies can use.
+        // What each unit still to compute asks for; before a dataset's first unit to compute,
+        // the runner forgets what neither its units, the units after them, the study's figures
+        // nor the later studies can use.
         let wants: Vec<Option<Wanted>> = units
             .iter()
             .zip(&done)
@@ -640,7 +639,7 @@ impl StudyRunner {
         };
         let mut rows: Vec<Vec<CurveRow>> = vec![Vec::new(); exp.conditions.len()];
         let (mut resumed, mut computed) = (0, 0);
-        let mut handed_back = None;
+        let mut forgot_before = None;
         let datasets = units.last().map_or(0, |u| u.dataset + 1);
         for (i, u) in units.iter().enumerate() {
             let file = file_of(u);
@@ -662,10 +661,12 @@ impl StudyRunner {
                 resumed += 1;
                 read_saved_rows(&file)?
             } else {
-                // The freed memory goes back before the first unit computed of each dataset.
-                let hand_back = handed_back != Some(u.dataset);
-                handed_back = Some(u.dataset);
-                self.forget_unwanted(&wanted_from(i), hand_back);
+                // Once per dataset, before its first unit to compute: forgetting weighs every
+                // key the later studies want, and malloc_trim walks the whole heap.
+                if forgot_before != Some(u.dataset) {
+                    forgot_before = Some(u.dataset);
+                    self.forget_unwanted(&wanted_from(i));
+                }
                 if options.stop_after == Some(computed) {
                     progress.end();
                     return Ok(None);
@@ -686,7 +687,7 @@ impl StudyRunner {
             progress.end();
         }
         // What only this study's units wanted goes now, before its figures are drawn.
-        self.forget_unwanted(&after_study, true);
+        self.forget_unwanted(&after_study);
         if resumed > 0 {
             progress.note(&format!(
                 "{}: resumed {resumed} finished unit(s) (a dataset of a condition each) of an interrupted run",
