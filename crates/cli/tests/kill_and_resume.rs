@@ -1,6 +1,6 @@
 //! A `placelearn run` killed midway (SIGKILL, no chance to clean up) leaves only complete
-//! per-condition results; rerunning the same command resumes and ends with the same CSV as an
-//! uninterrupted run.
+//! per-unit results (one dataset of one condition each); rerunning the same command resumes and
+//! ends with the same CSV as an uninterrupted run.
 
 mod common;
 
@@ -26,7 +26,7 @@ fn placelearn() -> Command {
     Command::new(env!("CARGO_BIN_EXE_placelearn"))
 }
 
-fn finished_conditions(out: &Path) -> Vec<std::path::PathBuf> {
+fn finished_units(out: &Path) -> Vec<std::path::PathBuf> {
     std::fs::read_dir(out.join(".partial/killed"))
         .map(|d| {
             d.filter_map(|e| e.ok().map(|e| e.path()))
@@ -67,7 +67,7 @@ fn killed_run_resumes_to_the_uninterrupted_csv() {
         .spawn()
         .unwrap();
     let start = Instant::now();
-    while finished_conditions(&out).len() < 2 && start.elapsed() < Duration::from_secs(60) {
+    while finished_units(&out).len() < 2 && start.elapsed() < Duration::from_secs(60) {
         if child.try_wait().unwrap().is_some() {
             break;
         }
@@ -81,21 +81,24 @@ fn killed_run_resumes_to_the_uninterrupted_csv() {
             !out.join("killed.csv").exists(),
             "no final CSV from a killed run"
         );
-        let done = finished_conditions(&out);
+        let done = finished_units(&out);
+        // 10 conditions × 2 datasets.
         assert!(
-            !done.is_empty() && done.len() < 10,
-            "{} conditions finished",
+            !done.is_empty() && done.len() < 20,
+            "{} units finished",
             done.len()
         );
         for f in &done {
-            // Each finished condition is whole: every one of its rows, pooled rows last, is in
-            // the uninterrupted CSV.
+            // Each finished unit is whole: the rows of one dataset of one condition, every one
+            // of them in the uninterrupted CSV.
             let text = std::fs::read_to_string(f).unwrap();
             assert!(text.lines().count() > 10, "{}: {text}", f.display());
-            assert!(
-                text.lines().last().unwrap().contains(",all,"),
-                "ends with its pooled rows: {text}"
-            );
+            let datasets: std::collections::HashSet<&str> = text
+                .lines()
+                .skip(1)
+                .map(|l| l.split(',').nth(2).unwrap())
+                .collect();
+            assert_eq!(datasets.len(), 1, "one dataset per unit: {text}");
             for line in text.lines().skip(1) {
                 assert!(reference.contains(line), "{line} not in the reference");
             }
@@ -128,7 +131,7 @@ fn killed_run_resumes_to_the_uninterrupted_csv() {
         reference
     );
     assert!(
-        finished_conditions(&out).is_empty(),
+        finished_units(&out).is_empty(),
         "partial results are cleaned up"
     );
 }

@@ -26,8 +26,8 @@ use crate::simulate::tour::{Tour, simulate_tour};
 use crate::study::cache_keys::{DatasetKey, MatrixKey, condition_fingerprint, environment_id};
 use crate::study::held_counts::HeldCounts;
 use crate::study::results::{StudyOutcome, StudyResults};
-use crate::study::shards::{Unit, study_units, units_table};
 use crate::study::tour_context::tour_context_rows;
+use crate::study::units::{Unit, study_units, units_table};
 use crate::study::unsupervised::{LEARNING_TOUR, TEST_TOUR, unsupervised_rows};
 use crate::study::wanted::{
     EnvironmentKey, Wanted, condition_identity, condition_registrar, dataset_key, matrix_key,

@@ -5,7 +5,7 @@
 //! edited experiment file, of the other scale, or of another split is refused.
 
 use crate::error::{HarnessError, Result};
-use crate::experiment::file::{Condition, Experiment};
+use crate::experiment::file::Experiment;
 use crate::files::atomic::write_atomic;
 use crate::progress::Progress;
 use crate::protocol::rows::{CurveRow, StudyTable};
@@ -15,6 +15,7 @@ use crate::study::runner::{
     RunOptions, StudyRunner, condition_fingerprints, partial_dir, read_saved_rows, remove_partial,
     with_pooled_rows,
 };
+use crate::study::units::{Unit, study_units, units_table};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
@@ -60,35 +61,6 @@ impl std::fmt::Display for Shard {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(f, "{}/{}", self.index, self.count)
     }
-}
-
-/// One unit of work: dataset `dataset` of condition `condition` (indices into the experiment).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
-pub struct Unit {
-    /// Index of the condition in the experiment's sweep order.
-    pub condition: usize,
-    /// The dataset.
-    pub dataset: usize,
-}
-
-/// Every unit of a study, dataset by dataset (all conditions of dataset 0, then of dataset 1, …)
-/// so that a shard's contiguous slice shares simulated datasets between its conditions.
-pub fn study_units(exp: &Experiment) -> Vec<Unit> {
-    let most = exp
-        .conditions
-        .iter()
-        .map(|c| c.settings.protocol().datasets)
-        .max()
-        .unwrap_or(0);
-    (0..most)
-        .flat_map(|dataset| {
-            exp.conditions
-                .iter()
-                .enumerate()
-                .filter(move |(_, c)| dataset < c.settings.protocol().datasets)
-                .map(move |(condition, _)| Unit { condition, dataset })
-        })
-        .collect()
 }
 
 impl Shard {
@@ -163,28 +135,6 @@ pub struct ShardOutcome {
     pub resumed: usize,
     /// Wall time.
     pub elapsed: Duration,
-}
-
-/// The rows of units, grouped by condition in unit order (the table a part's CSV holds).
-pub(crate) fn units_table(exp: &Experiment, rows: &[(Unit, Vec<CurveRow>)]) -> StudyTable {
-    let mut results = StudyResults {
-        name: exp.name().to_string(),
-        keys: exp.sweep_keys(),
-        seed: exp.file.seed,
-        conditions: Vec::new(),
-    };
-    for (u, r) in rows {
-        let c: &Condition = &exp.conditions[u.condition];
-        match results
-            .conditions
-            .iter_mut()
-            .find(|(k, _)| k.values == c.values)
-        {
-            Some((_, all)) => all.extend(r.iter().cloned()),
-            None => results.conditions.push((c.clone(), r.clone())),
-        }
-    }
-    results.table()
 }
 
 impl StudyRunner {
