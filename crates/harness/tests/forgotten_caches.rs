@@ -26,6 +26,11 @@ fn csv(runner: &mut StudyRunner, exp: &Experiment, out: &Path) -> String {
         .to_csv()
 }
 
+/// Experiment `body` written into `dir` as `<name>.toml` and loaded at full scale.
+fn load(dir: &Path, name: &str, body: &str) -> Experiment {
+    Experiment::load(&common::write_experiment(dir, name, body), Scale::Full).unwrap()
+}
+
 /// A sweep over places (a smaller set is a prefix of the larger: its matrix is sliced) and
 /// positions (two-position grids start from the one-position grids' evidence).
 const PREFIX_STUDY: &str = r#"
@@ -53,16 +58,10 @@ values = [3, 2]
 #[test]
 fn forgotten_and_kept_caches_give_the_same_csv() {
     let dir = common::scratch("forgotten-caches");
-    let tiny = Experiment::load(
-        &common::write_experiment(&dir, "tiny", common::TINY_STUDY),
-        Scale::Full,
-    )
-    .unwrap();
-    let prefix = Experiment::load(
-        &common::write_experiment(&dir, "prefix", PREFIX_STUDY),
-        Scale::Full,
-    )
-    .unwrap();
+    let (tiny, prefix) = (
+        load(&dir, "tiny", common::TINY_STUDY),
+        load(&dir, "prefix", PREFIX_STUDY),
+    );
     let fresh = |exp: &Experiment| csv(&mut StudyRunner::new(), exp, &dir.join("fresh"));
     let (tiny_fresh, prefix_fresh) = (fresh(&tiny), fresh(&prefix));
 
@@ -85,16 +84,10 @@ fn forgotten_and_kept_caches_give_the_same_csv() {
 #[test]
 fn a_finished_study_holds_only_what_later_studies_want() {
     let dir = common::scratch("forgotten-between-studies");
-    let tiny = Experiment::load(
-        &common::write_experiment(&dir, "tiny", common::TINY_STUDY),
-        Scale::Full,
-    )
-    .unwrap();
-    let prefix = Experiment::load(
-        &common::write_experiment(&dir, "prefix", PREFIX_STUDY),
-        Scale::Full,
-    )
-    .unwrap();
+    let (tiny, prefix) = (
+        load(&dir, "tiny", common::TINY_STUDY),
+        load(&dir, "prefix", PREFIX_STUDY),
+    );
     let fresh = |exp: &Experiment| csv(&mut StudyRunner::new(), exp, &dir.join("fresh"));
     let (tiny_fresh, prefix_fresh) = (fresh(&tiny), fresh(&prefix));
 
@@ -131,11 +124,7 @@ fn a_datasets_working_set_goes_before_the_next_dataset() {
     let positions = "[[sweep]]\nkey = \"strategy.positions\"\nvalues = [1, 2]\n";
     assert!(PREFIX_STUDY.contains(positions));
     let places_only = PREFIX_STUDY.replace(positions, "");
-    let exp = Experiment::load(
-        &common::write_experiment(&dir, "places", &places_only),
-        Scale::Full,
-    )
-    .unwrap();
+    let exp = load(&dir, "places", &places_only);
     let conditions = exp.conditions.len();
     assert_eq!(conditions, 2, "places 3, 2");
     let mut runner = StudyRunner::new();

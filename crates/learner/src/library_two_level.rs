@@ -144,9 +144,12 @@ impl PlaceLibrary {
         let short = metric.prepare(grid);
         let by_place = self.cases_by_place();
         let mut offers = Vec::with_capacity(self.len());
-        // The upper level alone registers no case.
-        let registers_cases = mode != TwoLevelMode::GeneralisedOnly;
-        for (p, (_, cases)) in by_place.iter().enumerate().filter(|_| registers_cases) {
+        let places_to_register = if mode.registers_cases() {
+            &by_place[..]
+        } else {
+            &[]
+        };
+        for (p, (_, cases)) in places_to_register.iter().enumerate() {
             let framed = match mode {
                 TwoLevelMode::Attention => self.framed(cases)?,
                 _ => cases.iter().map(|&i| (i, (0, 0))).collect(),

@@ -68,6 +68,12 @@ impl TwoLevelMode {
         }
     }
 
+    /// Whether recognition registers the test grid against the stored cases (every mode but
+    /// the generalised grids alone).
+    pub fn registers_cases(self) -> bool {
+        self != TwoLevelMode::GeneralisedOnly
+    }
+
     /// Whether recognition registers the test grid against the generalised grids themselves.
     pub fn registers_generalised(self) -> bool {
         matches!(

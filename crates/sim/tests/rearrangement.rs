@@ -216,29 +216,38 @@ fn draws_are_paired_across_amounts() {
     }
 }
 
-/// A moveable object boxed in by walls cannot move anywhere: it stays where the file puts it,
-/// counted as stayed, and no error is raised (staying is always a valid placement).
-#[test]
-fn an_object_with_no_free_placement_stays() {
-    let spec = EnvironmentSpec {
-        name: "cupboard".into(),
+/// A square room of side `side` m, no places, holding one moveable box `object` spanning
+/// `(min, max)`.
+fn square_room(
+    name: &str,
+    side: f64,
+    object: &str,
+    (min, max): ([f64; 2], [f64; 2]),
+) -> Environment {
+    EnvironmentSpec {
+        name: name.into(),
         description: String::new(),
         walls: vec![WallSpec {
-            points: vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]],
+            points: vec![[0.0, 0.0], [side, 0.0], [side, side], [0.0, side]],
             closed: true,
         }],
         obstacles: vec![ShapeSpec {
-            name: "crate".into(),
-            rect: Some(RectSpec {
-                min: [0.05, 0.05],
-                max: [0.95, 0.95],
-            }),
+            name: object.into(),
+            rect: Some(RectSpec { min, max }),
             moveable: true,
             ..Default::default()
         }],
         places: vec![],
-    };
-    let env = spec.build().unwrap();
+    }
+    .build()
+    .unwrap()
+}
+
+/// A moveable object boxed in by walls cannot move anywhere: it stays where the file puts it,
+/// counted as stayed, and no error is raised (staying is always a valid placement).
+#[test]
+fn an_object_with_no_free_placement_stays() {
+    let env = square_room("cupboard", 1.0, "crate", ([0.05, 0.05], [0.95, 0.95]));
     let change = ChangeParams {
         displacement_m: 0.5,
         rotation_deg: 90.0,
@@ -293,25 +302,12 @@ fn bad_amounts_are_refused_by_name() {
 /// collision (staying is no valid placement either): refused with its name.
 #[test]
 fn a_moveable_object_that_collides_as_written_is_refused_by_name() {
-    let spec = EnvironmentSpec {
-        name: "leaning".into(),
-        description: String::new(),
-        walls: vec![WallSpec {
-            points: vec![[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]],
-            closed: true,
-        }],
-        obstacles: vec![ShapeSpec {
-            name: "shelf-through-the-wall".into(),
-            rect: Some(RectSpec {
-                min: [3.5, 1.0],
-                max: [4.5, 2.0],
-            }),
-            moveable: true,
-            ..Default::default()
-        }],
-        places: vec![],
-    };
-    let env = spec.build().unwrap();
+    let env = square_room(
+        "leaning",
+        4.0,
+        "shelf-through-the-wall",
+        ([3.5, 1.0], [4.5, 2.0]),
+    );
     let change = ChangeParams {
         displacement_m: 0.5,
         ..Default::default()

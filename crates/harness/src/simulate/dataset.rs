@@ -9,7 +9,7 @@ use crate::settings::checked::{CheckedProtocol, CheckedSettings};
 use crate::simulate::day_worlds::{DayWorlds, dataset_plans};
 use crate::simulate::scan_plan::ScanPlan;
 use crate::simulate::simulation_cache::SimulationCache;
-use placelearn_grid::{EvidenceGrid, Point2};
+use placelearn_grid::{EvidenceGrid, Point2, SonarReading};
 use placelearn_sim::Environment;
 use rand::seq::SliceRandom;
 use rayon::prelude::*;
@@ -100,6 +100,44 @@ pub fn build_dataset_sharing(
     cache: &SimulationCache,
     progress: &dyn Progress,
 ) -> Result<Dataset> {
+    let simulated = (env, environment_id, settings, seed, cache);
+    let (places, grids) = simulate_dataset(simulated, progress, "simulating grids", |g| {
+        Ok(LabelledGrid {
+            place: g.label,
+            position: g.plan.positions[0],
+            grid: g.grid,
+            compass_error_deg: g.plan.compass_error_deg,
+            scan_positions: g.plan.positions,
+        })
+    })?;
+    Ok(Dataset { places, grids })
+}
+
+/// One simulated grid of a dataset: its place's index in the dataset, its scan plan, its
+/// readings (true, world-frame) and its grid in the robot's believed frame.
+pub(crate) struct SimulatedGrid {
+    pub label: usize,
+    pub plan: ScanPlan,
+    pub readings: Vec<SonarReading>,
+    pub grid: EvidenceGrid,
+}
+
+/// The places of the dataset seeded `seed` ([`dataset_places`]) and every grid of it, place-major,
+/// simulated in parallel through `cache`, each in the world of its day, and made into a `T` by
+/// `make`: the one simulation of both kinds of dataset (grids, and cases with their readings).
+/// The result is the same for any thread count.
+pub(crate) fn simulate_dataset<T: Send>(
+    (env, environment_id, settings, seed, cache): (
+        &Environment,
+        u64,
+        &CheckedSettings,
+        u64,
+        &SimulationCache,
+    ),
+    progress: &dyn Progress,
+    what: &str,
+    make: impl Fn(SimulatedGrid) -> Result<T> + Sync,
+) -> Result<(Vec<String>, Vec<T>)> {
     let protocol = settings.protocol();
     let places = dataset_places(protocol, seed);
     let indices = places
@@ -110,14 +148,14 @@ pub fn build_dataset_sharing(
     let simulation = settings.simulation();
     let plans = dataset_plans(env, simulation, seed, &indices, per)?;
     let worlds = DayWorlds::new((environment_id, env), simulation, seed, &plans, per)?;
-    progress.begin("simulating grids", plans.len() as u64);
-    let grids = plans
+    progress.begin(what, plans.len() as u64);
+    let items = plans
         .into_par_iter()
         .enumerate()
         .map(|(i, plan)| {
             let (place, index) = (indices[i / per], i % per);
             let mut noise = ScanPlan::noise_for_grid(seed, place, index);
-            let (_, grid) = cache.simulate_in(
+            let (readings, grid) = cache.simulate_in(
                 environment_id,
                 worlds.for_grid(index),
                 simulation,
@@ -125,18 +163,14 @@ pub fn build_dataset_sharing(
                 &mut noise,
             )?;
             progress.advance(1);
-            Ok(LabelledGrid {
-                place: i / per,
-                position: plan.positions[0],
+            make(SimulatedGrid {
+                label: i / per,
+                plan,
+                readings,
                 grid,
-                compass_error_deg: plan.compass_error_deg,
-                scan_positions: plan.positions,
             })
         })
         .collect::<Result<Vec<_>>>();
     progress.end();
-    Ok(Dataset {
-        places,
-        grids: grids?,
-    })
+    Ok((places, items?))
 }

@@ -8,14 +8,12 @@ use crate::error::Result;
 use crate::files::readings_csv::RecordedCase;
 use crate::progress::Progress;
 use crate::settings::checked::{CheckedSettings, SimulationSettings};
-use crate::simulate::dataset::{Dataset, LabelledGrid, dataset_places};
-use crate::simulate::day_worlds::{DayWorlds, dataset_plans};
+use crate::simulate::dataset::{Dataset, LabelledGrid, simulate_dataset};
 use crate::simulate::scan_plan::ScanPlan;
 use crate::simulate::simulation_cache::SimulationCache;
 use placelearn_grid::Point2;
 use placelearn_learner::SensedCase;
 use placelearn_sim::Environment;
-use rayon::prelude::*;
 
 /// One case of a dataset, with its ground truth.
 #[derive(Debug, Clone)]
@@ -93,9 +91,9 @@ pub fn build_sensed_dataset(
 }
 
 /// [`build_sensed_dataset`] sharing ray casts and first-position evidence with other datasets
-/// through `cache` (`environment_id` identifies the environment's geometry in it): the places
-/// are [`dataset_places`], so the cases are those of [`build_dataset_sharing`](crate::simulate::build_dataset_sharing), grid
-/// for grid.
+/// through `cache` (`environment_id` identifies the environment's geometry in it): the same
+/// simulation as [`build_dataset_sharing`](crate::simulate::build_dataset_sharing), so the cases
+/// are that dataset's grids, grid for grid, with their readings.
 pub fn build_sensed_dataset_sharing(
     env: &Environment,
     environment_id: u64,
@@ -104,45 +102,16 @@ pub fn build_sensed_dataset_sharing(
     cache: &SimulationCache,
     progress: &dyn Progress,
 ) -> Result<SensedDataset> {
-    let protocol = settings.protocol();
-    let names = dataset_places(protocol, seed);
-    let per = protocol.grids_per_place;
-    let n = names.len() * per;
-    let places = names
-        .iter()
-        .map(|name| env.place_index(name))
-        .collect::<std::result::Result<Vec<_>, _>>()?;
-    let simulation = settings.simulation();
-    let plans = dataset_plans(env, simulation, seed, &places, per)?;
-    let worlds = DayWorlds::new((environment_id, env), simulation, seed, &plans, per)?;
-    progress.begin("simulating cases", n as u64);
-    let cases = plans
-        .into_par_iter()
-        .enumerate()
-        .map(|(i, plan)| {
-            let (label, place, index) = (i / per, places[i / per], i % per);
-            let mut noise = ScanPlan::noise_for_grid(seed, place, index);
-            let (readings, grid) = cache.simulate_in(
-                environment_id,
-                worlds.for_grid(index),
-                simulation,
-                &plan,
-                &mut noise,
-            )?;
-            progress.advance(1);
-            Ok(LabelledCase {
-                place: label,
-                case: SensedCase::new(grid, plan.believed(&readings)?.into_owned())?,
-                compass_error_deg: plan.compass_error_deg,
-                scan_positions: plan.positions,
-            })
+    let simulated = (env, environment_id, settings, seed, cache);
+    let (places, cases) = simulate_dataset(simulated, progress, "simulating cases", |g| {
+        Ok(LabelledCase {
+            place: g.label,
+            case: SensedCase::new(g.grid, g.plan.believed(&g.readings)?.into_owned())?,
+            compass_error_deg: g.plan.compass_error_deg,
+            scan_positions: g.plan.positions,
         })
-        .collect::<Result<Vec<_>>>();
-    progress.end();
-    Ok(SensedDataset {
-        places: names,
-        cases: cases?,
-    })
+    })?;
+    Ok(SensedDataset { places, cases })
 }
 
 /// A recorded case (readings CSV) as a case: its grid built with the settings' grid and sensor

@@ -309,17 +309,6 @@ impl SimulationCache {
         Ok(evidence)
     }
 
-    /// Whether to keep first-position evidence for grids still to come: when `keep` is false
-    /// the cache forgets what it holds and sums each grid's evidence for that grid alone (the
-    /// same sums in the same order, so the same grid), sparing the memory and the hashing.
-    pub fn keep_first_evidence(&self, keep: bool) {
-        let mut kept = self.evidence_kept.lock().expect("cache lock");
-        *kept = (!keep).then(HashSet::new);
-        if !keep {
-            self.evidence.lock().expect("cache lock").clear();
-        }
-    }
-
     /// Forgets the ray hits, and holds those cast from now on (up to `HITS_HELD`) only when
     /// `hold`: a study whose conditions share one critical angle reads each scan's hits once,
     /// into its ranges, and never again.
@@ -410,7 +399,8 @@ mod tests {
     fn unshared_evidence_gives_the_same_grids() {
         let env = office();
         let cache = SimulationCache::new();
-        cache.keep_first_evidence(false);
+        // The office (cache id 1) keeps its ranges but no evidence.
+        cache.keep_groups(HashSet::from([1]), HashSet::new());
         for positions in [1, 2] {
             let mut raw = Settings::default();
             raw.strategy.positions = positions;
@@ -426,8 +416,8 @@ mod tests {
                 assert_eq!(grid, direct, "{positions} {place} {index}");
             }
         }
-        assert!((cache.held_counts().1 == 0));
-        cache.keep_first_evidence(true);
+        assert_eq!(cache.held_counts().1, 0);
+        cache.keep_groups(HashSet::from([1]), HashSet::from([1]));
         let s = Settings::default().check_simulation().unwrap();
         let plan = ScanPlan::for_grid(&env, &s, 11, 0, 0).unwrap();
         let mut noise = ScanPlan::noise_for_grid(11, 0, 0);

@@ -80,32 +80,30 @@ impl DatasetKey {
     /// every scan position of the dataset's grids on that day clear, so it depends on the
     /// dataset's places.
     pub fn is_prefix_of(&self, other: &DatasetKey) -> bool {
+        !self.changes_world
+            && other.places.starts_with(&self.places)
+            && self.all_but_places() == other.all_but_places()
+    }
+
+    /// Every field but the places: equal for two keys one of which is a prefix of the other.
+    pub(crate) fn all_but_places(&self) -> (&str, &str, usize, [u64; 2], u64, bool) {
         let DatasetKey {
             environment,
             grid_making,
-            places,
+            places: _,
             grids_per_place,
             place_shape_bits,
             seed,
             changes_world,
         } = self;
-        !changes_world
-            && other.places.starts_with(places)
-            && (
-                environment,
-                grid_making,
-                grids_per_place,
-                place_shape_bits,
-                seed,
-                changes_world,
-            ) == (
-                &other.environment,
-                &other.grid_making,
-                &other.grids_per_place,
-                &other.place_shape_bits,
-                &other.seed,
-                &other.changes_world,
-            )
+        (
+            environment,
+            grid_making,
+            *grids_per_place,
+            *place_shape_bits,
+            *seed,
+            *changes_world,
+        )
     }
 }
 

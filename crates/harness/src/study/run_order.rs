@@ -9,52 +9,39 @@ use crate::study::wanted::Wanted;
 use std::collections::HashMap;
 use std::hash::{Hash, Hasher};
 
-/// What a study's datasets are, for the prefix test: by everything but their places, the
-/// places of each dataset the study cannot cut from another of its own (its largest).
-struct DatasetIndex(HashMap<u64, Vec<Vec<String>>>);
+/// A study's datasets, for the prefix test: grouped by everything but their places, those the
+/// study cannot cut from another of its own (its largest).
+struct DatasetIndex(HashMap<u64, Vec<DatasetKey>>);
 
 impl DatasetIndex {
     fn of(wanted: &Wanted) -> Self {
-        let mut index: HashMap<u64, Vec<Vec<String>>> = HashMap::new();
+        let mut index: HashMap<u64, Vec<DatasetKey>> = HashMap::new();
         for key in wanted.datasets().filter(|k| !k.changes_world) {
-            index
-                .entry(all_but_places(key))
-                .or_default()
-                .push(key.places.clone());
+            let mut h = std::collections::hash_map::DefaultHasher::new();
+            key.all_but_places().hash(&mut h);
+            index.entry(h.finish()).or_default().push(key.clone());
         }
-        for places in index.values_mut() {
-            let all = places.clone();
-            places.retain(|p| !all.iter().any(|q| q.len() > p.len() && q.starts_with(p)));
+        for keys in index.values_mut() {
+            let all = keys.clone();
+            keys.retain(|k| !all.iter().any(|bigger| cuts(k, bigger)));
         }
         Self(index)
     }
 
-    /// Whether some dataset of `other` that `other` cannot cut from its own is a strict prefix
-    /// of one of these (a grid-for-grid cut of it; see [`DatasetKey::is_prefix_of`]).
+    /// Whether some dataset of `other` that `other` cannot cut from its own can be cut from one
+    /// of these.
     fn serves(&self, other: &DatasetIndex) -> bool {
-        other.0.iter().any(|(rest, wanted)| {
-            self.0.get(rest).is_some_and(|mine| {
-                wanted
-                    .iter()
-                    .any(|w| mine.iter().any(|m| m.len() > w.len() && m.starts_with(w)))
-            })
+        other.0.iter().any(|(group, wanted)| {
+            self.0
+                .get(group)
+                .is_some_and(|mine| wanted.iter().any(|w| mine.iter().any(|m| cuts(w, m))))
         })
     }
 }
 
-/// A hash of every field of `key` but its places: equal for two keys one of which can be a
-/// prefix of the other (a hash collision only costs order, never results).
-fn all_but_places(key: &DatasetKey) -> u64 {
-    let mut h = std::collections::hash_map::DefaultHasher::new();
-    (
-        &key.environment,
-        &key.grid_making,
-        key.grids_per_place,
-        key.place_shape_bits,
-        key.seed,
-    )
-        .hash(&mut h);
-    h.finish()
+/// Whether `small` is a strict prefix of `big` ([`DatasetKey::is_prefix_of`], fewer places).
+fn cuts(small: &DatasetKey, big: &DatasetKey) -> bool {
+    small.places.len() < big.places.len() && small.is_prefix_of(big)
 }
 
 /// The indices of `experiments` in the order to run them: repeatedly the first study (in file
@@ -65,10 +52,15 @@ pub fn run_order(experiments: &[Experiment]) -> Vec<usize> {
         .iter()
         .map(|e| DatasetIndex::of(&Wanted::of_experiment(e)))
         .collect();
+    // serves[j][i]: study j can serve study i.
+    let serves: Vec<Vec<bool>> = index
+        .iter()
+        .map(|j| index.iter().map(|i| j.serves(i)).collect())
+        .collect();
     let mut left: Vec<usize> = (0..experiments.len()).collect();
     let mut order = Vec::with_capacity(left.len());
     while !left.is_empty() {
-        let waits = |i: usize| left.iter().any(|&j| j != i && index[j].serves(&index[i]));
+        let waits = |i: usize| left.iter().any(|&j| j != i && serves[j][i]);
         let at = left.iter().position(|&i| !waits(i)).unwrap_or(0);
         order.push(left.remove(at));
     }

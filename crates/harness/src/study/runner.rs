@@ -155,8 +155,7 @@ impl StudyRunner {
     }
 
     /// Forgets every environment, cached dataset, sensed dataset and matrix that nothing `wanted`
-    /// can use,
-    /// and the simulation cache's ranges and first-position evidence of every environment no
+    /// can use, and the simulation cache's ranges and first-position evidence of every environment no
     /// wanted dataset still has to be simulated in ([`Wanted::groups_to_simulate`]); the freed
     /// memory goes back to the operating system.
     fn forget_unwanted(&mut self, wanted: &Wanted) {
@@ -578,11 +577,11 @@ impl StudyRunner {
     /// Runs every condition of a study, dataset by dataset: all conditions of dataset 0, then
     /// of dataset 1, … ([`study_units`]), so that what one dataset's conditions share (its
     /// grids, the matrix a smaller set of places is sliced from) is held for one dataset at a
-    /// time and forgotten before the next (what the units after it, the figures and the later
-    /// studies cannot use goes before each dataset's first unit to compute). Each finished unit (one dataset of one condition) is
-    /// written to `<out_dir>/.partial/<study>/` at once; a rerun reuses them (unless `force`),
-    /// and the folder is removed when the study completes. Returns `Ok(None)` when stopped
-    /// early by `options.stop_after`.
+    /// time: before each dataset's first unit to compute goes what its units, the units after
+    /// them, the figures and the later studies cannot use. Each finished unit (one dataset of
+    /// one condition) is written to `<out_dir>/.partial/<study>/` at once; a rerun reuses them
+    /// (unless `force`), and the folder is removed when the study completes. Returns `Ok(None)`
+    /// when stopped early by `options.stop_after`.
     pub fn run_study(
         &mut self,
         exp: &Experiment,
