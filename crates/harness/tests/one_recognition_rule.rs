@@ -40,7 +40,7 @@ fn protocol_and_library_give_the_same_answers() {
                 .unwrap();
         }
         for &t in &test {
-            let offers: Vec<_> = train.iter().map(|&j| (j, *matrix.get(t, j))).collect();
+            let offers: Vec<_> = train.iter().map(|&j| (j, matrix.get(t, j))).collect();
             let trace = recognition_trace(&offers);
             let (winner, reg) = *trace.last().unwrap();
             let found = library.recognize(&dataset.grids[t].grid).unwrap();

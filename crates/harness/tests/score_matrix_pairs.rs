@@ -33,7 +33,7 @@ fn every_cell_is_the_registration_of_its_ordered_pair() {
             for (j, b) in prepared.iter().enumerate() {
                 if i != j {
                     let want = metric.register(a, b, window).unwrap();
-                    assert_eq!(*matrix.get(i, j), want, "{} ({i}, {j})", metric.label());
+                    assert_eq!(matrix.get(i, j), want, "{} ({i}, {j})", metric.label());
                 }
             }
         }
@@ -71,7 +71,7 @@ fn rotated_cells_are_the_naive_registration_over_rotations() {
         for j in (0..n).filter(|&j| j != i) {
             let (a, b) = (&dataset.grids[i].grid, &dataset.grids[j].grid);
             let want = register_rotated_naive(a, b, &metric, window, &rotations).unwrap();
-            assert_eq!(*matrix.get(i, j), want.registration, "({i}, {j})");
+            assert_eq!(matrix.get(i, j), want.registration, "({i}, {j})");
             assert_eq!(matrix.heading_correction_deg(i, j), want.rotation_deg());
             turned += usize::from(want.rotation_deg() != 0.0);
         }

@@ -23,16 +23,26 @@ fn matrix_lookup_equals_recomputing_in_each_run() {
     let metric = c.settings.metric();
     let window = c.settings.window();
     let matrix = ScoreMatrix::compute(&dataset, metric, window, &Silent).unwrap();
-    let from_matrix = run_protocol(&dataset, &geometry, c.settings.protocol(), 7, &|t, s| {
-        *matrix.get(t, s)
-    });
+    let from_matrix = run_protocol(
+        &dataset,
+        &geometry,
+        c.settings.protocol(),
+        7,
+        &|t: usize, s: usize| matrix.get(t, s),
+    );
     let calls = AtomicUsize::new(0);
-    let fresh = run_protocol(&dataset, &geometry, c.settings.protocol(), 7, &|t, s| {
-        calls.fetch_add(1, Ordering::Relaxed);
-        metric
-            .register_grids(&dataset.grids[t].grid, &dataset.grids[s].grid, window)
-            .unwrap()
-    });
+    let fresh = run_protocol(
+        &dataset,
+        &geometry,
+        c.settings.protocol(),
+        7,
+        &|t: usize, s: usize| {
+            calls.fetch_add(1, Ordering::Relaxed);
+            metric
+                .register_grids(&dataset.grids[t].grid, &dataset.grids[s].grid, window)
+                .unwrap()
+        },
+    );
     assert_eq!(from_matrix, fresh);
     // Each run registers every test grid against every stored case.
     let p = c.settings.protocol();

@@ -68,9 +68,13 @@ fn off_and_an_all_places_prior_are_the_papers_learner() {
     let (exp, dataset, matrix) = tiny();
     let s = &exp.conditions[1].settings;
     let seed = exp.file.seed;
-    let paper = run_protocol(&dataset, &s.geometry(), s.protocol(), seed, &|t, j| {
-        *matrix.get(t, j)
-    });
+    let paper = run_protocol(
+        &dataset,
+        &s.geometry(),
+        s.protocol(),
+        seed,
+        &|t: usize, j: usize| matrix.get(t, j),
+    );
     for (mode, keep) in [(TwoLevelMode::Off, 2), (TwoLevelMode::Prior, 3)] {
         let two = learner(&exp, &dataset, &matrix, mode, keep);
         let curve =

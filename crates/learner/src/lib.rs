@@ -134,7 +134,7 @@ pub use score_likelihood::{LooExample, ScoreLikelihood};
 pub use ternary::{
     DEFAULT_TAU, TernaryMatch, classify, classify_with_threshold, log_odds_threshold, validate_tau,
 };
-pub use ternary_search::{register_ternary, register_ternary_pair};
+pub use ternary_search::{register_ternary, register_ternary_above, register_ternary_pair};
 pub use topological_map::{
     GraphAttributes, MapEdge, NodeLink, NodeLinkLink, NodeLinkNode, TopologicalMap,
 };

@@ -10,7 +10,7 @@ use crate::mb_log_base::{MbLogBase, register_moravec_blackwell_base_pair};
 use crate::moravec_blackwell::MoravecBlackwellMatch;
 use crate::registration::{Registration, RegistrationWindow};
 use crate::ternary::{DEFAULT_TAU, TernaryMatch, validate_tau};
-use crate::ternary_search::{register_ternary, register_ternary_pair};
+use crate::ternary_search::{register_ternary, register_ternary_above, register_ternary_pair};
 use placelearn_grid::{EvidenceGrid, GridGeometry};
 
 /// Which cell match scores a pair of grids: the paper's ternary F or, for comparison, the
@@ -197,6 +197,33 @@ impl Metric {
                 PreparedGrid::MoravecBlackwell(y),
             ) => register_moravec_blackwell_base_pair(x, y, window, *base),
             _ => Err(self.mismatch(a, b)),
+        }
+    }
+
+    /// [`Metric::register`] of `(short, stored)` when its score is more than `floor`, and
+    /// `None` when it is at most `floor`: exactly the registration whenever it is returned.
+    /// Under the ternary match a search that cannot beat the floor stops early
+    /// ([`register_ternary_above`](crate::register_ternary_above)), most often after the
+    /// top-level sets of shifts; under Moravec/Blackwell the full registration is compared.
+    ///
+    /// Errors as [`Metric::register`].
+    pub fn register_above(
+        &self,
+        short: &PreparedGrid,
+        stored: &PreparedGrid,
+        window: RegistrationWindow,
+        floor: f64,
+    ) -> Result<Option<Registration>, LearnerError> {
+        self.validate()?;
+        match (self, short, stored) {
+            (Metric::Ternary { tau }, PreparedGrid::Ternary(a), PreparedGrid::Ternary(b))
+                if a.tau().to_bits() == tau.to_bits() && b.tau().to_bits() == tau.to_bits() =>
+            {
+                register_ternary_above(a, b, window, floor, true)
+            }
+            _ => Ok(self
+                .register(short, stored, window)?
+                .into_option_above(floor)),
         }
     }
 

@@ -74,6 +74,12 @@ pub struct Registration {
 }
 
 impl Registration {
+    /// `Some(self)` when the score is more than `floor`, else `None`: the answer of a search
+    /// that only matters above a floor (`Metric::register_above`).
+    pub fn into_option_above(self, floor: f64) -> Option<Self> {
+        (self.score > floor).then_some(self)
+    }
+
     /// The shift in metres `(dx east, dy north)`, as `geometry.shift_to_metres`: the short-term
     /// robot stands at the stored grid's centre plus this displacement.
     pub fn shift_m(&self, geometry: &GridGeometry) -> (f64, f64) {

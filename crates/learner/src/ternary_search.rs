@@ -60,6 +60,34 @@ pub(crate) fn search_bounds<'a>(
     Ok(Search::new(short, stored, window, Tier::detect()))
 }
 
+/// [`register_ternary`] of `(short, stored)` when its score beats `floor` (more than
+/// `floor`, or at least `floor` when not `strict`), and `None` when no shift does. When some
+/// shift beats the floor the result is exactly [`register_ternary`]'s (the best shift beats it,
+/// and so do all shifts tied with it); a search that cannot beat it stops early, most often
+/// after the top-level sets' bounds.
+///
+/// Errors as [`register_ternary`].
+pub fn register_ternary_above(
+    short: &TernaryGrid,
+    stored: &TernaryGrid,
+    window: RegistrationWindow,
+    floor: f64,
+    strict: bool,
+) -> Result<Option<Registration>, LearnerError> {
+    check_pair(short, stored)?;
+    let search = Search::new(short, stored, window, Tier::detect());
+    let found = crate::shift_tree::best_shift_above(
+        &search,
+        search.rows,
+        search.cols,
+        crate::shift_tree::Floor {
+            score: floor,
+            strict,
+        },
+    );
+    Ok(found.map(|best| registration(&short.geometry, best)))
+}
+
 /// Rows of `a` that can meet a confident cell of `b` for row shifts `[r0, r0 + k)`.
 fn row_range(a: &TernaryGrid, b: &TernaryGrid, r0: i32, k: i32) -> (usize, usize) {
     rows_meeting(a.known_rows, b, r0, k)

@@ -1,14 +1,15 @@
 //! How alike a study's places are to the learner, from their grids alone: every grid of a
 //! dataset recognised by leave-one-out against all the others (the nearest case by the one
-//! recognition rule, [`recognition_trace`]), counted as a confusion matrix by place name, and each
+//! recognition rule, [`recognition_trace_among`]), counted as a confusion matrix by place name, and each
 //! place's separation — the best score among its own other grids minus the best among other
-//! places' grids ([`margins`] after every other grid is stored), averaged over its grids (positive:
+//! places' grids ([`margins_among`] after every other grid is stored), averaged over its grids (positive:
 //! the place's grids find each other first).
 
-use crate::protocol::learning_curve::{margins, recognition_trace};
+use crate::protocol::deciding_offers::deciding_offers;
+use crate::protocol::learning_curve::{margins_among, recognition_trace_among};
 use crate::protocol::score_matrix::ScoreMatrix;
 use crate::simulate::dataset::Dataset;
-use placelearn_learner::Registration;
+use rayon::prelude::*;
 
 /// Leave-one-out recognition of every grid of one or more datasets, pooled by place name.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -45,18 +46,28 @@ impl Confusion {
     pub fn add_dataset(&mut self, dataset: &Dataset, matrix: &ScoreMatrix) {
         assert_eq!(matrix.len(), dataset.grids.len(), "the dataset's matrix");
         let ids: Vec<usize> = dataset.places.iter().map(|p| self.index(p)).collect();
-        for (t, grid) in dataset.grids.iter().enumerate() {
-            let offers: Vec<(usize, Registration)> = (0..dataset.grids.len())
-                .filter(|&s| s != t)
-                .map(|s| (s, *matrix.get(t, s)))
-                .collect();
-            let Some(&(winner, _)) = recognition_trace(&offers).last() else {
+        // Each grid's winner and margin, in parallel, then counted in the grids' order.
+        let answers: Vec<_> = (0..dataset.grids.len())
+            .into_par_iter()
+            .map(|t| {
+                let place = dataset.grids[t].place;
+                let own = |s: usize| dataset.grids[s].place == place;
+                let others = (0..dataset.grids.len()).filter(|&s| s != t).map(Some);
+                let offers = deciding_offers(matrix, t, others, own, true);
+                let winner = recognition_trace_among(offers.iter().copied())
+                    .last()
+                    .map(|w| w.0);
+                let margin = margins_among(offers, own).last().copied().flatten();
+                (winner, margin)
+            })
+            .collect();
+        for (grid, (winner, margin)) in dataset.grids.iter().zip(answers) {
+            let Some(winner) = winner else {
                 continue;
             };
-            let (truth, answer) = (ids[grid.place], ids[dataset.grids[winner].place]);
-            self.counts[truth][answer] += 1;
-            let own = |s: usize| dataset.grids[s].place == grid.place;
-            if let Some(Some(margin)) = margins(&offers, own).last() {
+            let truth = ids[grid.place];
+            self.counts[truth][ids[dataset.grids[winner].place]] += 1;
+            if let Some(margin) = margin {
                 let s = &mut self.separation[truth];
                 *s = (s.0 + margin, s.1 + 1);
             }
@@ -103,6 +114,7 @@ mod tests {
     use super::*;
     use crate::simulate::dataset::LabelledGrid;
     use placelearn_grid::{EvidenceGrid, GridGeometry, Point2};
+    use placelearn_learner::Registration;
 
     fn dataset(places: &[usize]) -> Dataset {
         let g = GridGeometry {

@@ -1,6 +1,7 @@
 //! The paper's learning-curve protocol: random partitions into training and test grids, a random
 //! storage order, and after each stored case the test accuracy and position error.
 
+use crate::protocol::deciding_offers::{PairRegistrations, deciding_offers};
 use crate::protocol::measure::{Measure, NEAREST_BINS, nearest_bin_of};
 use crate::protocol::statistics::RunningStats;
 use crate::seeds::{STREAM_RUNS, rng_for};
@@ -103,12 +104,14 @@ pub fn recognition_trace(offers: &[(usize, Registration)]) -> Vec<(usize, Regist
     recognition_trace_among(offers.iter().copied().map(Some))
 }
 
-/// [`recognition_trace`] when some stored cases do not compete ([`competing_offers`]): `None`
+/// [`recognition_trace`] when some stored cases do not compete ([`competing_cases`]), or cannot
+/// change the answer ([`deciding_offers`]): `None`
 /// for a stored case that is not offered, and the answer after it is the one before.
 ///
 /// # Panics
 ///
-/// When the first stored case does not compete: [`competing_offers`] always offers it.
+/// When the first stored case does not compete: [`competing_cases`] and [`deciding_offers`]
+/// always offer it.
 pub fn recognition_trace_among(
     offers: impl IntoIterator<Item = Option<(usize, Registration)>>,
 ) -> Vec<(usize, Registration)> {
@@ -128,20 +131,20 @@ pub fn recognition_trace_among(
 /// The stored cases that compete for a test grid ([`ProtocolSettings::competing_cases`]):
 /// every case of its own place (`own(case)`) and the first `cap` of the other places', in
 /// storage order; `None` for the others. Every case competes when `cap` is `None`.
-pub fn competing_offers(
-    offers: &[(usize, Registration)],
+pub fn competing_cases(
+    cases: &[usize],
     own: impl Fn(usize) -> bool,
     cap: Option<usize>,
-) -> Vec<Option<(usize, Registration)>> {
+) -> Vec<Option<usize>> {
     let mut others = 0usize;
-    offers
+    cases
         .iter()
-        .map(|&(case, reg)| {
+        .map(|&case| {
             if own(case) {
-                return Some((case, reg));
+                return Some(case);
             }
             others += 1;
-            (cap.is_none_or(|cap| others <= cap)).then_some((case, reg))
+            (cap.is_none_or(|cap| others <= cap)).then_some(case)
         })
         .collect()
 }
@@ -248,12 +251,7 @@ pub type HeadingLookup<'a> = &'a (dyn Fn(usize, usize) -> f64 + Sync);
 
 /// The margin after each offer ([`TestAnswers::margin`]): the best score among the offers of the
 /// own place so far (`own(case)`) minus the best among the others so far; `None` until both
-/// exist.
-pub fn margins(offers: &[(usize, Registration)], own: impl Fn(usize) -> bool) -> Vec<Option<f64>> {
-    margins_among(offers.iter().copied().map(Some), own)
-}
-
-/// [`margins`] when some stored cases do not compete (`None`, [`competing_offers`]).
+/// exist. A stored case that does not compete ([`competing_cases`]) is `None` and changes nothing.
 pub fn margins_among(
     offers: impl IntoIterator<Item = Option<(usize, Registration)>>,
     own: impl Fn(usize) -> bool,
@@ -281,17 +279,18 @@ pub fn run_protocol(
     geometry: &GridGeometry,
     protocol: &CheckedProtocol,
     seed: u64,
-    register: &(dyn Fn(usize, usize) -> Registration + Sync),
+    register: &dyn PairRegistrations,
 ) -> LearningCurve {
     run_protocol_with_heading(dataset, geometry, protocol, seed, register, None)
 }
 
-/// Runs the protocol with the paper's learner. `register(test, stored)` gives the registration
-/// of dataset grid `test` against stored grid `stored` (a lookup into a [`ScoreMatrix`](crate::protocol::ScoreMatrix),
-/// or a fresh computation).
+/// Runs the protocol with the paper's learner. `register` gives the registration of dataset grid
+/// `test` against stored grid `stored` (a [`ScoreMatrix`](crate::protocol::ScoreMatrix), or a
+/// closure that registers afresh); only the registrations that can change an answer are asked
+/// for exactly ([`deciding_offers`]).
 ///
 /// After each stored case every test grid is recognised by [`recognition_trace`] among the
-/// stored cases that compete (`competing_offers`: all, unless `protocol.competing_cases`
+/// stored cases that compete ([`competing_cases`]: all, unless `protocol.competing_cases`
 /// caps the other places' cases); the estimated
 /// position is the learner's [`estimated_position`]; the true-place estimate is the same rule
 /// restricted to the test grid's own place's stored cases. With `heading = Some(h)`,
@@ -304,7 +303,7 @@ pub fn run_protocol_with_heading(
     geometry: &GridGeometry,
     protocol: &CheckedProtocol,
     seed: u64,
-    register: &(dyn Fn(usize, usize) -> Registration + Sync),
+    register: &dyn PairRegistrations,
     heading: Option<HeadingLookup<'_>>,
 ) -> LearningCurve {
     let answers = |test: &[usize], train: &[usize]| {
@@ -320,20 +319,27 @@ pub fn run_protocol_with_heading(
                         geometry,
                     )),
                 };
-                let offers: Vec<(usize, Registration)> =
-                    train.iter().map(|&j| (j, register(t, j))).collect();
+                let own = |j: usize| dataset.grids[j].place == truth;
+                // Every own case competes, so the own place's nearest case is among them.
+                let competing = deciding_offers(
+                    register,
+                    t,
+                    competing_cases(train, own, protocol.competing_cases),
+                    own,
+                    protocol.coverage,
+                );
                 let mut own_place = NearestCase::default();
-                let true_place = offers
+                let true_place = competing
                     .iter()
-                    .map(|&(stored, reg)| {
-                        if dataset.grids[stored].place == truth {
+                    .map(|offer| {
+                        if let Some((stored, reg)) = *offer
+                            && own(stored)
+                        {
                             own_place.offer(stored, reg);
                         }
                         own_place.best().and_then(|(w, r)| answer(w, r).position)
                     })
                     .collect();
-                let own = |j: usize| dataset.grids[j].place == truth;
-                let competing = competing_offers(&offers, own, protocol.competing_cases);
                 let trace = recognition_trace_among(competing.iter().copied());
                 let margin = match protocol.coverage {
                     true => margins_among(competing.iter().copied(), own),
@@ -541,10 +547,10 @@ mod tests {
         // Cases 0 and 2 are of the own place.
         let offers = [(1, reg(5.0)), (0, reg(3.0)), (3, reg(4.0)), (2, reg(9.0))];
         assert_eq!(
-            margins(&offers, |c| c % 2 == 0),
+            margins_among(offers.iter().copied().map(Some), |c| c % 2 == 0),
             vec![None, Some(-2.0), Some(-2.0), Some(4.0)]
         );
-        assert!(margins(&[], |_| true).is_empty());
+        assert!(margins_among([], |_| true).is_empty());
     }
 
     #[test]
@@ -552,7 +558,15 @@ mod tests {
         // Even cases are of the own place; the later others score higher than the own place.
         let offers = [(1, reg(2.0)), (0, reg(3.0)), (3, reg(9.0)), (2, reg(4.0))];
         let own = |c: usize| c.is_multiple_of(2);
-        let capped = competing_offers(&offers, own, Some(1));
+        let cases: Vec<usize> = offers.iter().map(|o| o.0).collect();
+        let competing = |cap| -> Vec<Option<(usize, Registration)>> {
+            competing_cases(&cases, own, cap)
+                .into_iter()
+                .zip(&offers)
+                .map(|(c, &o)| c.map(|_| o))
+                .collect()
+        };
+        let capped = competing(Some(1));
         assert_eq!(
             capped.iter().map(Option::is_some).collect::<Vec<_>>(),
             [true, true, false, true]
@@ -567,7 +581,7 @@ mod tests {
             vec![None, Some(1.0), Some(1.0), Some(2.0)]
         );
         // Uncapped, the third case wins, as in the plain trace.
-        let all = competing_offers(&offers, own, None);
+        let all = competing(None);
         assert!(all.iter().all(Option::is_some));
         assert_eq!(
             recognition_trace_among(all.iter().copied()),
@@ -575,7 +589,7 @@ mod tests {
         );
         assert_eq!(
             margins_among(all.iter().copied(), own),
-            margins(&offers, own)
+            margins_among(offers.iter().copied().map(Some), own)
         );
     }
 

@@ -6,6 +6,7 @@
 
 pub(crate) mod confusion;
 pub(crate) mod coverage;
+pub(crate) mod deciding_offers;
 pub(crate) mod generalised_scores;
 pub(crate) mod learning_curve;
 pub(crate) mod measure;
@@ -18,11 +19,13 @@ pub(crate) mod two_level_answers;
 
 pub use confusion::Confusion;
 pub use coverage::{cases_per_m2, density, place_area_m2};
+pub use deciding_offers::{PairRegistrations, deciding_offers};
 pub use generalised_scores::{GeneralisedScores, ScoreKey};
 pub use learning_curve::{
     Answer, HeadingLookup, LearningCurve, PointStats, RunAnswers, TestAnswers,
-    angle_difference_deg, heading_error_deg, partition, recognition_trace, run_protocol,
-    run_protocol_answers, run_protocol_with_heading, subsets,
+    angle_difference_deg, competing_cases, heading_error_deg, margins_among, partition,
+    recognition_trace, recognition_trace_among, run_protocol, run_protocol_answers,
+    run_protocol_with_heading, subsets,
 };
 pub use measure::{Measure, NEAREST_BIN_EDGES_M, NEAREST_BINS, nearest_bin};
 pub use method_answers::MethodAnswers;

@@ -3,20 +3,75 @@
 //! rotation search (`learner.rotation_window_deg > 0`) each cell is the best registration over
 //! rotations of the test grid and translations, and the matrix also holds its rotation, the
 //! heading correction.
+//!
+//! A matrix is computed up front ([`ScoreMatrix::compute`]) or on demand
+//! ([`ScoreMatrix::lazy`]): then a cell is registered when first asked for, and the protocol
+//! asks for most cells only above a floor ([`PairRegistrations::registration_above`]), which
+//! a search that cannot beat the floor answers early. Either way every registration read is
+//! exactly the same.
 
 use crate::error::Result;
 use crate::progress::Progress;
+use crate::protocol::deciding_offers::PairRegistrations;
 use crate::simulate::dataset::Dataset;
-use placelearn_learner::{Metric, Registration, RegistrationWindow, RotationWindow};
+use placelearn_learner::{
+    Metric, PreparedGrid, Registration, RegistrationWindow, RotationWindow, check_same_geometry,
+};
 use rayon::prelude::*;
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
 
-/// `registration(test, stored)` for every ordered pair of distinct grids.
+/// `registration(test, stored)` for every ordered pair of distinct grids of a dataset, or of
+/// its first grids (a [`ScoreMatrix::prefix`] shares its cells with the whole).
 #[derive(Debug, Clone)]
 pub struct ScoreMatrix {
+    /// Grids of this matrix (the first `n` of the cells' grids).
     n: usize,
-    cells: Vec<Registration>,
+    cells: Arc<Cells>,
+}
+
+/// The cells of a matrix of `size` grids, row-major.
+#[derive(Debug)]
+struct Cells {
+    size: usize,
+    registrations: Registrations,
     /// The rotation of each cell's registration, degrees; `None` when no rotation was searched.
     headings: Option<Vec<f64>>,
+}
+
+/// How the registrations are held.
+#[derive(Debug)]
+enum Registrations {
+    /// Every registration, computed up front.
+    Computed(Vec<Registration>),
+    /// Each registered when first asked for.
+    OnDemand(OnDemand),
+}
+
+/// Registrations computed when first asked for, and what the searches below a floor showed.
+/// Most of a big dataset's pairs are only ever searched below a floor, so the registrations
+/// found are kept sparsely, per test grid.
+#[derive(Debug)]
+struct OnDemand {
+    metric: Metric,
+    window: RegistrationWindow,
+    prepared: Vec<PreparedGrid>,
+    /// Per test grid, the registrations computed so far, by stored grid.
+    exact: Vec<Mutex<HashMap<usize, Registration>>>,
+    /// One bit per ordered pair (`test · size + stored`): set once `exact` holds it, so that
+    /// the many pairs never computed are told without a lock.
+    computed: Vec<AtomicU64>,
+    /// Per unordered pair ([`pair_index`]), the bits of an `f64` its score is known to be at
+    /// most (`+∞` when nothing is known): a pair's two directions share their score.
+    at_most: Vec<AtomicU64>,
+}
+
+/// The index of the unordered pair `{a, b}` (`a ≠ b`) among the `size · (size − 1) / 2` pairs
+/// of `size` grids.
+fn pair_index(size: usize, a: usize, b: usize) -> usize {
+    let (i, j) = (a.min(b), a.max(b));
+    i * (2 * size - i - 1) / 2 + (j - i - 1)
 }
 
 /// The registration of the diagonal (a grid against itself is never asked for).
@@ -26,6 +81,87 @@ const DIAGONAL: Registration = Registration {
     shift_cols: 0,
     overlap_cells: 0,
 };
+
+/// Why an on-demand registration cannot fail: [`ScoreMatrix::lazy`] checked the metric and
+/// that every grid shares one geometry.
+const CHECKED: &str = "the matrix checked the metric and the grids' geometry";
+
+impl OnDemand {
+    /// The registration `(test, stored)` if computed.
+    fn known(&self, test: usize, stored: usize) -> Option<Registration> {
+        let at = test * self.prepared.len() + stored;
+        if self.computed[at / 64].load(Ordering::Acquire) & (1 << (at % 64)) == 0 {
+            return None;
+        }
+        let row = self.exact[test]
+            .lock()
+            .expect("no thread panics holding a row");
+        row.get(&stored).copied()
+    }
+
+    /// Keeps the registration `(test, stored)`, unless another thread kept it (the same).
+    fn keep(&self, test: usize, stored: usize, registration: Registration) {
+        let mut row = self.exact[test]
+            .lock()
+            .expect("no thread panics holding a row");
+        row.entry(stored).or_insert(registration);
+        drop(row);
+        let at = test * self.prepared.len() + stored;
+        self.computed[at / 64].fetch_or(1 << (at % 64), Ordering::Release);
+    }
+
+    /// The registration `(test, stored)`, computed (both directions, with one search) if not
+    /// yet.
+    fn get(&self, test: usize, stored: usize) -> Registration {
+        if let Some(r) = self.known(test, stored) {
+            return r;
+        }
+        let (forward, backward) = self
+            .metric
+            .register_pair(&self.prepared[test], &self.prepared[stored], self.window)
+            .expect(CHECKED);
+        self.keep(stored, test, backward);
+        self.keep(test, stored, forward);
+        forward
+    }
+
+    /// The registration of `(test, stored)` when its score is more than `floor`.
+    fn above(&self, test: usize, stored: usize, floor: f64) -> Option<Registration> {
+        if let Some(r) = self.known(test, stored) {
+            return r.into_option_above(floor);
+        }
+        if let Some(r) = self.known(stored, test)
+            && r.score <= floor
+        {
+            return None;
+        }
+        let bound = &self.at_most[pair_index(self.prepared.len(), test, stored)];
+        if f64::from_bits(bound.load(Ordering::Relaxed)) <= floor {
+            return None;
+        }
+        let found = self
+            .metric
+            .register_above(
+                &self.prepared[test],
+                &self.prepared[stored],
+                self.window,
+                floor,
+            )
+            .expect(CHECKED);
+        match found {
+            Some(r) => self.keep(test, stored, r),
+            None => lower(bound, floor),
+        }
+        found
+    }
+}
+
+/// Lowers the bound held in `bits` to `value` when `value` is lower.
+fn lower(bits: &AtomicU64, value: f64) {
+    let _ = bits.fetch_update(Ordering::Relaxed, Ordering::Relaxed, |old| {
+        (value < f64::from_bits(old)).then_some(value.to_bits())
+    });
+}
 
 impl ScoreMatrix {
     /// Registers every ordered pair (test grid `i` against stored grid `j`, `i ≠ j`), rows in
@@ -65,11 +201,55 @@ impl ScoreMatrix {
                 cells[j * n + i] = backward;
             }
         }
-        Ok(Self {
+        Ok(Self::of(n, Registrations::Computed(cells), None))
+    }
+
+    /// The matrix of every ordered pair of `dataset`'s grids, each registered when first asked
+    /// for ([`ScoreMatrix::get`]) — both directions of a pair with one search, as
+    /// [`ScoreMatrix::compute`] does — or, through
+    /// [`PairRegistrations::registration_above`], only when its score beats a floor. Each grid
+    /// is prepared once, here (in parallel); what is read is exactly what
+    /// [`ScoreMatrix::compute`] holds.
+    ///
+    /// Errors when the metric is invalid or the grids do not share one geometry.
+    pub fn lazy(dataset: &Dataset, metric: Metric, window: RegistrationWindow) -> Result<Self> {
+        metric.validate()?;
+        let prepared: Vec<_> = dataset
+            .grids
+            .par_iter()
+            .map(|g| metric.prepare(&g.grid))
+            .collect();
+        if let Some(first) = prepared.first() {
+            for other in &prepared {
+                check_same_geometry(first.geometry(), other.geometry())?;
+            }
+        }
+        let n = prepared.len();
+        let on_demand = OnDemand {
+            metric,
+            window,
+            prepared,
+            exact: (0..n).map(|_| Mutex::default()).collect(),
+            computed: (0..(n * n).div_ceil(64))
+                .map(|_| AtomicU64::new(0))
+                .collect(),
+            at_most: (0..n * n.saturating_sub(1) / 2)
+                .map(|_| AtomicU64::new(f64::INFINITY.to_bits()))
+                .collect(),
+        };
+        Ok(Self::of(n, Registrations::OnDemand(on_demand), None))
+    }
+
+    /// A matrix of `n` grids holding `registrations`.
+    fn of(n: usize, registrations: Registrations, headings: Option<Vec<f64>>) -> Self {
+        Self {
             n,
-            cells,
-            headings: None,
-        })
+            cells: Arc::new(Cells {
+                size: n,
+                registrations,
+                headings,
+            }),
+        }
     }
 
     /// [`ScoreMatrix::compute`] searching the rotations of `rotations` as well: cell `(i, j)` is
@@ -119,27 +299,20 @@ impl ScoreMatrix {
             .collect::<std::result::Result<Vec<_>, _>>()?;
         progress.end();
         let (cells, headings) = rows.into_iter().flatten().unzip();
-        Ok(Self {
-            n,
-            cells,
-            headings: Some(headings),
-        })
+        Ok(Self::of(n, Registrations::Computed(cells), Some(headings)))
     }
 
     /// The matrix of `registration(test, stored)` for every ordered pair of `n` grids, without
     /// rotations (unit tests of what reads a matrix).
     #[cfg(test)]
     pub(crate) fn from_fn(n: usize, registration: impl Fn(usize, usize) -> Registration) -> Self {
-        Self {
-            n,
-            cells: (0..n * n)
-                .map(|i| match (i / n, i % n) {
-                    (t, s) if t == s => DIAGONAL,
-                    (t, s) => registration(t, s),
-                })
-                .collect(),
-            headings: None,
-        }
+        let cells = (0..n * n)
+            .map(|i| match (i / n, i % n) {
+                (t, s) if t == s => DIAGONAL,
+                (t, s) => registration(t, s),
+            })
+            .collect();
+        Self::of(n, Registrations::Computed(cells), None)
     }
 
     /// Number of grids.
@@ -153,21 +326,28 @@ impl ScoreMatrix {
     }
 
     /// The registration of test grid `test` against stored grid `stored` (`test ≠ stored`).
-    pub fn get(&self, test: usize, stored: usize) -> &Registration {
+    pub fn get(&self, test: usize, stored: usize) -> Registration {
         debug_assert_ne!(test, stored);
-        &self.cells[test * self.n + stored]
+        debug_assert!(test < self.n && stored < self.n);
+        match &self.cells.registrations {
+            Registrations::Computed(cells) => cells[test * self.cells.size + stored],
+            Registrations::OnDemand(on_demand) => on_demand.get(test, stored),
+        }
     }
 
     /// The heading correction of [`ScoreMatrix::get`]`(test, stored)`: the rotation of the test
     /// grid, degrees counter-clockwise (0 when no rotation was searched).
     pub fn heading_correction_deg(&self, test: usize, stored: usize) -> f64 {
         debug_assert_ne!(test, stored);
-        self.headings
+        let size = self.cells.size;
+        self.cells
+            .headings
             .as_ref()
-            .map_or(0.0, |h| h[test * self.n + stored])
+            .map_or(0.0, |h| h[test * size + stored])
     }
 
-    /// The matrix of the first `n` grids only (the dataset of a prefix of the places).
+    /// The matrix of the first `n` grids only (the dataset of a prefix of the places), sharing
+    /// this matrix's cells.
     ///
     /// # Panics
     ///
@@ -176,15 +356,23 @@ impl ScoreMatrix {
         assert!(n <= self.n, "a prefix of {n} of {} grids", self.n);
         Self {
             n,
-            cells: leading_block(&self.cells, self.n, n),
-            headings: self.headings.as_ref().map(|h| leading_block(h, self.n, n)),
+            cells: Arc::clone(&self.cells),
         }
     }
 }
 
-/// The leading `n × n` block of a row-major `size × size` matrix.
-fn leading_block<T: Copy>(cells: &[T], size: usize, n: usize) -> Vec<T> {
-    (0..n)
-        .flat_map(|i| cells[i * size..i * size + n].iter().copied())
-        .collect()
+impl PairRegistrations for ScoreMatrix {
+    fn registration(&self, test: usize, stored: usize) -> Registration {
+        self.get(test, stored)
+    }
+
+    fn registration_above(&self, test: usize, stored: usize, floor: f64) -> Option<Registration> {
+        debug_assert_ne!(test, stored);
+        debug_assert!(test < self.n && stored < self.n);
+        let size = self.cells.size;
+        match &self.cells.registrations {
+            Registrations::Computed(cells) => cells[test * size + stored].into_option_above(floor),
+            Registrations::OnDemand(on_demand) => on_demand.above(test, stored, floor),
+        }
+    }
 }

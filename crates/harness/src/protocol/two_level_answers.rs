@@ -188,7 +188,7 @@ impl<'a> TwoLevelAnswers<'a> {
                     TwoLevelMode::Attention => {
                         current.attended[ti][case].expect("attended when stored")
                     }
-                    _ => *self.matrix.get(t, case),
+                    _ => self.matrix.get(t, case),
                 },
             })
             .collect();

@@ -382,13 +382,18 @@ impl StudyRunner {
             let m = Arc::new(m.prefix(dataset.grids.len()));
             return Ok((dataset, m));
         }
-        let m = Arc::new(ScoreMatrix::compute_rotated(
-            &dataset,
-            metric,
-            c.settings.window(),
-            rotations,
-            progress,
-        )?);
+        // Without rotations each cell is registered when first asked for, and most only
+        // above a floor (`protocol/deciding_offers.rs`); the same registrations either way.
+        let m = Arc::new(match rotations.is_off() {
+            true => ScoreMatrix::lazy(&dataset, metric, c.settings.window())?,
+            false => ScoreMatrix::compute_rotated(
+                &dataset,
+                metric,
+                c.settings.window(),
+                rotations,
+                progress,
+            )?,
+        });
         self.matrices.insert(key, m.clone());
         Ok((dataset, m))
     }
@@ -458,7 +463,7 @@ impl StudyRunner {
                     &c.settings.geometry(),
                     protocol,
                     seed,
-                    &|t, s| *matrix.get(t, s),
+                    matrix.as_ref(),
                     exp.records_heading()
                         .then_some(&heading as &(dyn Fn(usize, usize) -> f64 + Sync)),
                 )
@@ -561,7 +566,7 @@ impl StudyRunner {
             &c.settings.geometry(),
             c.settings.protocol(),
             dataset_seed(exp.file.seed, d),
-            &|t, s| *matrix.get(t, s),
+            matrix.as_ref(),
             exp.records_heading()
                 .then_some(&heading as &(dyn Fn(usize, usize) -> f64 + Sync)),
         );

@@ -191,3 +191,41 @@ fn every_kernel_variant_equals_naive_on_room_grids() {
         }
     }
 }
+
+/// Above a floor the search gives the naive registration exactly when its score beats the
+/// floor, and nothing when it does not: floors just below, at and above the best score.
+#[test]
+fn the_search_above_a_floor_is_the_naive_registration_or_nothing() {
+    let tau = 2.0 / 3.0;
+    let mut checked = (0, 0);
+    for (rows, cols, seed) in [(40, 40, 4), (33, 70, 5)] {
+        let grids: Vec<_> = (0..3)
+            .map(|k| room(rows, cols, 1 + 3 * k, 2 + k, seed + 10 * k as u64))
+            .collect();
+        for x in &grids {
+            for y in &grids {
+                let window = RegistrationWindow::half_grid(x.geometry());
+                let naive = register_naive(x, y, &TernaryMatch { tau }, window).unwrap();
+                let (tx, ty) = (
+                    TernaryGrid::new(x, tau).unwrap(),
+                    TernaryGrid::new(y, tau).unwrap(),
+                );
+                for floor in [
+                    f64::NEG_INFINITY,
+                    naive.score - 1.0,
+                    naive.score,
+                    naive.score + 1.0,
+                ] {
+                    let above = register_ternary_above(&tx, &ty, window, floor, true).unwrap();
+                    let want = (naive.score > floor).then_some(naive);
+                    assert_eq!(above, want, "floor {floor}");
+                    match want {
+                        Some(_) => checked.0 += 1,
+                        None => checked.1 += 1,
+                    }
+                }
+            }
+        }
+    }
+    assert!(checked.0 > 0 && checked.1 > 0, "{checked:?}");
+}
