@@ -73,19 +73,19 @@ impl<T: Copy + PartialOrd> LineMax<T> {
     pub fn new(bounds: Vec<T>) -> Self {
         let len = bounds.len();
         let mut max = bounds;
-        max.reserve(len * TOP_LEVEL);
+        let Some(&fill) = max.first() else {
+            return Self { len, max };
+        };
+        max.resize(len * (TOP_LEVEL + 1), fill);
         for level in 1..=TOP_LEVEL {
-            let half = 1usize << (level - 1);
-            let prev = (level - 1) * len;
-            for i in 0..len {
-                let here = max[prev + i];
-                let next = if i + half < len {
-                    max[prev + i + half]
-                } else {
-                    here
-                };
-                max.push(if next > here { next } else { here });
+            let half = (1usize << (level - 1)).min(len);
+            let (done, rest) = max.split_at_mut(level * len);
+            let (prev, here) = (&done[(level - 1) * len..], &mut rest[..len]);
+            // A run reaching past the line's end is the run that stops there.
+            for ((out, &a), &b) in here.iter_mut().zip(prev).zip(&prev[half..]) {
+                *out = if b > a { b } else { a };
             }
+            here[len - half..].copy_from_slice(&prev[len - half..]);
         }
         Self { len, max }
     }

@@ -285,7 +285,10 @@ fn line_bounds_kernel(m: i32, a: (&[i32], &[i32]), b: (&[i32], &[i32])) -> Vec<i
             sums[k] += occ.min(bo[k]) + emp.min(be[k]);
         }
     }
-    sums.into_iter().map(i64::from).collect()
+    // Room for the run maxima `LineMax` adds, so that it does not move the bounds.
+    let mut out = Vec::with_capacity(width * (TOP_LEVEL + 1));
+    out.extend(sums.iter().map(|&s| i64::from(s)));
+    out
 }
 
 #[cfg(target_arch = "x86_64")]
