@@ -13,6 +13,7 @@
 use crate::error::Result;
 use crate::progress::Progress;
 use crate::protocol::deciding_offers::PairRegistrations;
+use crate::settings::raw::ProtocolSettings;
 use crate::simulate::dataset::Dataset;
 use placelearn_learner::{
     Metric, PreparedGrid, Registration, RegistrationWindow, RotationWindow, check_same_geometry,
@@ -139,6 +140,10 @@ impl OnDemand {
         if f64::from_bits(bound.load(Ordering::Relaxed)) <= floor {
             return None;
         }
+        if !matches!(self.metric, Metric::Ternary { .. }) {
+            // No search stops early: register both directions at once, as `get` does.
+            return self.get(test, stored).into_option_above(floor);
+        }
         let found = self
             .metric
             .register_above(
@@ -161,6 +166,41 @@ fn lower(bits: &AtomicU64, value: f64) {
     let _ = bits.fetch_update(Ordering::Relaxed, Ordering::Relaxed, |old| {
         (value < f64::from_bits(old)).then_some(value.to_bits())
     });
+}
+
+/// Whether the runs of `protocol` on a dataset of `grids` grids of `places` places are better
+/// served by a matrix registered on demand ([`ScoreMatrix::lazy`]) than by one computed up
+/// front ([`ScoreMatrix::compute`]): under the ternary match, whose search stops early below a
+/// floor, when the runs ask for fewer than [`ON_DEMAND_MAX_ASKS`] registrations per ordered pair
+/// (each test grid against each stored case, in every run of every subset of places). A floor
+/// search costs about a third of what a pair costs in a full matrix (4.2 µs against 13.5 µs at
+/// 128 places, one thread), and a pair asked for many times over, each time below another
+/// floor, is cheaper registered once in full: Figure 5's runs ask for each pair about 68 times,
+/// and on demand it took 27.5 s against 12–17 s; `resolution` (31 times) 75 s against
+/// 33–47 s; `scaling-willow` (1.4 times) 25.8 s against 36–42 s. Only the speed differs: the
+/// registrations read are the same.
+pub fn on_demand_pays(
+    metric: Metric,
+    protocol: &ProtocolSettings,
+    places: usize,
+    grids: usize,
+) -> bool {
+    let subsets = protocol
+        .subset_size
+        .map_or(1, |k| binomial(places, k.min(places)));
+    let asked =
+        (protocol.runs as u128) * subsets * (protocol.n_test as u128) * (protocol.n_train as u128);
+    let pairs = (grids as u128) * (grids.saturating_sub(1) as u128);
+    matches!(metric, Metric::Ternary { .. }) && asked < ON_DEMAND_MAX_ASKS * pairs
+}
+
+/// Registrations the runs may ask for per ordered pair for [`on_demand_pays`] to choose a
+/// matrix registered on demand.
+pub const ON_DEMAND_MAX_ASKS: u128 = 3;
+
+/// `n` choose `k`.
+fn binomial(n: usize, k: usize) -> u128 {
+    (0..k).fold(1u128, |acc, i| acc * (n - i) as u128 / (i + 1) as u128)
 }
 
 impl ScoreMatrix {
@@ -374,5 +414,56 @@ impl PairRegistrations for ScoreMatrix {
             Registrations::Computed(cells) => cells[test * size + stored].into_option_above(floor),
             Registrations::OnDemand(on_demand) => on_demand.above(test, stored, floor),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn protocol(
+        runs: usize,
+        n_train: usize,
+        n_test: usize,
+        subset: Option<usize>,
+    ) -> ProtocolSettings {
+        ProtocolSettings {
+            runs,
+            n_train,
+            n_test,
+            subset_size: subset,
+            ..ProtocolSettings::default()
+        }
+    }
+
+    #[test]
+    fn on_demand_pays_where_each_pair_is_asked_for_a_few_times_at_most() {
+        let ternary = Metric::default();
+        // Scaling to 128 places: 100 runs of 1024 stored cases and 8 tests, 1536 grids.
+        assert!(on_demand_pays(
+            ternary,
+            &protocol(100, 1024, 8, None),
+            128,
+            1536
+        ));
+        // Figure 5: every subset of 2 of 6 places (15), 400 runs of 35 and 1, 108 grids.
+        assert!(!on_demand_pays(
+            ternary,
+            &protocol(400, 35, 1, Some(2)),
+            6,
+            108
+        ));
+        // Just below and at the limit of asks per ordered pair (10 grids: 90 pairs).
+        assert!(on_demand_pays(ternary, &protocol(1, 269, 1, None), 3, 10));
+        assert!(!on_demand_pays(ternary, &protocol(1, 270, 1, None), 3, 10));
+        // No search stops early under Moravec/Blackwell.
+        assert!(!on_demand_pays(
+            Metric::MoravecBlackwell,
+            &protocol(100, 1024, 8, None),
+            128,
+            1536
+        ));
+        assert_eq!(binomial(6, 2), 15);
+        assert_eq!(binomial(6, 6), 1);
     }
 }

@@ -14,7 +14,7 @@ use crate::protocol::learning_curve::{run_protocol_answers, run_protocol_with_he
 use crate::protocol::measure::Measure;
 use crate::protocol::method_answers::MethodAnswers;
 use crate::protocol::rows::{CurveRow, StudyTable, curve_rows, pooled_rows};
-use crate::protocol::score_matrix::ScoreMatrix;
+use crate::protocol::score_matrix::{ScoreMatrix, on_demand_pays};
 use crate::protocol::statistics::RunningStats;
 use crate::protocol::two_level_answers::TwoLevelAnswers;
 use crate::seeds::dataset_seed;
@@ -382,9 +382,16 @@ impl StudyRunner {
             let m = Arc::new(m.prefix(dataset.grids.len()));
             return Ok((dataset, m));
         }
-        // Without rotations each cell is registered when first asked for, and most only
-        // above a floor (`protocol/deciding_offers.rs`); the same registrations either way.
-        let m = Arc::new(match rotations.is_off() {
+        // Where it pays, each cell is registered when first asked for, most only above a floor
+        // (`protocol/deciding_offers.rs`); the same registrations either way.
+        let lazy = rotations.is_off()
+            && on_demand_pays(
+                metric,
+                c.settings.protocol(),
+                dataset.places.len(),
+                dataset.grids.len(),
+            );
+        let m = Arc::new(match lazy {
             true => ScoreMatrix::lazy(&dataset, metric, c.settings.window())?,
             false => ScoreMatrix::compute_rotated(
                 &dataset,
