@@ -5,14 +5,11 @@
 
 mod common;
 
-use placelearn_harness::experiment::{Experiment, Scale};
-use placelearn_harness::files::load_environment;
 use placelearn_harness::progress::Silent;
 use placelearn_harness::protocol::{
     Confusion, PairRegistrations, ScoreMatrix, deciding_offers, margins_among, recognition_trace,
     recognition_trace_among, run_protocol,
 };
-use placelearn_harness::simulate::build_dataset;
 use placelearn_learner::{NearestCase, Registration};
 use proptest::prelude::*;
 
@@ -100,10 +97,8 @@ fn a_matrix_registered_on_demand_reads_as_the_one_computed_up_front() {
         "coverage = true\n\n[settings.strategy]",
     );
     let path = common::write_experiment(&dir, "tiny", &body);
-    let exp = Experiment::load(&path, Scale::Full).unwrap();
+    let (exp, dataset) = common::second_condition_dataset(&path);
     let c = &exp.conditions[1];
-    let env = load_environment(exp.environment.path().unwrap()).unwrap();
-    let dataset = build_dataset(&env, &c.settings, exp.file.seed, &Silent).unwrap();
     let (metric, window, geometry) = (
         c.settings.metric(),
         c.settings.window(),

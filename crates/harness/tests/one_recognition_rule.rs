@@ -6,22 +6,15 @@
 mod common;
 
 use placelearn_harness::progress::Silent;
-use placelearn_harness::{
-    experiment::{Experiment, Scale},
-    files::load_environment,
-    protocol::{ScoreMatrix, partition, recognition_trace},
-    simulate::build_dataset,
-};
+use placelearn_harness::protocol::{ScoreMatrix, partition, recognition_trace};
 use placelearn_learner::{PlaceLibrary, estimated_position};
 
 #[test]
 fn protocol_and_library_give_the_same_answers() {
     let dir = common::scratch("one-rule");
     let path = common::write_experiment(&dir, "tiny", common::TINY_STUDY);
-    let exp = Experiment::load(&path, Scale::Full).unwrap();
+    let (exp, dataset) = common::second_condition_dataset(&path);
     let c = &exp.conditions[1];
-    let env = load_environment(exp.environment.path().unwrap()).unwrap();
-    let dataset = build_dataset(&env, &c.settings, exp.file.seed, &Silent).unwrap();
     let (metric, window, geometry) = (
         c.settings.metric(),
         c.settings.window(),

@@ -3,23 +3,16 @@
 
 mod common;
 
-use placelearn_harness::files::load_environment;
 use placelearn_harness::progress::Silent;
-use placelearn_harness::simulate::build_dataset;
-use placelearn_harness::{
-    experiment::{Experiment, Scale},
-    protocol::ScoreMatrix,
-};
+use placelearn_harness::protocol::ScoreMatrix;
 use placelearn_learner::Metric;
 
 #[test]
 fn every_cell_is_the_registration_of_its_ordered_pair() {
     let dir = common::scratch("matrix-pairs");
     let path = common::write_experiment(&dir, "tiny", common::TINY_STUDY);
-    let exp = Experiment::load(&path, Scale::Full).unwrap();
+    let (exp, dataset) = common::second_condition_dataset(&path);
     let c = &exp.conditions[1];
-    let env = load_environment(exp.environment.path().unwrap()).unwrap();
-    let dataset = build_dataset(&env, &c.settings, exp.file.seed, &Silent).unwrap();
     let window = c.settings.window();
     for metric in [Metric::default(), Metric::MoravecBlackwell] {
         let matrix = ScoreMatrix::compute(&dataset, metric, window, &Silent).unwrap();
@@ -54,10 +47,8 @@ fn rotated_cells_are_the_naive_registration_over_rotations() {
         "[settings.robot]\ncompass_error_deg = 4.0\n\n[settings.strategy]",
     );
     let path = common::write_experiment(&dir, "tiny", &body);
-    let exp = Experiment::load(&path, Scale::Full).unwrap();
-    let c = &exp.conditions[1];
-    let env = load_environment(exp.environment.path().unwrap()).unwrap();
-    let dataset = build_dataset(&env, &c.settings, exp.file.seed, &Silent).unwrap();
+    let (exp, dataset) = common::second_condition_dataset(&path);
+    let _c = &exp.conditions[1];
     assert!(dataset.grids.iter().any(|g| g.compass_error_deg != 0.0));
     // A small window and three rotations each way keep the naive loop fast.
     let (window, rotations) = (RegistrationWindow::new(6, 6), RotationWindow::new(3.0, 1.0));

@@ -3,22 +3,15 @@
 mod common;
 
 use placelearn_harness::progress::Silent;
-use placelearn_harness::{
-    experiment::{Experiment, Scale},
-    files::load_environment,
-    protocol::{ScoreMatrix, run_protocol},
-    simulate::build_dataset,
-};
+use placelearn_harness::protocol::{ScoreMatrix, run_protocol};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 #[test]
 fn matrix_lookup_equals_recomputing_in_each_run() {
     let dir = common::scratch("matrix-reuse");
     let path = common::write_experiment(&dir, "tiny", common::TINY_STUDY);
-    let exp = Experiment::load(&path, Scale::Full).unwrap();
+    let (exp, dataset) = common::second_condition_dataset(&path);
     let c = &exp.conditions[1];
-    let env = load_environment(exp.environment.path().unwrap()).unwrap();
-    let dataset = build_dataset(&env, &c.settings, exp.file.seed, &Silent).unwrap();
     let geometry = c.settings.geometry();
     let metric = c.settings.metric();
     let window = c.settings.window();

@@ -8,12 +8,11 @@ mod common;
 
 use placelearn_grid::{EvidenceGrid, GridGeometry, Point2};
 use placelearn_harness::experiment::{Experiment, Scale};
-use placelearn_harness::files::load_environment;
 use placelearn_harness::progress::Silent;
 use placelearn_harness::protocol::{
     GeneralisedScores, ScoreMatrix, TwoLevelAnswers, partition, run_protocol, run_protocol_answers,
 };
-use placelearn_harness::simulate::{Dataset, LabelledGrid, build_dataset};
+use placelearn_harness::simulate::{Dataset, LabelledGrid};
 use placelearn_harness::study::StudyRunner;
 use placelearn_learner::{Metric, RegistrationWindow, TwoLevelMode};
 use std::sync::Arc;
@@ -23,10 +22,8 @@ use std::sync::Arc;
 fn tiny() -> (Experiment, Dataset, ScoreMatrix) {
     let dir = common::scratch("two-level");
     let path = common::write_experiment(&dir, "tiny", common::TINY_STUDY);
-    let exp = Experiment::load(&path, Scale::Full).unwrap();
+    let (exp, dataset) = common::second_condition_dataset(&path);
     let c = &exp.conditions[1];
-    let env = load_environment(exp.environment.path().unwrap()).unwrap();
-    let dataset = build_dataset(&env, &c.settings, exp.file.seed, &Silent).unwrap();
     let matrix =
         ScoreMatrix::compute(&dataset, c.settings.metric(), c.settings.window(), &Silent).unwrap();
     (exp, dataset, matrix)

@@ -161,6 +161,16 @@ impl OnDemand {
     }
 }
 
+/// Every grid of `dataset` prepared for `metric` (in parallel), after checking the metric.
+fn prepare(dataset: &Dataset, metric: Metric) -> Result<Vec<PreparedGrid>> {
+    metric.validate()?;
+    Ok(dataset
+        .grids
+        .par_iter()
+        .map(|g| metric.prepare(&g.grid))
+        .collect())
+}
+
 /// Lowers the bound held in `bits` to `value` when `value` is lower.
 fn lower(bits: &AtomicU64, value: f64) {
     let _ = bits.fetch_update(Ordering::Relaxed, Ordering::Relaxed, |old| {
@@ -213,12 +223,7 @@ impl ScoreMatrix {
         window: RegistrationWindow,
         progress: &dyn Progress,
     ) -> Result<Self> {
-        metric.validate()?;
-        let prepared: Vec<_> = dataset
-            .grids
-            .par_iter()
-            .map(|g| metric.prepare(&g.grid))
-            .collect();
+        let prepared = prepare(dataset, metric)?;
         let n = prepared.len();
         progress.begin("registering pairs", (n * n.saturating_sub(1)) as u64);
         // Row i holds the pairs (i, j) for j > i, both directions each.
@@ -253,12 +258,7 @@ impl ScoreMatrix {
     ///
     /// Errors when the metric is invalid or the grids do not share one geometry.
     pub fn lazy(dataset: &Dataset, metric: Metric, window: RegistrationWindow) -> Result<Self> {
-        metric.validate()?;
-        let prepared: Vec<_> = dataset
-            .grids
-            .par_iter()
-            .map(|g| metric.prepare(&g.grid))
-            .collect();
+        let prepared = prepare(dataset, metric)?;
         if let Some(first) = prepared.first() {
             for other in &prepared {
                 check_same_geometry(first.geometry(), other.geometry())?;
@@ -309,12 +309,7 @@ impl ScoreMatrix {
         if rotations.is_off() {
             return Self::compute(dataset, metric, window, progress);
         }
-        metric.validate()?;
-        let prepared: Vec<_> = dataset
-            .grids
-            .par_iter()
-            .map(|g| metric.prepare(&g.grid))
-            .collect();
+        let prepared = prepare(dataset, metric)?;
         let n = prepared.len();
         progress.begin(
             "registering pairs over rotations",

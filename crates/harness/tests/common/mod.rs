@@ -26,6 +26,28 @@ pub fn scratch(name: &str) -> PathBuf {
     d
 }
 
+/// The experiment at `path` and the first dataset of its second condition (the grids most
+/// matrix tests register).
+pub fn second_condition_dataset(
+    path: &Path,
+) -> (
+    placelearn_harness::experiment::Experiment,
+    placelearn_harness::simulate::Dataset,
+) {
+    use placelearn_harness::experiment::{Experiment, Scale};
+    let exp = Experiment::load(path, Scale::Full).unwrap();
+    let c = &exp.conditions[1];
+    let env = placelearn_harness::files::load_environment(exp.environment.path().unwrap()).unwrap();
+    let dataset = placelearn_harness::simulate::build_dataset(
+        &env,
+        &c.settings,
+        exp.file.seed,
+        &placelearn_harness::progress::Silent,
+    )
+    .unwrap();
+    (exp, dataset)
+}
+
 /// Writes a small experiment file into `dir` and returns its path. `body` is appended after the
 /// header (name, title, environment, seed).
 pub fn write_experiment(dir: &Path, name: &str, body: &str) -> PathBuf {
