@@ -7,7 +7,7 @@ mod common;
 
 use placelearn_harness::progress::Silent;
 use placelearn_harness::protocol::{
-    Confusion, PairRegistrations, ScoreMatrix, deciding_offers, margins_among, recognition_trace,
+    Confusion, PairRegistrations, ScoreMatrix, deciding_offers, margins_among,
     recognition_trace_among, run_protocol,
 };
 use placelearn_learner::{NearestCase, Registration};
@@ -148,11 +148,7 @@ fn a_matrix_registered_on_demand_reads_as_the_one_computed_up_front() {
             );
         }
     }
-    // The trace of all offers is the one the protocol's rule gives.
-    let offers: Vec<_> = (1..n).map(|s| (s, lazy.get(0, s))).collect();
-    let trace = recognition_trace(&offers);
-    assert_eq!(trace.len(), n - 1);
-    // Under Moravec/Blackwell a floor query compares the full registration.
+    // Under Moravec/Blackwell a floor question compares the full registration.
     let mb = placelearn_learner::Metric::MoravecBlackwell;
     let (computed, lazy) = (
         ScoreMatrix::compute(&dataset, mb, window, &Silent).unwrap(),

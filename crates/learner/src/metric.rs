@@ -200,11 +200,18 @@ impl Metric {
         }
     }
 
+    /// Whether [`Metric::register_above`] stops early when a registration cannot beat its floor
+    /// (the ternary match); otherwise it registers in full and compares.
+    pub fn stops_early_below_a_floor(&self) -> bool {
+        matches!(self, Metric::Ternary { .. })
+    }
+
     /// [`Metric::register`] of `(short, stored)` when its score is more than `floor`, and
     /// `None` when it is at most `floor`: exactly the registration whenever it is returned.
     /// Under the ternary match a search that cannot beat the floor stops early
     /// ([`register_ternary_above`](crate::register_ternary_above)), most often after the
-    /// top-level sets of shifts; under Moravec/Blackwell the full registration is compared.
+    /// top-level sets of shifts ([`Metric::stops_early_below_a_floor`]); under Moravec/Blackwell
+    /// the full registration is compared.
     ///
     /// Errors as [`Metric::register`].
     pub fn register_above(
@@ -219,7 +226,7 @@ impl Metric {
             (Metric::Ternary { tau }, PreparedGrid::Ternary(a), PreparedGrid::Ternary(b))
                 if a.tau().to_bits() == tau.to_bits() && b.tau().to_bits() == tau.to_bits() =>
             {
-                register_ternary_above(a, b, window, floor, true)
+                register_ternary_above(a, b, window, floor)
             }
             _ => Ok(self
                 .register(short, stored, window)?

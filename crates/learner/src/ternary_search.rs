@@ -17,7 +17,9 @@
 use crate::error::LearnerError;
 use crate::fast_ternary::{LEVELS, PAD, TernaryGrid, funnel};
 use crate::registration::{Registration, RegistrationWindow, check_same_geometry, overlap_cells};
-use crate::shift_tree::{LineMax, Need, SetBound, TOP_LEVEL, best_shift, best_shift_pair};
+use crate::shift_tree::{
+    Floor, LineMax, Need, SetBound, TOP_LEVEL, best_shift, best_shift_above, best_shift_pair,
+};
 
 mod batch;
 mod batch_avx2;
@@ -60,11 +62,10 @@ pub(crate) fn search_bounds<'a>(
     Ok(Search::new(short, stored, window, Tier::detect()))
 }
 
-/// [`register_ternary`] of `(short, stored)` when its score beats `floor` (more than
-/// `floor`, or at least `floor` when not `strict`), and `None` when no shift does. When some
-/// shift beats the floor the result is exactly [`register_ternary`]'s (the best shift beats it,
-/// and so do all shifts tied with it); a search that cannot beat it stops early, most often
-/// after the top-level sets' bounds.
+/// [`register_ternary`] of `(short, stored)` when its score is more than `floor`, and `None`
+/// when no shift's is. When some shift beats the floor the result is exactly
+/// [`register_ternary`]'s (the best shift beats it, and so do all shifts tied with it); a search
+/// that cannot beat it stops early, most often after the top-level sets' bounds.
 ///
 /// Errors as [`register_ternary`].
 pub fn register_ternary_above(
@@ -72,19 +73,13 @@ pub fn register_ternary_above(
     stored: &TernaryGrid,
     window: RegistrationWindow,
     floor: f64,
-    strict: bool,
 ) -> Result<Option<Registration>, LearnerError> {
-    check_pair(short, stored)?;
-    let search = Search::new(short, stored, window, Tier::detect());
-    let found = crate::shift_tree::best_shift_above(
-        &search,
-        search.rows,
-        search.cols,
-        crate::shift_tree::Floor {
-            score: floor,
-            strict,
-        },
-    );
+    let search = search_bounds(short, stored, window)?;
+    let floor = Floor {
+        score: floor,
+        strict: true,
+    };
+    let found = best_shift_above(&search, search.rows, search.cols, floor);
     Ok(found.map(|best| registration(&short.geometry, best)))
 }
 

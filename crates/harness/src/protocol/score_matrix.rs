@@ -140,10 +140,6 @@ impl OnDemand {
         if f64::from_bits(bound.load(Ordering::Relaxed)) <= floor {
             return None;
         }
-        if !matches!(self.metric, Metric::Ternary { .. }) {
-            // No search stops early: register both directions at once, as `get` does.
-            return self.get(test, stored).into_option_above(floor);
-        }
         let found = self
             .metric
             .register_above(
@@ -180,13 +176,14 @@ fn lower(bits: &AtomicU64, value: f64) {
 
 /// Whether the runs of `protocol` on a dataset of `grids` grids of `places` places are better
 /// served by a matrix registered on demand ([`ScoreMatrix::lazy`]) than by one computed up
-/// front ([`ScoreMatrix::compute`]): under the ternary match, whose search stops early below a
-/// floor, when the runs ask for fewer than [`ON_DEMAND_MAX_ASKS`] registrations per ordered pair
-/// (each test grid against each stored case, in every run of every subset of places). A floor
-/// search costs about a third of what a pair costs in a full matrix (4.2 µs against 13.5 µs at
-/// 128 places, one thread), and a pair asked for many times over, each time below another
-/// floor, is cheaper registered once in full: Figure 5's runs ask for each pair about 68 times,
-/// and on demand it took 27.5 s against 12–17 s; `resolution` (31 times) 75 s against
+/// front ([`ScoreMatrix::compute`]): under a metric whose search stops early below a floor
+/// ([`Metric::stops_early_below_a_floor`]), when the runs ask for fewer than
+/// [`ON_DEMAND_MAX_ASKS`] registrations per ordered pair (each test grid against each stored
+/// case, in every run of every subset of places). A floor search at 128 places took 4.2 µs
+/// against 27.0 µs for a full registration (one thread), which the matrix's pair search spends
+/// on both directions of a pair at once; a pair asked for many times over, each time below
+/// another floor, is cheaper registered once in full: Figure 5's runs ask for each pair about 68
+/// times, and on demand it took 27.5 s against 12–17 s; `resolution` (31 times) 75 s against
 /// 33–47 s; `scaling-willow` (1.4 times) 25.8 s against 36–42 s. Only the speed differs: the
 /// registrations read are the same.
 pub fn on_demand_pays(
@@ -201,7 +198,7 @@ pub fn on_demand_pays(
     let asked =
         (protocol.runs as u128) * subsets * (protocol.n_test as u128) * (protocol.n_train as u128);
     let pairs = (grids as u128) * (grids.saturating_sub(1) as u128);
-    matches!(metric, Metric::Ternary { .. }) && asked < ON_DEMAND_MAX_ASKS * pairs
+    metric.stops_early_below_a_floor() && asked < ON_DEMAND_MAX_ASKS * pairs
 }
 
 /// Registrations the runs may ask for per ordered pair for [`on_demand_pays`] to choose a

@@ -216,7 +216,7 @@ fn the_search_above_a_floor_is_the_naive_registration_or_nothing() {
                     naive.score,
                     naive.score + 1.0,
                 ] {
-                    let above = register_ternary_above(&tx, &ty, window, floor, true).unwrap();
+                    let above = register_ternary_above(&tx, &ty, window, floor).unwrap();
                     let want = (naive.score > floor).then_some(naive);
                     assert_eq!(above, want, "floor {floor}");
                     match want {
